@@ -1,0 +1,66 @@
+cmake_minimum_required(VERSION 3.25)
+project(Vantage VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(VANTAGE_BUILD_TESTS "Build the GoogleTest suites" ON)
+option(VANTAGE_BUILD_BENCH "Build the benchmarks in bench/" OFF)
+set(VANTAGE_SHARED_DATA "${CMAKE_SOURCE_DIR}/../shared/data" CACHE PATH
+    "Folder with the shared reference data (TSPLIB, registration scans, ...)")
+
+find_program(CCACHE_PROGRAM ccache)
+if(CCACHE_PROGRAM)
+  set(CMAKE_CXX_COMPILER_LAUNCHER "${CCACHE_PROGRAM}")
+endif()
+
+include(GNUInstallDirs)
+include(cmake/VantageModule.cmake)
+
+# Warnings for every target of the project, through one INTERFACE target.
+add_library(vantage_warnings INTERFACE)
+target_compile_options(vantage_warnings INTERFACE -Wall -Wextra)
+install(TARGETS vantage_warnings EXPORT VantageTargets)
+
+find_package(TBB REQUIRED)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(SQLITE3 REQUIRED IMPORTED_TARGET sqlite3)
+pkg_check_modules(ZSTD REQUIRED IMPORTED_TARGET libzstd)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+
+# Module libraries, in the dependency order of DESIGN.md.
+add_subdirectory(engine)
+add_subdirectory(storage)
+add_subdirectory(registration)
+add_subdirectory(mapping)
+add_subdirectory(planning)
+add_subdirectory(localization)
+add_subdirectory(hw)
+add_subdirectory(jobs)
+add_subdirectory(cli)
+
+if(VANTAGE_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(test)
+endif()
+if(VANTAGE_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()
+
+# find_package(Vantage) support for other CMake projects.
+include(CMakePackageConfigHelpers)
+set(VANTAGE_CMAKE_DIR "${CMAKE_INSTALL_LIBDIR}/cmake/Vantage")
+install(EXPORT VantageTargets NAMESPACE vantage:: DESTINATION "${VANTAGE_CMAKE_DIR}")
+configure_package_config_file(cmake/VantageConfig.cmake.in
+  "${CMAKE_CURRENT_BINARY_DIR}/VantageConfig.cmake" INSTALL_DESTINATION "${VANTAGE_CMAKE_DIR}")
+write_basic_package_version_file("${CMAKE_CURRENT_BINARY_DIR}/VantageConfigVersion.cmake"
+  COMPATIBILITY SameMinorVersion)
+install(FILES "${CMAKE_CURRENT_BINARY_DIR}/VantageConfig.cmake"
+  "${CMAKE_CURRENT_BINARY_DIR}/VantageConfigVersion.cmake" DESTINATION "${VANTAGE_CMAKE_DIR}")

@@ -1,0 +1,50 @@
+#include "commands.hpp"
+
+#include <iostream>
+#include <map>
+
+namespace vantage::cli {
+
+namespace {
+std::map<const CLI::App*, CommandRunner>& runners() {
+  static std::map<const CLI::App*, CommandRunner> map;
+  return map;
+}
+}  // namespace
+
+void add_command(CLI::App* sub, CommandRunner run) { runners()[sub] = std::move(run); }
+
+void add_global_options(CLI::App& app, GlobalOptions& globals) {
+  app.add_option("--threads", globals.threads,
+                 "Worker threads for computation (count; default 0 = all cores)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  app.add_option("--trace", globals.trace,
+                 "Write a Chrome trace of every job run (JSON file; open in chrome://tracing "
+                 "or Perfetto)");
+}
+
+void register_commands(CLI::App& app, GlobalOptions& globals) {
+  register_store_commands(app, globals);
+  register_map_command(app, globals);
+}
+
+int run_selected(CLI::App& app, const GlobalOptions& globals) {
+  (void)globals;
+  const CLI::App* current = &app;
+  CommandRunner chosen;
+  for (;;) {
+    auto it = runners().find(current);
+    if (it != runners().end()) chosen = it->second;
+    auto selected = current->get_subcommands();
+    if (selected.empty()) break;
+    current = selected.front();
+  }
+  if (!chosen) {
+    std::cerr << current->help();
+    return 2;
+  }
+  return chosen();
+}
+
+}  // namespace vantage::cli

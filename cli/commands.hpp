@@ -1,0 +1,33 @@
+#pragma once
+// The registry of `vantage` commands. Each command file defines one register_*
+// function that adds its CLI11 subcommand(s) and the function to run when selected.
+#include <CLI/CLI.hpp>
+
+#include <functional>
+#include <string>
+
+namespace vantage::cli {
+
+/// Flags every command accepts (before or after the command name).
+struct GlobalOptions {
+  int threads = 0;     ///< --threads N: cpu worker threads, 0 = all cores
+  std::string trace;   ///< --trace FILE: Chrome trace of the jobs run
+};
+
+/// The function a selected command runs; returns the exit status.
+using CommandRunner = std::function<int()>;
+
+/// Registers `run` as what the subcommand `sub` does when it is the one selected.
+void add_command(CLI::App* sub, CommandRunner run);
+
+void add_global_options(CLI::App& app, GlobalOptions& globals);
+/// Calls every register_* function below.
+void register_commands(CLI::App& app, GlobalOptions& globals);
+/// Runs the deepest selected subcommand that has a runner.
+int run_selected(CLI::App& app, const GlobalOptions& globals);
+
+// One per command file.
+void register_store_commands(CLI::App& app, const GlobalOptions& globals);
+void register_map_command(CLI::App& app, const GlobalOptions& globals);
+
+}  // namespace vantage::cli

@@ -1,0 +1,1 @@
+vantage_module(engine PUBLIC_DEPS TBB::tbb)

@@ -1,0 +1,1 @@
+vantage_module(hw PUBLIC_DEPS vantage::storage)

@@ -1,0 +1,2 @@
+vantage_module(jobs PUBLIC_DEPS vantage::engine vantage::storage vantage::registration
+  vantage::mapping vantage::planning vantage::localization vantage::hw)

@@ -1,0 +1,1 @@
+vantage_module(localization PUBLIC_DEPS vantage::storage)

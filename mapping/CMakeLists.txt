@@ -1,0 +1,1 @@
+vantage_module(mapping PUBLIC_DEPS vantage::storage)

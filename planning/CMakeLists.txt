@@ -1,0 +1,1 @@
+vantage_module(planning PUBLIC_DEPS vantage::mapping vantage::storage PRIVATE_DEPS TBB::tbb)

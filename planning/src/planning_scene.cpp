@@ -1,0 +1,282 @@
+// Building the planning scene: boundary extraction, edge splitting and the R-trees
+// (Boost.Geometry stays in this file and visibility's callers see plain indices).
+#include "vantage/planning/planning_scene.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <utility>
+
+#include <boost/geometry.hpp>
+#include <boost/geometry/index/rtree.hpp>
+#include <boost/iterator/function_output_iterator.hpp>
+
+#include "geometry2.hpp"
+#include "vantage/engine/error.hpp"
+
+namespace bg = boost::geometry;
+namespace bgi = boost::geometry::index;
+
+namespace vantage::planning {
+
+namespace {
+
+using BPoint = bg::model::point<double, 2, bg::cs::cartesian>;
+using BBox = bg::model::box<BPoint>;
+using Value = std::pair<BBox, std::uint32_t>;
+using Tree = bgi::rtree<Value, bgi::quadratic<16>>;
+
+BBox box_of(const Point2& a, const Point2& b) {
+  return BBox(BPoint(std::min(a.x(), b.x()), std::min(a.y(), b.y())),
+              BPoint(std::max(a.x(), b.x()), std::max(a.y(), b.y())));
+}
+
+BBox box_around(const Point2& p, double r) {
+  return BBox(BPoint(p.x() - r, p.y() - r), BPoint(p.x() + r, p.y() + r));
+}
+
+double signed_area(const Ring2& ring) {
+  double a = 0;
+  for (std::size_t i = 0, n = ring.size(); i < n; ++i) a += cross(ring[i], ring[(i + 1) % n]);
+  return 0.5 * a;
+}
+
+// Even-odd rule over all rings of a polygon (outer and holes).
+bool inside(const Polygon2& poly, const Point2& p) {
+  bool in = false;
+  auto scan = [&](const Ring2& ring) {
+    for (std::size_t i = 0, n = ring.size(), j = n - 1; i < n; j = i++) {
+      const Point2& u = ring[i];
+      const Point2& v = ring[j];
+      if ((u.y() > p.y()) != (v.y() > p.y()) &&
+          p.x() < (v.x() - u.x()) * (p.y() - u.y()) / (v.y() - u.y()) + u.x())
+        in = !in;
+    }
+  };
+  scan(poly.outer);
+  for (const Ring2& h : poly.holes) scan(h);
+  return in;
+}
+
+struct PolygonRef {
+  const Polygon2* poly;
+  BBox box;
+};
+
+BBox ring_box(const Ring2& ring) {
+  BBox b = box_of(ring.front(), ring.front());
+  for (const Point2& p : ring) bg::expand(b, BPoint(p.x(), p.y()));
+  return b;
+}
+
+// Where segment i must be split so that no other edge crosses or touches its interior.
+std::vector<double> split_params(const BoundaryEdge& e, const std::vector<BoundaryEdge>& all,
+                                 const std::vector<std::uint32_t>& near, std::uint32_t self) {
+  std::vector<double> ts;
+  const Point2 d1 = e.b - e.a;
+  const double tol_t = 1e-9 / e.length;
+  auto keep = [&](double t) {
+    if (t > tol_t && t < 1 - tol_t) ts.push_back(t);
+  };
+  for (std::uint32_t j : near) {
+    if (j == self) continue;
+    const BoundaryEdge& o = all[j];
+    const Point2 d2 = o.b - o.a;
+    const double den = cross(d1, d2);
+    const Point2 w = o.a - e.a;
+    if (std::abs(den) > 1e-12 * e.length * o.length) {
+      const double t = cross(w, d2) / den, u = cross(w, d1) / den;
+      const double tol_u = 1e-9 / o.length;
+      if (u >= -tol_u && u <= 1 + tol_u) keep(t);
+    } else if (std::abs(cross(w, d1)) / e.length < 1e-9) {  // collinear overlap
+      keep(w.dot(d1) / (e.length * e.length));
+      keep((o.b - e.a).dot(d1) / (e.length * e.length));
+    }
+  }
+  std::sort(ts.begin(), ts.end());
+  return ts;
+}
+
+}  // namespace
+
+struct PlanningScene::Index {
+  Tree blocking;                 // BlockingSegment boxes
+  Tree clearance;                // obstacle, keep-out and site edges
+  std::vector<std::pair<Point2, Point2>> clearance_segments;
+  Tree regions;                  // obstacle and keep-out polygons
+  std::vector<const Polygon2*> region_polygons;
+  std::vector<Polygon2> sites;   // normalized site polygons (may be generated)
+  std::vector<Polygon2> owned;   // normalized obstacle and keep-out polygons
+};
+
+PlanningScene::PlanningScene(const SiteMap& map, double robot_radius, double site_margin)
+    : robot_radius_(robot_radius), index_(std::make_unique<Index>()) {
+  Index& ix = *index_;
+  // Normalize orientation (outer CCW, holes CW) rather than trust the input.
+  auto normalized = [](const Polygon2& p) {
+    Polygon2 q = p;
+    if (signed_area(q.outer) < 0) std::reverse(q.outer.begin(), q.outer.end());
+    for (Ring2& h : q.holes)
+      if (signed_area(h) > 0) std::reverse(h.begin(), h.end());
+    return q;
+  };
+  auto add_ring_edges = [&](const Ring2& ring, std::int32_t feature, bool reverse, bool wall) {
+    const std::size_t n = ring.size();
+    for (std::size_t i = 0; i < n; ++i) {
+      Point2 a = ring[i], b = ring[(i + 1) % n];
+      if (reverse) std::swap(a, b);
+      const double len = (b - a).norm();
+      if (!(len > 1e-9)) continue;
+      BoundaryEdge e;
+      e.a = a;
+      e.b = b;
+      e.length = len;
+      e.dir = (b - a) / len;
+      e.normal = Point2(-e.dir.y(), e.dir.x());
+      e.feature = feature;
+      e.site_wall = wall;
+      edges_.push_back(e);
+    }
+  };
+  auto add_clearance = [&](const Polygon2& p) {
+    auto ring = [&](const Ring2& r) {
+      for (std::size_t i = 0, n = r.size(); i < n; ++i)
+        ix.clearance_segments.emplace_back(r[i], r[(i + 1) % n]);
+    };
+    ring(p.outer);
+    for (const Ring2& h : p.holes) ring(h);
+  };
+
+  bool any_feature = false;
+  Point2 lo = Point2::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
+  ix.owned.reserve(map.features.size());
+  for (std::size_t f = 0; f < map.features.size(); ++f) {
+    const MapFeature& mf = map.features[f];
+    if (mf.polygon.outer.size() < 3) continue;
+    for (const Point2& p : mf.polygon.outer) {
+      lo = lo.cwiseMin(p);
+      hi = hi.cwiseMax(p);
+    }
+    any_feature = true;
+    const auto fi = static_cast<std::int32_t>(f);
+    switch (mf.kind) {
+      case FeatureKind::site: {
+        ix.sites.push_back(normalized(mf.polygon));
+        const bool wall = mf.id != "auto-site";
+        if (wall) {
+          add_ring_edges(ix.sites.back().outer, fi, false, true);
+          for (const Ring2& h : ix.sites.back().holes) add_ring_edges(h, fi, false, true);
+        }
+        add_clearance(ix.sites.back());
+        break;
+      }
+      case FeatureKind::building:
+      case FeatureKind::obstacle:
+      case FeatureKind::keepout: {
+        ix.owned.push_back(normalized(mf.polygon));
+        const Polygon2& q = ix.owned.back();
+        if (mf.kind != FeatureKind::keepout) {
+          add_ring_edges(q.outer, fi, true, false);
+          for (const Ring2& h : q.holes) add_ring_edges(h, fi, true, false);
+        }
+        add_clearance(q);
+        ix.region_polygons.push_back(&q);
+        break;
+      }
+      case FeatureKind::region:
+        break;
+    }
+  }
+  if (edges_.empty())
+    throw bad_input("site map has no buildings, obstacles or site outline: nothing to cover",
+                    ErrorLocation{map.source_path});
+  if (ix.sites.empty() && any_feature) {  // the seed's default: bounding box grown by range
+    const Point2 m = Point2::Constant(site_margin);
+    Polygon2 box;
+    box.outer = {lo - m, Point2(hi.x() + m.x(), lo.y() - m.y()), hi + m,
+                 Point2(lo.x() - m.x(), hi.y() + m.y())};
+    ix.sites.push_back(box);
+    add_clearance(ix.sites.back());
+  }
+  site_min_ = Point2::Constant(std::numeric_limits<double>::infinity());
+  site_max_ = -site_min_;
+  for (const Polygon2& s : ix.sites)
+    for (const Point2& p : s.outer) {
+      site_min_ = site_min_.cwiseMin(p);
+      site_max_ = site_max_.cwiseMax(p);
+    }
+  for (const BoundaryEdge& e : edges_) boundary_length_ += e.length;
+
+  // Split edges where others cross or touch them (R-tree over the edges).
+  std::vector<Value> edge_boxes;
+  edge_boxes.reserve(edges_.size());
+  for (std::uint32_t i = 0; i < edges_.size(); ++i)
+    edge_boxes.emplace_back(box_of(edges_[i].a, edges_[i].b), i);
+  const Tree edge_tree(edge_boxes.begin(), edge_boxes.end());
+  std::vector<std::uint32_t> near;
+  for (std::uint32_t i = 0; i < edges_.size(); ++i) {
+    const BoundaryEdge& e = edges_[i];
+    near.clear();
+    edge_tree.query(bgi::intersects(box_of(e.a, e.b)),
+                    boost::make_function_output_iterator(
+                        [&](const Value& v) { near.push_back(v.second); }));
+    double prev = 0;
+    for (double t : split_params(e, edges_, near, i)) {
+      if ((t - prev) * e.length > 1e-9)
+        segments_.push_back({e.a + prev * (e.b - e.a), e.a + t * (e.b - e.a), i, prev * e.length,
+                             t * e.length});
+      prev = t;
+    }
+    segments_.push_back({e.a + prev * (e.b - e.a), e.b, i, prev * e.length, e.length});
+  }
+
+  std::vector<Value> values;
+  values.reserve(segments_.size());
+  for (std::uint32_t i = 0; i < segments_.size(); ++i)
+    values.emplace_back(box_of(segments_[i].a, segments_[i].b), i);
+  ix.blocking = Tree(values.begin(), values.end());
+  values.clear();
+  for (std::uint32_t i = 0; i < ix.clearance_segments.size(); ++i)
+    values.emplace_back(box_of(ix.clearance_segments[i].first, ix.clearance_segments[i].second), i);
+  ix.clearance = Tree(values.begin(), values.end());
+  values.clear();
+  for (std::uint32_t i = 0; i < ix.region_polygons.size(); ++i)
+    values.emplace_back(ring_box(ix.region_polygons[i]->outer), i);
+  ix.regions = Tree(values.begin(), values.end());
+}
+
+PlanningScene::~PlanningScene() = default;
+PlanningScene::PlanningScene(PlanningScene&&) noexcept = default;
+PlanningScene& PlanningScene::operator=(PlanningScene&&) noexcept = default;
+
+bool PlanningScene::is_free(const Point2& p) const {
+  const Index& ix = *index_;
+  bool in_site = false;
+  for (const Polygon2& s : ix.sites) in_site = in_site || inside(s, p);
+  if (!in_site) return false;
+  bool blocked = false;
+  ix.regions.query(bgi::intersects(BPoint(p.x(), p.y())) &&
+                       bgi::satisfies([&](const Value& v) {
+                         return !blocked && inside(*ix.region_polygons[v.second], p);
+                       }),
+                   boost::make_function_output_iterator([&](const Value&) { blocked = true; }));
+  if (blocked || robot_radius_ <= 0) return !blocked;
+  const double r2 = robot_radius_ * robot_radius_;
+  ix.clearance.query(bgi::intersects(box_around(p, robot_radius_)) &&
+                         bgi::satisfies([&](const Value& v) {
+                           const auto& s = ix.clearance_segments[v.second];
+                           return !blocked && point_segment_dist2(p, s.first, s.second) < r2;
+                         }),
+                     boost::make_function_output_iterator([&](const Value&) { blocked = true; }));
+  return !blocked;
+}
+
+void PlanningScene::segments_near(const Point2& p, double radius,
+                                  std::vector<std::uint32_t>& out) const {
+  out.clear();
+  index_->blocking.query(bgi::intersects(box_around(p, radius)),
+                         boost::make_function_output_iterator(
+                             [&](const Value& v) { out.push_back(v.second); }));
+}
+
+}  // namespace vantage::planning

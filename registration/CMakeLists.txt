@@ -1,0 +1,1 @@
+vantage_module(registration PUBLIC_DEPS vantage::storage)

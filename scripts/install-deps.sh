@@ -1,0 +1,37 @@
+#!/usr/bin/env bash
+# Installs every Debian package Vantage needs. Idempotent: when all packages are
+# present it does nothing (no apt-get update, no network).
+set -euo pipefail
+
+PACKAGES=(
+  build-essential cmake ninja-build ccache pkg-config git
+  libtbb-dev libeigen3-dev libboost-dev
+  libsqlite3-dev libzstd-dev
+  libpcl-dev libnanoflann-dev
+  libceres-dev
+  libopenvdb-dev
+  libembree-dev
+  libproj-dev libpugixml-dev
+  libcli11-dev nlohmann-json3-dev libspdlog-dev
+  liboctomap-dev
+  libgtest-dev libgmock-dev libbenchmark-dev
+)
+
+missing=()
+for p in "${PACKAGES[@]}"; do
+  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
+    missing+=("$p")
+  fi
+done
+
+if ((${#missing[@]} == 0)); then
+  echo "install-deps: all ${#PACKAGES[@]} packages present" >&2
+  exit 0
+fi
+
+echo "install-deps: installing ${missing[*]}" >&2
+SUDO=""
+if [[ $(id -u) -ne 0 ]]; then SUDO="sudo"; fi
+export DEBIAN_FRONTEND=noninteractive
+$SUDO apt-get update -qq
+$SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"

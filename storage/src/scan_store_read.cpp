@@ -1,0 +1,126 @@
+// Reading scans chunk by chunk, and the integrity check. Chunks are verified
+// (CRC-32C of the stored blob, then zstd's content checksum and the point count)
+// before their points are handed out; a damaged chunk is a BadInput Error naming
+// the file, the scan and the chunk.
+#include <tbb/parallel_for.h>
+
+#include "chunk_codec.hpp"
+#include "scan_store_impl.hpp"
+#include "vantage/engine/error.hpp"
+
+namespace vantage {
+
+namespace {
+
+struct RawChunk {
+  std::uint32_t index = 0;
+  std::uint64_t count = 0;
+  std::uint32_t crc = 0;
+  std::vector<std::uint8_t> blob;
+};
+
+// Verifies and decodes one chunk; returns what is wrong, or an empty string.
+std::string decode_chunk(const RawChunk& raw, std::uint32_t expected_index,
+                         std::uint32_t fields, PointCloud& out) {
+  if (raw.index != expected_index) {
+    return "missing (found chunk " + std::to_string(raw.index) + " in its place)";
+  }
+  const std::uint32_t crc = chunk_codec::crc32c(raw.blob.data(), raw.blob.size());
+  if (crc != raw.crc) {
+    return "checksum mismatch (stored " + std::to_string(raw.crc) + ", computed " +
+           std::to_string(crc) + ")";
+  }
+  return chunk_codec::decode(raw.blob.data(), raw.blob.size(), raw.count, fields, out);
+}
+
+std::uint32_t fields_of(const ScanInfo& s) {
+  return (s.has_intensity ? chunk_codec::kIntensity : 0u) |
+         (s.has_normals ? chunk_codec::kNormals : 0u);
+}
+
+}  // namespace
+
+void ScanStore::for_each_chunk(
+    std::int64_t id, const std::function<void(std::uint32_t, const PointCloud&)>& fn) const {
+  const ScanInfo info = scan(id);
+  const std::uint32_t fields = fields_of(info);
+  sqlite::Stmt q(*impl_->db,
+                 "SELECT idx, point_count, crc32c, data FROM chunks WHERE scan_id = ? "
+                 "ORDER BY idx");
+  q.bind(1, id);
+  // Chunks are fetched in small batches and decoded in parallel, then handed out in
+  // order: memory stays at one batch whatever the scan's size.
+  const std::size_t batch = 8;
+  std::uint32_t next = 0;
+  std::uint64_t points = 0;
+  bool more = true;
+  while (more) {
+    std::vector<RawChunk> raws;
+    while (raws.size() < batch && (more = q.step())) {
+      RawChunk r;
+      r.index = static_cast<std::uint32_t>(q.int64(0));
+      r.count = static_cast<std::uint64_t>(q.int64(1));
+      r.crc = static_cast<std::uint32_t>(q.int64(2));
+      const auto* b = static_cast<const std::uint8_t*>(q.blob(3));
+      r.blob.assign(b, b + q.blob_size(3));
+      raws.push_back(std::move(r));
+    }
+    std::vector<PointCloud> clouds(raws.size());
+    std::vector<std::string> errors(raws.size());
+    tbb::parallel_for(std::size_t{0}, raws.size(), [&](std::size_t i) {
+      errors[i] = decode_chunk(raws[i], next + static_cast<std::uint32_t>(i), fields, clouds[i]);
+    });
+    for (std::size_t i = 0; i < raws.size(); ++i) {
+      if (!errors[i].empty()) {
+        throw bad_input("damaged chunk: " + errors[i], impl_->at_chunk(id, next));
+      }
+      points += clouds[i].size();
+      fn(next++, clouds[i]);
+    }
+  }
+  if (next != info.chunk_count || points != info.point_count) {
+    throw bad_input("scan is incomplete: " + std::to_string(next) + " of " +
+                        std::to_string(info.chunk_count) + " chunks, " + std::to_string(points) +
+                        " of " + std::to_string(info.point_count) + " points",
+                    impl_->at_scan(id));
+  }
+}
+
+PointCloud ScanStore::read_scan(std::int64_t id) const {
+  const ScanInfo info = scan(id);
+  PointCloud out;
+  out.reserve(info.point_count, info.has_intensity, info.has_normals);
+  for_each_chunk(id, [&](std::uint32_t, const PointCloud& chunk) { out.append(chunk); });
+  return out;
+}
+
+StoreCheckReport ScanStore::check(
+    const std::function<void(std::uint64_t, std::uint64_t)>& progress) const {
+  StoreCheckReport report;
+  {
+    sqlite::Stmt q(*impl_->db, "PRAGMA integrity_check");
+    while (q.step()) {
+      const std::string line = q.text(0);
+      if (line != "ok") report.problems.push_back(path() + ": sqlite: " + line);
+    }
+  }
+  const auto all = scans();
+  std::uint64_t total = 0, done = 0;
+  for (const auto& s : all) total += s.point_count;
+  for (const auto& s : all) {
+    ++report.scans;
+    try {
+      for_each_chunk(s.id, [&](std::uint32_t, const PointCloud& chunk) {
+        ++report.chunks;
+        report.points += chunk.size();
+        done += chunk.size();
+        if (progress) progress(done, total);
+      });
+    } catch (const Error& e) {
+      report.problems.push_back(e.what());
+    }
+  }
+  return report;
+}
+
+}  // namespace vantage

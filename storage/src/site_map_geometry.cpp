@@ -1,0 +1,298 @@
+// The site map's polygon geometry on Boost.Geometry: validity with a reason and a
+// location, orientation, merging of overlapping obstacles, free space. This is the
+// only storage translation unit that includes Boost.Geometry (it compiles slowly).
+// Without rescaling to integers, as newer Boost.Geometry releases do by default (and
+// its 1.74 rescaler trips -Wmaybe-uninitialized).
+#define BOOST_GEOMETRY_NO_ROBUSTNESS
+#include <boost/geometry.hpp>
+#include <boost/geometry/index/rtree.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+#include "site_map_internal.hpp"
+
+namespace vantage {
+
+namespace {
+
+namespace bg = boost::geometry;
+using BPoint = bg::model::d2::point_xy<double>;
+using BPolygon = bg::model::polygon<BPoint, /*ClockWise=*/false, /*Closed=*/true>;
+using BRing = BPolygon::ring_type;
+using BMulti = bg::model::multi_polygon<BPolygon>;
+using BBox = bg::model::box<BPoint>;
+
+BRing to_bg(const Ring2& ring) {
+  BRing out;
+  for (const Point2& p : ring) out.emplace_back(p.x(), p.y());
+  if (!ring.empty()) out.emplace_back(ring.front().x(), ring.front().y());
+  return out;
+}
+
+Ring2 from_bg(const BRing& ring) {
+  Ring2 out;
+  for (const BPoint& p : ring) out.emplace_back(p.x(), p.y());
+  if (out.size() > 1 && out.front() == out.back()) out.pop_back();
+  return out;
+}
+
+BPolygon to_bg(const Polygon2& polygon) {
+  BPolygon out;
+  out.outer() = to_bg(polygon.outer);
+  for (const Ring2& hole : polygon.holes) out.inners().push_back(to_bg(hole));
+  bg::correct(out);  // orientation: outer counter-clockwise, holes clockwise
+  return out;
+}
+
+Polygon2 from_bg(const BPolygon& polygon) {
+  Polygon2 out;
+  out.outer = from_bg(polygon.outer());
+  for (const BRing& hole : polygon.inners()) out.holes.push_back(from_bg(hole));
+  return out;
+}
+
+double cross(const Point2& a, const Point2& b) { return a.x() * b.y() - a.y() * b.x(); }
+
+// Where segments pq and rs meet, if they do (an endpoint when they overlap).
+std::optional<Point2> segment_meet(const Point2& p, const Point2& q, const Point2& r,
+                                   const Point2& s) {
+  const Point2 d1 = q - p, d2 = s - r;
+  const double denom = cross(d1, d2);
+  if (denom != 0) {
+    const double t = cross(r - p, d2) / denom, u = cross(r - p, d1) / denom;
+    if (t >= 0 && t <= 1 && u >= 0 && u <= 1) return Point2(p + t * d1);
+    return std::nullopt;
+  }
+  if (cross(r - p, d1) != 0) return std::nullopt;  // parallel, not collinear
+  auto on = [](const Point2& a, const Point2& b, const Point2& x) {
+    return (x - a).dot(x - b) <= 0;
+  };
+  for (const Point2* x : {&r, &s})
+    if (on(p, q, *x)) return *x;
+  if (on(r, s, p)) return p;
+  return std::nullopt;
+}
+
+// The first place where ring a meets ring b (a itself when same, skipping the
+// shared vertices of neighbouring edges). Brute force: only run on invalid input.
+std::optional<Point2> find_meet(const Ring2& a, const Ring2& b, bool same) {
+  const std::size_t n = a.size(), m = b.size();
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t j = same ? i + 1 : 0; j < m; ++j) {
+      if (same && (j == i + 1 || (i == 0 && j == n - 1))) continue;
+      if (auto at = segment_meet(a[i], a[(i + 1) % n], b[j], b[(j + 1) % m])) return at;
+    }
+  return std::nullopt;
+}
+
+std::optional<Point2> find_spike(const Ring2& r) {
+  for (std::size_t i = 0, n = r.size(); i < n; ++i) {
+    const Point2 in = r[i] - r[(i + n - 1) % n], out = r[(i + 1) % n] - r[i];
+    if (cross(in, out) == 0 && in.dot(out) < 0) return r[i];
+  }
+  return std::nullopt;
+}
+
+std::optional<site_map_detail::PolygonFault> ring_fault(const Ring2& ring, const std::string& name) {
+  BPolygon alone;
+  alone.outer() = to_bg(ring);
+  bg::correct(alone);
+  bg::validity_failure_type failure = bg::no_failure;
+  if (bg::is_valid(alone, failure)) return std::nullopt;
+  // A bow-tie has zero signed area, so correct() cannot orient it and is_valid()
+  // blames the orientation: look for the crossing first.
+  if (failure == bg::failure_self_intersections || failure == bg::failure_wrong_orientation) {
+    if (auto at = find_meet(ring, ring, true))
+      return site_map_detail::PolygonFault{name + " intersects itself (self-intersection)", at};
+    if (failure == bg::failure_wrong_orientation) failure = bg::failure_wrong_topological_dimension;
+  }
+  switch (failure) {
+    case bg::failure_few_points:
+      return site_map_detail::PolygonFault{name + " has fewer than 3 distinct vertices", {}};
+    case bg::failure_wrong_topological_dimension:
+      return site_map_detail::PolygonFault{name + " has zero area (its vertices are collinear)",
+                                           {}};
+    case bg::failure_spikes:
+      return site_map_detail::PolygonFault{
+          name + " has a spike (an edge doubles back along the one before it)", find_spike(ring)};
+    case bg::failure_self_intersections:
+      return site_map_detail::PolygonFault{name + " intersects itself (self-intersection)", {}};
+    default: {
+      std::string reason;
+      bg::is_valid(alone, reason);
+      return site_map_detail::PolygonFault{name + " is not a valid ring: " + reason, {}};
+    }
+  }
+}
+
+std::string hole_name(std::size_t i) { return "hole " + std::to_string(i + 1); }
+
+}  // namespace
+
+namespace site_map_detail {
+
+std::optional<PolygonFault> check_and_orient(Polygon2& polygon) {
+  if (auto fault = ring_fault(polygon.outer, "outer ring")) return fault;
+  for (std::size_t i = 0; i < polygon.holes.size(); ++i)
+    if (auto fault = ring_fault(polygon.holes[i], hole_name(i))) return fault;
+
+  BPolygon outer;
+  outer.outer() = to_bg(polygon.outer);
+  bg::correct(outer);
+  for (std::size_t i = 0; i < polygon.holes.size(); ++i) {
+    BPolygon hole;
+    hole.outer() = to_bg(polygon.holes[i]);
+    bg::correct(hole);
+    if (bg::covered_by(hole, outer)) continue;
+    if (bg::disjoint(hole, outer))
+      return PolygonFault{hole_name(i) + " lies outside the outer ring", polygon.holes[i][0]};
+    return PolygonFault{hole_name(i) + " crosses the outer ring",
+                        find_meet(polygon.holes[i], polygon.outer, false)};
+  }
+
+  const BPolygon full = to_bg(polygon);
+  bg::validity_failure_type failure = bg::no_failure;
+  if (bg::is_valid(full, failure)) {
+    polygon = from_bg(full);
+    return std::nullopt;
+  }
+  // Faults between holes, or between a hole and the outer ring.
+  auto meet_between_rings = [&]() -> std::optional<Point2> {
+    for (std::size_t i = 0; i < polygon.holes.size(); ++i) {
+      if (auto at = find_meet(polygon.holes[i], polygon.outer, false)) return at;
+      for (std::size_t j = i + 1; j < polygon.holes.size(); ++j)
+        if (auto at = find_meet(polygon.holes[i], polygon.holes[j], false)) return at;
+    }
+    return std::nullopt;
+  };
+  switch (failure) {
+    case bg::failure_nested_interior_rings:
+      return PolygonFault{"a hole lies inside another hole", {}};
+    case bg::failure_self_intersections:
+      return PolygonFault{"its rings intersect each other", meet_between_rings()};
+    case bg::failure_disconnected_interior:
+      return PolygonFault{"its holes cut the interior into disconnected pieces",
+                          meet_between_rings()};
+    default: {
+      std::string reason;
+      bg::is_valid(full, reason);
+      return PolygonFault{"is not a valid polygon: " + reason, {}};
+    }
+  }
+}
+
+void merge_overlaps(std::vector<MapFeature>& features, const std::string& path,
+                    std::vector<std::string>& warnings) {
+  namespace bgi = bg::index;
+  std::vector<std::size_t> blockers;
+  std::vector<BPolygon> shapes(features.size());
+  std::vector<std::pair<BBox, std::size_t>> boxes;
+  for (std::size_t i = 0; i < features.size(); ++i) {
+    const FeatureKind k = features[i].kind;
+    if (k != FeatureKind::building && k != FeatureKind::obstacle) continue;
+    shapes[i] = to_bg(features[i].polygon);
+    boxes.emplace_back(bg::return_envelope<BBox>(shapes[i]), i);
+  }
+  const bgi::rtree<std::pair<BBox, std::size_t>, bgi::rstar<16>> tree(boxes.begin(), boxes.end());
+
+  // Union-find over pairs whose interiors share area (not just touching walls).
+  std::vector<std::size_t> parent(features.size());
+  std::iota(parent.begin(), parent.end(), 0);
+  auto root = [&](std::size_t i) {
+    while (parent[i] != i) i = parent[i] = parent[parent[i]];
+    return i;
+  };
+  for (const auto& [box, i] : boxes) {
+    for (auto it = tree.qbegin(bgi::intersects(box)); it != tree.qend(); ++it) {
+      const std::size_t j = it->second;
+      if (j <= i || root(i) == root(j)) continue;
+      BMulti common;
+      bg::intersection(shapes[i], shapes[j], common);
+      if (bg::area(common) > 1e-4) parent[std::max(root(i), root(j))] = std::min(root(i), root(j));
+    }
+  }
+
+  std::vector<std::vector<std::size_t>> groups(features.size());
+  for (const auto& [box, i] : boxes) groups[root(i)].push_back(i);
+  std::vector<MapFeature> out;
+  for (std::size_t i = 0; i < features.size(); ++i) {
+    const std::vector<std::size_t>& group = groups[i];
+    const bool blocker = !shapes[i].outer().empty();
+    if (blocker && group.empty()) continue;  // merged into its group's first feature
+    if (!blocker || group.size() == 1) {
+      out.push_back(std::move(features[i]));
+      continue;
+    }
+    MapFeature merged = features[i];
+    BMulti shape{shapes[i]};
+    std::string others;
+    for (std::size_t k = 1; k < group.size(); ++k) {
+      const MapFeature& f = features[group[k]];
+      if (f.kind == FeatureKind::building) merged.kind = FeatureKind::building;
+      if (f.height && (!merged.height || *f.height > *merged.height)) merged.height = f.height;
+      BMulti next;
+      bg::union_(shape, shapes[group[k]], next);
+      shape = std::move(next);
+      if (f.source_index == merged.source_index) continue;  // a MultiPolygon's own parts
+      if (!others.empty()) others += ", ";
+      others += "feature " + std::to_string(f.source_index);
+      if (!f.id.empty()) others += " (id " + f.id + ")";
+    }
+    char height[48] = "";
+    if (merged.height) std::snprintf(height, sizeof height, " (height %.3g m)", *merged.height);
+    warnings.push_back(located(feature_location(path, merged),
+                               (others.empty() ? "its polygons overlap" : "overlaps " + others) +
+                                   "; merged into one " + to_string(merged.kind) + height));
+    for (const BPolygon& piece : shape) {
+      MapFeature part = merged;
+      part.polygon = from_bg(piece);
+      out.push_back(std::move(part));
+    }
+  }
+  features = std::move(out);
+}
+
+}  // namespace site_map_detail
+
+namespace {
+// Union of many polygons, pairwise so that each step joins pieces of similar size.
+BMulti union_all(std::vector<BMulti> parts) {
+  if (parts.empty()) return {};
+  while (parts.size() > 1) {
+    std::vector<BMulti> next;
+    for (std::size_t i = 0; i + 1 < parts.size(); i += 2) {
+      BMulti u;
+      bg::union_(parts[i], parts[i + 1], u);
+      next.push_back(std::move(u));
+    }
+    if (parts.size() % 2) next.push_back(std::move(parts.back()));
+    parts = std::move(next);
+  }
+  return std::move(parts.front());
+}
+}  // namespace
+
+std::vector<Polygon2> free_space(const SiteMap& map) {
+  std::vector<BMulti> sites, blocked;
+  for (const MapFeature& f : map.features) {
+    if (f.kind == FeatureKind::site) sites.push_back(BMulti{to_bg(f.polygon)});
+    if (f.kind == FeatureKind::building || f.kind == FeatureKind::obstacle ||
+        f.kind == FeatureKind::keepout)
+      blocked.push_back(BMulti{to_bg(f.polygon)});
+  }
+  BMulti free;
+  bg::difference(union_all(std::move(sites)), union_all(std::move(blocked)), free);
+  std::vector<Polygon2> out;
+  for (const BPolygon& p : free) out.push_back(from_bg(p));
+  return out;
+}
+
+double free_area(const SiteMap& map) {
+  double total = 0;
+  for (const Polygon2& p : free_space(map)) total += area(p);
+  return total;
+}
+
+}  // namespace vantage

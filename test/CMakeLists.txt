@@ -1,0 +1,27 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# One test executable per module folder under test/: test/<module>/*.cpp -> <module>_tests.
+function(vantage_module_tests module)
+  file(GLOB sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/${module}/*.cpp")
+  if(NOT sources)
+    return()
+  endif()
+  list(APPEND sources "${CMAKE_CURRENT_SOURCE_DIR}/test_support.cpp")
+  add_executable(${module}_tests ${sources})
+  target_link_libraries(${module}_tests PRIVATE ${ARGN} GTest::gtest GTest::gtest_main
+    vantage_warnings)
+  target_include_directories(${module}_tests PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
+  target_compile_definitions(${module}_tests PRIVATE
+    VANTAGE_SHARED_DATA="${VANTAGE_SHARED_DATA}"
+    VANTAGE_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+    VANTAGE_CLI_PATH="$<TARGET_FILE:vantage>")
+  add_dependencies(${module}_tests vantage)
+  gtest_discover_tests(${module}_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+endfunction()
+
+vantage_module_tests(engine vantage::engine)
+vantage_module_tests(storage vantage::storage PkgConfig::SQLITE3)
+vantage_module_tests(planning vantage::planning)
+vantage_module_tests(jobs vantage::jobs)
+vantage_module_tests(cli vantage::storage nlohmann_json::nlohmann_json)

@@ -1,0 +1,310 @@
+// The scan store: round trips, transactions, schema and corruption errors,
+// concurrent readers beside a writer.
+#include <sqlite3.h>
+
+#include <fstream>
+#include <random>
+#include <thread>
+
+#include "test_support.hpp"
+#include "vantage/engine/error.hpp"
+#include "vantage/storage/scan_store.hpp"
+
+namespace vantage {
+namespace {
+
+using test::TempDir;
+
+PointCloud random_cloud(std::size_t n, unsigned seed, bool intensity, bool normals) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<float> u(-50.f, 50.f);
+  PointCloud c;
+  for (std::size_t i = 0; i < n; ++i) {
+    c.x.push_back(u(rng));
+    c.y.push_back(u(rng));
+    c.z.push_back(u(rng) * 0.1f);
+    if (intensity) c.intensity.push_back(std::abs(u(rng)));
+    if (normals) {
+      Eigen::Vector3f v(u(rng), u(rng), u(rng));
+      v.normalize();
+      c.nx.push_back(v.x());
+      c.ny.push_back(v.y());
+      c.nz.push_back(v.z());
+    }
+  }
+  return c;
+}
+
+void expect_same(const PointCloud& a, const PointCloud& b) {
+  ASSERT_EQ(a.size(), b.size());
+  EXPECT_EQ(a.x, b.x);
+  EXPECT_EQ(a.y, b.y);
+  EXPECT_EQ(a.z, b.z);
+  EXPECT_EQ(a.intensity, b.intensity);
+  EXPECT_EQ(a.nx, b.nx);
+  EXPECT_EQ(a.ny, b.ny);
+  EXPECT_EQ(a.nz, b.nz);
+}
+
+template <class F>
+std::string bad_input_message(F&& f) {
+  try {
+    f();
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::BadInput) << e.what();
+    return e.what();
+  }
+  ADD_FAILURE() << "no error thrown";
+  return {};
+}
+
+void sql(const std::string& path, const std::string& statement) {
+  sqlite3* db = nullptr;
+  ASSERT_EQ(sqlite3_open(path.c_str(), &db), SQLITE_OK);
+  char* err = nullptr;
+  EXPECT_EQ(sqlite3_exec(db, statement.c_str(), nullptr, nullptr, &err), SQLITE_OK)
+      << (err ? err : "");
+  sqlite3_free(err);
+  sqlite3_close(db);
+}
+
+StoreOptions create(std::uint32_t chunk = 65536) {
+  StoreOptions o;
+  o.create_if_missing = true;
+  o.chunk_size = chunk;
+  return o;
+}
+
+TEST(ScanStore, RoundTripAcrossChunksKeepsEveryFieldAndTheRecord) {
+  TempDir dir;
+  const auto path = dir.file("site.vantage");
+  const PointCloud cloud = random_cloud(10'500, 1, true, true);
+  ScanMetadata meta;
+  meta.name = "scan-a";
+  meta.sensor = "sim lidar";
+  meta.acquired_at = 1765000000.25;
+  meta.T_world_scan = parse_pose("1,2,3,0,0,0.7071068,0.7071068", "test");
+  std::int64_t id;
+  {
+    ScanStore store(path, create(1000));
+    id = store.add_scan(meta, cloud);
+  }
+  ScanStore store(path, {.read_only = true});
+  EXPECT_EQ(store.schema_version(), kStoreSchemaVersion);
+  const ScanInfo info = store.scan(id);
+  EXPECT_EQ(info.meta.name, "scan-a");
+  EXPECT_EQ(info.meta.sensor, "sim lidar");
+  EXPECT_DOUBLE_EQ(info.meta.acquired_at, 1765000000.25);
+  EXPECT_TRUE(info.meta.T_world_scan.isApprox(meta.T_world_scan, 1e-12));
+  EXPECT_FALSE(info.T_world_scan_registered.has_value());
+  EXPECT_EQ(info.point_count, 10'500u);
+  EXPECT_EQ(info.chunk_count, 11u);
+  EXPECT_TRUE(info.has_intensity);
+  EXPECT_TRUE(info.has_normals);
+  const BoundingBox box = BoundingBox::of(cloud);
+  EXPECT_TRUE(info.bbox.min.isApprox(box.min));
+  EXPECT_TRUE(info.bbox.max.isApprox(box.max));
+  expect_same(store.read_scan(id), cloud);
+
+  std::vector<std::uint32_t> seen;
+  std::size_t points = 0;
+  store.for_each_chunk(id, [&](std::uint32_t c, const PointCloud& chunk) {
+    seen.push_back(c);
+    points += chunk.size();
+    EXPECT_LE(chunk.size(), 1000u);
+  });
+  EXPECT_EQ(seen.size(), 11u);
+  EXPECT_EQ(seen.back(), 10u);
+  EXPECT_EQ(points, 10'500u);
+  EXPECT_TRUE(store.check().ok());
+}
+
+TEST(ScanStore, StreamingWriterEqualsOneShotAdd) {
+  TempDir dir;
+  ScanStore store(dir.file("s.vantage"), create(777));
+  const PointCloud cloud = random_cloud(5000, 2, false, false);
+  ScanWriter w = store.begin_scan({.name = "streamed"});
+  for (std::size_t begin = 0; begin < cloud.size();) {
+    const std::size_t end = std::min(cloud.size(), begin + 123 + begin % 1000);
+    PointCloud part;
+    part.append(cloud, begin, end);
+    w.append(part);
+    begin = end;
+  }
+  const auto id = w.commit();
+  expect_same(store.read_scan(id), cloud);
+  EXPECT_EQ(store.scan(id).chunk_count, (5000u + 776u) / 777u);
+}
+
+TEST(ScanStore, UncommittedWriterAndTransactionLeaveNothing) {
+  TempDir dir;
+  ScanStore store(dir.file("s.vantage"), create(100));
+  store.add_scan({.name = "kept"}, random_cloud(300, 3, false, false));
+  {
+    ScanWriter w = store.begin_scan({.name = "abandoned"});
+    w.append(random_cloud(1000, 4, false, false));
+  }
+  {
+    ScanStore::Transaction tx(store);
+    store.add_scan({.name = "batch-1"}, random_cloud(200, 5, false, false));
+    store.add_scan({.name = "batch-2"}, random_cloud(200, 6, false, false));
+  }  // not committed
+  ASSERT_EQ(store.scans().size(), 1u);
+  EXPECT_EQ(store.scans()[0].meta.name, "kept");
+  {
+    ScanStore::Transaction tx(store);
+    store.add_scan({.name = "batch-1"}, random_cloud(200, 5, false, false));
+    store.add_scan({.name = "batch-2"}, random_cloud(200, 6, false, false));
+    tx.commit();
+  }
+  EXPECT_EQ(store.scans().size(), 3u);
+  EXPECT_TRUE(store.check().ok());
+}
+
+TEST(ScanStore, RejectsNonFinitePointsNamingTheScanAndPoint) {
+  TempDir dir;
+  ScanStore store(dir.file("s.vantage"), create());
+  PointCloud c = random_cloud(10, 7, false, false);
+  c.y[4] = std::numeric_limits<float>::quiet_NaN();
+  const auto msg = bad_input_message([&] { store.add_scan({.name = "nan"}, c); });
+  EXPECT_NE(msg.find("point 4"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("scan 1"), std::string::npos) << msg;
+  EXPECT_TRUE(store.scans().empty());
+}
+
+TEST(ScanStore, RegisteredPoseAndCheckpointsPersist) {
+  TempDir dir;
+  const auto path = dir.file("s.vantage");
+  const Pose reg = parse_pose("10,-2,0.5,0,0,0.3826834,0.9238795", "test");
+  {
+    ScanStore store(path, create());
+    const auto id = store.add_scan({.name = "a"}, random_cloud(10, 8, false, false));
+    store.set_registered_pose(id, reg);
+    store.put_checkpoint("mission", "step 3");
+    store.put_checkpoint("mission", std::string("step 4\0binary", 13));
+    EXPECT_TRUE(bad_input_message([&] { store.set_registered_pose(99, reg); })
+                    .find("scan 99") != std::string::npos);
+  }
+  ScanStore store(path);
+  ASSERT_TRUE(store.scan(1).T_world_scan_registered.has_value());
+  EXPECT_TRUE(store.scan(1).T_world_scan_registered->isApprox(reg, 1e-12));
+  EXPECT_EQ(store.checkpoint("mission"), std::string("step 4\0binary", 13));
+  EXPECT_FALSE(store.checkpoint("other").has_value());
+}
+
+TEST(ScanStore, OpeningSomethingElseNamesTheFileAndTheFault) {
+  TempDir dir;
+  const auto missing = dir.file("missing.vantage");
+  auto msg = bad_input_message([&] { ScanStore s(missing); });
+  EXPECT_NE(msg.find(missing), std::string::npos) << msg;
+  EXPECT_NE(msg.find("no such store"), std::string::npos) << msg;
+  EXPECT_FALSE(std::filesystem::exists(missing));
+
+  const auto text = dir.file("notes.txt");
+  test::write_text(text, std::string(4096, 'x'));
+  msg = bad_input_message([&] { ScanStore s(text); });
+  EXPECT_NE(msg.find("not a Vantage store"), std::string::npos) << msg;
+  EXPECT_NE(msg.find(text), std::string::npos) << msg;
+
+  const auto other = dir.file("other.db");
+  sql(other, "CREATE TABLE t(x)");
+  msg = bad_input_message([&] { ScanStore s(other); });
+  EXPECT_NE(msg.find("another application"), std::string::npos) << msg;
+
+  const auto newer = dir.file("newer.vantage");
+  { ScanStore s(newer, create()); }
+  sql(newer, "PRAGMA user_version = 7");
+  msg = bad_input_message([&] { ScanStore s(newer); });
+  EXPECT_NE(msg.find("schema version 7 is newer"), std::string::npos) << msg;
+  EXPECT_NE(msg.find(newer), std::string::npos) << msg;
+}
+
+TEST(ScanStore, CorruptChunkIsNamedOnReadAndByCheck) {
+  TempDir dir;
+  const auto path = dir.file("s.vantage");
+  std::int64_t id;
+  {
+    ScanStore store(path, create(100));
+    store.add_scan({.name = "fine"}, random_cloud(250, 9, false, false));
+    id = store.add_scan({.name = "hit"}, random_cloud(450, 10, true, false));
+  }
+  // Flip bits in the middle of chunk 2 of the second scan.
+  sql(path, "UPDATE chunks SET data = substr(data, 1, 20) || x'DEADBEEF' || "
+            "substr(data, 25) WHERE scan_id = " + std::to_string(id) + " AND idx = 2");
+  ScanStore store(path);
+  const auto msg = bad_input_message([&] { store.read_scan(id); });
+  EXPECT_NE(msg.find(path), std::string::npos) << msg;
+  EXPECT_NE(msg.find("scan 2"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("chunk 2"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("checksum mismatch"), std::string::npos) << msg;
+  const auto report = store.check();
+  ASSERT_EQ(report.problems.size(), 1u);
+  EXPECT_NE(report.problems[0].find("chunk 2"), std::string::npos);
+  EXPECT_EQ(report.scans, 2u);
+  EXPECT_EQ(store.read_scan(1).size(), 250u);  // the other scan is untouched
+
+  sql(path, "DELETE FROM chunks WHERE scan_id = 1 AND idx = 1");
+  const auto gap = bad_input_message([&] { store.read_scan(1); });
+  EXPECT_NE(gap.find("chunk 1"), std::string::npos) << gap;
+}
+
+TEST(ScanStore, ValidatesOptionsNamingTheField) {
+  StoreOptions o;
+  o.chunk_size = 0;
+  EXPECT_NE(bad_input_message([&] { o.validate(); }).find("chunk_size"), std::string::npos);
+  o = {};
+  o.compression_level = 40;
+  EXPECT_NE(bad_input_message([&] { o.validate(); }).find("compression_level"),
+            std::string::npos);
+}
+
+TEST(ScanStore, ConcurrentReadersSeeOnlyWholeScansWhileOneWriterAdds) {
+  TempDir dir;
+  const auto path = dir.file("s.vantage");
+  { ScanStore s(path, create(500)); }
+  constexpr int kScans = 24;
+  std::atomic<bool> done{false};
+  std::atomic<int> reads{0};
+  std::thread writer([&] {
+    ScanStore store(path, create(500));
+    for (int i = 0; i < kScans; ++i) {
+      store.add_scan({.name = std::to_string(i)},
+                     random_cloud(1000 + 97 * static_cast<std::size_t>(i), 100 + i, i % 2, false));
+    }
+    done = true;
+  });
+  std::vector<std::thread> readers;
+  std::vector<std::string> failures(3);
+  for (int r = 0; r < 3; ++r) {
+    readers.emplace_back([&, r] {
+      try {
+        ScanStore store(path, {.read_only = true});
+        bool last_round = false;
+        while (!last_round) {
+          last_round = done.load();
+          for (const auto& s : store.scans()) {
+            const int i = std::stoi(s.meta.name);
+            const PointCloud expect =
+                random_cloud(1000 + 97 * static_cast<std::size_t>(i), 100 + i, i % 2, false);
+            const PointCloud got = store.read_scan(s.id);
+            if (got.x != expect.x || got.intensity != expect.intensity) {
+              failures[r] = "scan " + s.meta.name + " differs";
+              return;
+            }
+            ++reads;
+          }
+        }
+      } catch (const std::exception& e) {
+        failures[r] = e.what();
+      }
+    });
+  }
+  writer.join();
+  for (auto& t : readers) t.join();
+  for (const auto& f : failures) EXPECT_EQ(f, "");
+  EXPECT_GE(reads.load(), 3 * kScans);  // each reader's last round saw every scan
+  EXPECT_EQ(ScanStore(path).scans().size(), static_cast<std::size_t>(kScans));
+}
+
+}  // namespace
+}  // namespace vantage
