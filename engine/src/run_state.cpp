@@ -178,8 +178,12 @@ void RunState::launch(const Launches& launches) {
 void RunState::execute(JobState& job) {
   JobOutcome outcome = JobOutcome::cancelled;
   if (!cancelled()) {
-    const int offset = job.resource == ResourceClass::cpu ? 0 : arenas_.cpu_threads;
-    job.metrics.thread = tbb::this_task_arena::current_thread_index() + offset;
+    const bool cpu = job.resource == ResourceClass::cpu;
+    // TBB gives a one-lane arena two slots, so its lone worker may report index 1:
+    // clamp to the lane count (indices are below it for larger arenas).
+    const int lanes = cpu ? arenas_.cpu_threads : arenas_.io_threads;
+    const int lane = std::clamp(tbb::this_task_arena::current_thread_index(), 0, lanes - 1);
+    job.metrics.thread = lane + (cpu ? 0 : arenas_.cpu_threads);
     job.metrics.start_s = seconds_since_start();
     const double cpu_start = thread_cpu_seconds();
     job.running.store(true, std::memory_order_relaxed);
@@ -187,9 +191,10 @@ void RunState::execute(JobState& job) {
     try {
       if (job.fn) {
         Context context(*this, job);
-        // Isolation keeps a job that waits inside a parallel loop from picking up
-        // another job's task on the same thread (which would nest the two jobs, mix
-        // their metrics and could deadlock if the inner one waits for the outer).
+        // Isolation keeps a job that waits inside its own parallel loop from running
+        // another job's loop chunks on its thread meanwhile: that work would count in
+        // this job's CPU time and hold it up behind unrelated work. (oneTBB already
+        // never starts an enqueued job during such a nested wait.)
         tbb::this_task_arena::isolate([&] { job.fn(context); });
       }
     } catch (const Error& e) {

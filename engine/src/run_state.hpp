@@ -55,7 +55,8 @@ class RunState : public std::enable_shared_from_this<RunState> {
   struct Arenas {
     tbb::task_arena* cpu;
     tbb::task_arena* io;
-    int cpu_threads;  // offset of io lanes in JobMetrics::thread
+    int cpu_threads;  // also the offset of io lanes in JobMetrics::thread
+    int io_threads;
   };
 
   RunState(Arenas arenas, CancellationToken token);

@@ -81,8 +81,9 @@ ScanWindow scan_window(const Point2& p, const BoundaryEdge& edge, const ScannerM
       const double hi = std::min({sym[i].hi, fov[j].hi, edge.length - foot}) + foot;
       if (hi - lo > kIntervalEps) w.parts[w.count++] = {lo, hi};
     }
-  std::sort(w.parts.begin(), w.parts.begin() + w.count,
-            [](const Interval& a, const Interval& b) { return a.lo < b.lo; });
+  for (int i = 1; i < w.count; ++i)  // at most four parts: insertion sort by start
+    for (int j = i; j > 0 && w.parts[j].lo < w.parts[j - 1].lo; --j)
+      std::swap(w.parts[j], w.parts[j - 1]);
   return w;
 }
 

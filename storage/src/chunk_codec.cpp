@@ -38,6 +38,29 @@ constexpr std::array<std::uint32_t, 256> make_crc_table() {
 }
 constexpr auto kCrcTable = make_crc_table();
 
+// zstd contexts and scratch buffers are reused per thread: creating a context per
+// chunk (and zero-filling fresh buffers) cost more than the compression itself.
+struct ThreadScratch {
+  ZSTD_CCtx* cctx = ZSTD_createCCtx();
+  ZSTD_DCtx* dctx = ZSTD_createDCtx();
+  std::vector<std::uint8_t> shuffled, compressed;
+  ~ThreadScratch() {
+    ZSTD_freeCCtx(cctx);
+    ZSTD_freeDCtx(dctx);
+  }
+};
+
+ThreadScratch& scratch() {
+  thread_local ThreadScratch s;
+  return s;
+}
+
+// Grows a scratch buffer without clearing what it held.
+std::uint8_t* at_least(std::vector<std::uint8_t>& v, std::size_t n) {
+  if (v.size() < n) v.resize(n);
+  return v.data();
+}
+
 }  // namespace
 
 std::uint32_t fields_of(const PointCloud& cloud) {
@@ -85,7 +108,9 @@ std::vector<std::uint8_t> encode(const PointCloud& cloud, std::size_t begin, std
   const auto cols = columns(cloud, fields);
   const std::size_t total_floats = n * cols.size();
   // Byte-shuffle while gathering: plane b holds byte b of every float.
-  std::vector<std::uint8_t> shuffled(total_floats * 4);
+  ThreadScratch& tls = scratch();
+  const std::size_t raw_size = total_floats * 4;
+  std::uint8_t* shuffled = at_least(tls.shuffled, raw_size);
   std::size_t k = 0;
   for (const auto* col : cols) {
     const auto* src = reinterpret_cast<const std::uint8_t*>(col->data() + begin);
@@ -93,16 +118,14 @@ std::vector<std::uint8_t> encode(const PointCloud& cloud, std::size_t begin, std
       for (std::size_t b = 0; b < 4; ++b) shuffled[b * total_floats + k] = src[i * 4 + b];
     }
   }
-  std::vector<std::uint8_t> out(ZSTD_compressBound(shuffled.size()));
-  ZSTD_CCtx* cctx = ZSTD_createCCtx();
-  ZSTD_CCtx_setParameter(cctx, ZSTD_c_compressionLevel, compression_level);
-  ZSTD_CCtx_setParameter(cctx, ZSTD_c_checksumFlag, 1);
-  const std::size_t size =
-      ZSTD_compress2(cctx, out.data(), out.size(), shuffled.data(), shuffled.size());
-  ZSTD_freeCCtx(cctx);
+  const std::size_t bound = ZSTD_compressBound(raw_size);
+  std::uint8_t* compressed = at_least(tls.compressed, bound);
+  ZSTD_CCtx_reset(tls.cctx, ZSTD_reset_session_and_parameters);
+  ZSTD_CCtx_setParameter(tls.cctx, ZSTD_c_compressionLevel, compression_level);
+  ZSTD_CCtx_setParameter(tls.cctx, ZSTD_c_checksumFlag, 1);
+  const std::size_t size = ZSTD_compress2(tls.cctx, compressed, bound, shuffled, raw_size);
   if (ZSTD_isError(size)) throw std::runtime_error(ZSTD_getErrorName(size));
-  out.resize(size);
-  return out;
+  return std::vector<std::uint8_t>(compressed, compressed + size);
 }
 
 std::string decode(const std::uint8_t* data, std::size_t size, std::size_t count,
@@ -114,10 +137,12 @@ std::string decode(const std::uint8_t* data, std::size_t size, std::size_t count
     return "holds " + std::to_string(content) + " bytes, expected " +
            std::to_string(total_floats * 4) + " for " + std::to_string(count) + " points";
   }
-  std::vector<std::uint8_t> shuffled(total_floats * 4);
-  const std::size_t got = ZSTD_decompress(shuffled.data(), shuffled.size(), data, size);
+  ThreadScratch& tls = scratch();
+  const std::size_t raw_size = total_floats * 4;
+  std::uint8_t* shuffled = at_least(tls.shuffled, raw_size);
+  const std::size_t got = ZSTD_decompressDCtx(tls.dctx, shuffled, raw_size, data, size);
   if (ZSTD_isError(got)) return std::string("cannot decompress: ") + ZSTD_getErrorName(got);
-  if (got != shuffled.size()) return "decompressed to the wrong size";
+  if (got != raw_size) return "decompressed to the wrong size";
 
   out.clear();
   const auto cols = columns(out, fields);

@@ -213,6 +213,11 @@ SiteMap read_site_map(const std::string& path, const SiteMapReadOptions& options
     frame.crs = options.crs ? *options.crs : detect_crs(input_bounds);
   }
   if (frame.crs == MapFrame::Crs::wgs84) {
+    const Point2 span = input_bounds.hi - input_bounds.lo;
+    if (span.maxCoeff() > 1)
+      parsed.warnings.push_back(located(
+          {.file = path}, "the map spans " + format_point(span) +
+                              " degrees; its local frame is accurate only near the centre"));
     const Point2 centre = (input_bounds.lo + input_bounds.hi) / 2;
     frame.origin_lon = centre.x();
     frame.origin_lat = centre.y();

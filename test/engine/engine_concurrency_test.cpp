@@ -21,7 +21,7 @@ TEST_P(EngineOverlap, IndependentJobsRunAtTheSameTime) {
   std::atomic<int> arrived{0}, saw_all{0};
   JobGraph graph;
   for (int i = 0; i < threads; ++i) {
-    graph.add("wait" + std::to_string(i), ResourceClass::cpu, {}, [&](JobContext&) {
+    graph.add(numbered("wait", i), ResourceClass::cpu, {}, [&](JobContext&) {
       ++arrived;
       if (wait_until([&] { return arrived.load() == threads; })) ++saw_all;
     });
@@ -41,7 +41,7 @@ TEST_P(EngineResources, IoJobRunsWhileEveryCpuThreadIsBusy) {
   std::atomic<bool> io_done{false};
   JobGraph graph;
   for (int i = 0; i < threads; ++i) {
-    graph.add("busy" + std::to_string(i), ResourceClass::cpu, {}, [&](JobContext&) {
+    graph.add(numbered("busy", i), ResourceClass::cpu, {}, [&](JobContext&) {
       ++cpu_started;
       if (wait_until([&] { return io_done.load(); })) ++cpu_saw_io;
     });
@@ -63,7 +63,7 @@ TEST_P(EngineResources, AtMostOneDeviceJobRunsAtATime) {
   for (int i = 0; i < 40; ++i) {
     std::vector<JobId> deps;
     if (i % 5 == 4) deps.push_back(previous);  // some device jobs also wait on others
-    previous = graph.add("dev" + std::to_string(i), ResourceClass::device, deps, [&](JobContext&) {
+    previous = graph.add(numbered("dev", i), ResourceClass::device, deps, [&](JobContext&) {
       const int now = ++active;
       int seen = most.load();
       while (now > seen && !most.compare_exchange_weak(seen, now)) {
@@ -106,22 +106,28 @@ TEST_P(EngineResources, ParallelLoopsRunInTheJobsArena) {
   EXPECT_EQ(execute_concurrency, threads);
 }
 
-// A job waiting inside its own parallel loop must not pick up another job on the
-// same thread: jobs never nest.
-TEST_P(EngineResources, JobsNeverNestOnOneThread) {
+// A job waiting inside its own parallel loop must neither start another job on the
+// same thread nor run another job's loop chunks there (that work would be charged to
+// its CPU time and delay it behind unrelated work).
+TEST_P(EngineResources, JobsNeverNestOrRunEachOthersLoopsOnOneThread) {
   Engine engine({.threads = GetParam()});
-  static thread_local int depth = 0;
-  std::atomic<int> nested{0};
+  static thread_local int current_job = -1;
+  std::atomic<int> nested{0}, foreign_chunks{0};
   JobGraph graph;
   for (int i = 0; i < 24; ++i) {
-    graph.add("loop" + std::to_string(i), ResourceClass::cpu, {}, [&](JobContext&) {
-      if (++depth != 1) ++nested;
-      tbb::parallel_for(0, 32, [](int) { std::this_thread::sleep_for(std::chrono::microseconds(100)); });
-      --depth;
+    graph.add(numbered("loop", i), ResourceClass::cpu, {}, [&, i](JobContext&) {
+      if (current_job != -1) ++nested;
+      current_job = i;
+      tbb::parallel_for(0, 32, [&, i](int) {
+        if (current_job != -1 && current_job != i) ++foreign_chunks;
+        std::this_thread::sleep_for(std::chrono::microseconds(100));
+      });
+      current_job = -1;
     });
   }
   ASSERT_TRUE(engine.run(graph).ok());
   EXPECT_EQ(nested.load(), 0);
+  EXPECT_EQ(foreign_chunks.load(), 0);
 }
 
 INSTANTIATE_TEST_SUITE_P(Threads, EngineResources, kThreadCounts, threads_name);

@@ -115,7 +115,7 @@ TEST_P(EngineFailure, CancelledGraphStopsPromptly) {
   std::vector<JobId> long_jobs;
   for (int i = 0; i < 6; ++i) {
     // Each would take 20 s if it did not poll the token.
-    long_jobs.push_back(graph.add("long" + std::to_string(i),
+    long_jobs.push_back(graph.add(numbered("long", i),
                                   i % 2 ? ResourceClass::io : ResourceClass::cpu, {},
                                   [&](JobContext& ctx) {
                                     ++started;
@@ -173,7 +173,7 @@ TEST_P(EngineFailure, ProgressCallbackThatThrowsCancelsAndRethrowsAfterJobsEnd) 
   };
   JobGraph graph;
   for (int i = 0; i < 3; ++i) {
-    graph.add("poll" + std::to_string(i), ResourceClass::cpu, {}, [&](JobContext& ctx) {
+    graph.add(numbered("poll", i), ResourceClass::cpu, {}, [&](JobContext& ctx) {
       ++running;
       EXPECT_TRUE(wait_until([&] { return ctx.cancelled(); }));
       std::this_thread::sleep_for(milliseconds(20));

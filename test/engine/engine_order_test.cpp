@@ -23,7 +23,7 @@ TEST_P(EngineOrder, RandomDagsRunEveryDependencyBeforeItsDependent) {
     for (std::size_t i = 0; i < kJobs; ++i) {
       // Mix the classes so order also holds across the cpu and io arenas.
       const auto resource = static_cast<ResourceClass>(rng() % 3);
-      graph.add("job" + std::to_string(i), resource, deps[i], [&, i](JobContext&) {
+      graph.add(numbered("job", i), resource, deps[i], [&, i](JobContext&) {
         started[i] = sequence++;
         ended[i] = sequence++;
       });
@@ -50,7 +50,7 @@ TEST_P(EngineOrder, StressRunOfTenThousandSmallJobsAllSucceed) {
   std::atomic<std::size_t> ran{0}, order_violations{0};
   JobGraph graph;
   for (std::size_t i = 0; i < kJobs; ++i) {
-    graph.add("s" + std::to_string(i), ResourceClass::cpu, deps[i], [&, i](JobContext&) {
+    graph.add(numbered("s", i), ResourceClass::cpu, deps[i], [&, i](JobContext&) {
       for (JobId d : deps[i]) {
         if (!done[d].load()) ++order_violations;
       }
@@ -75,7 +75,7 @@ TEST_P(EngineOrder, LongChainRunsInOrder) {
   for (std::size_t i = 0; i < kJobs; ++i) {
     std::vector<JobId> deps;
     if (i > 0) deps.push_back(i - 1);
-    graph.add("c" + std::to_string(i), ResourceClass::cpu, deps,
+    graph.add(numbered("c", i), ResourceClass::cpu, deps,
               [&order, i](JobContext&) { order.push_back(i); });
   }
   ASSERT_TRUE(engine.run(graph).ok());
@@ -111,7 +111,7 @@ std::vector<std::uint64_t> dag_values(int threads) {
   Engine engine({.threads = threads});
   JobGraph graph;
   for (std::size_t i = 0; i < kJobs; ++i) {
-    graph.add("v" + std::to_string(i), ResourceClass::cpu, deps[i],
+    graph.add(numbered("v", i), ResourceClass::cpu, deps[i],
               [&compute, i](JobContext&) { compute(i); });
   }
   EXPECT_TRUE(engine.run(graph).ok());

@@ -43,7 +43,7 @@ TEST_P(EngineReport, ProgressSnapshotsSumUnitsAndNameRunningJobs) {
     ctx.add_done(60);
   });
   for (int i = 0; i < 2; ++i) {
-    graph.add("tally" + std::to_string(i), ResourceClass::cpu, {scan}, [](JobContext& ctx) {
+    graph.add(numbered("tally", i), ResourceClass::cpu, {scan}, [](JobContext& ctx) {
       ctx.set_total(10);
       for (int k = 0; k < 10; ++k) ctx.add_done(1);
     });

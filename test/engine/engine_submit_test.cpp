@@ -112,14 +112,14 @@ TEST_P(EngineSubmit, ManyThreadsSubmitAtOnceFromAParallelLoop) {
   JobGraph graph;
   graph.add("fan_out", ResourceClass::cpu, {}, [&](JobContext& ctx) {
     tbb::parallel_for(0, kJobs, [&](int i) {
-      ids[i] = ctx.submit({"p" + std::to_string(i), [&](JobContext&) { ++ran; }, {ctx.id()}});
+      ids[i] = ctx.submit({numbered("p", i), [&](JobContext&) { ++ran; }, {ctx.id()}});
     });
   });
   const RunReport report = engine.run(graph);
   ASSERT_TRUE(report.ok());
   EXPECT_EQ(ran.load(), kJobs);
   ASSERT_EQ(report.jobs.size(), std::size_t{kJobs} + 1);
-  for (int i = 0; i < kJobs; ++i) EXPECT_EQ(report.jobs[ids[i]].name, "p" + std::to_string(i));
+  for (int i = 0; i < kJobs; ++i) EXPECT_EQ(report.jobs[ids[i]].name, numbered("p", i));
 }
 
 TEST_P(EngineSubmit, RecursiveSubmissionIsWaitedFor) {
@@ -129,7 +129,7 @@ TEST_P(EngineSubmit, RecursiveSubmissionIsWaitedFor) {
   std::function<void(JobContext&, int)> step = [&](JobContext& ctx, int level) {
     deepest = level;
     if (level < kDepth) {
-      ctx.submit({"level" + std::to_string(level + 1),
+      ctx.submit({numbered("level", level + 1),
                   [&step, level](JobContext& next) { step(next, level + 1); }, {ctx.id()}});
     }
   };

@@ -49,6 +49,13 @@ bool wait_until(Pred pred, std::chrono::milliseconds timeout = std::chrono::seco
   return true;
 }
 
+/// prefix + i; built in place because `"lit" + std::to_string(i)` trips g++ 12's bogus
+/// -Wrestrict warning (GCC PR 105329).
+inline std::string numbered(std::string prefix, std::size_t i) {
+  prefix += std::to_string(i);
+  return prefix;
+}
+
 /// A deterministic 64-bit mix (splitmix64's finaliser).
 inline std::uint64_t mix(std::uint64_t x) {
   x += 0x9E3779B97F4A7C15ULL;

@@ -136,7 +136,7 @@ std::string pcd(const std::string& header_tail, const std::string& data) {
 }
 
 TEST(PointIoErrors, PcdHeader) {
-  EXPECT_TRUE(rejects("e.pcd", pcd("WIDTH 1\nPOINTS 1\n", "1 2 3\n"), {"e.pcd", "missing DATA line"}));
+  EXPECT_TRUE(rejects("e.pcd", pcd("WIDTH 1\nPOINTS 1\n", ""), {"e.pcd", "missing DATA line"}));
   EXPECT_TRUE(rejects("e.pcd", pcd("COLOR red\n", ""), {"e.pcd:6:", "unknown PCD header line 'COLOR red'"}));
   EXPECT_TRUE(rejects("e.pcd", "VERSION 0.8\n", {"e.pcd:1:", "unsupported PCD version"}));
   EXPECT_TRUE(rejects("e.pcd", "FIELDS a y z\nSIZE 4 4 4\nTYPE F F F\nPOINTS 1\nDATA ascii\n1 2 3\n",
@@ -200,7 +200,7 @@ TEST(PointIoErrors, PcdCompressedData) {
   EXPECT_TRUE(rejects("e.pcd", compressed(13, 24, lit12), {"e.pcd", "decompresses to 12 bytes, expected 24"}));
   EXPECT_TRUE(rejects("e.pcd", compressed(4, 24, std::string("\x1f\x00\x00\x00", 4)),
                       {"e.pcd", "literal run past the end of the input"}));
-  EXPECT_TRUE(rejects("e.pcd", compressed(26, 24, lit24 + std::string("\x00\x01", 2)),
+  EXPECT_TRUE(rejects("e.pcd", compressed(27, 24, lit24 + std::string("\x00\x01", 2)),
                       {"e.pcd", "more data than declared"}));
 }
 

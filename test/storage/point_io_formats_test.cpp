@@ -20,7 +20,8 @@ PointReadResult read_bytes(const std::string& name, const std::string& bytes,
 }
 
 TEST(PointIoPly, BigEndianMixedTypes) {
-  Bytes b{.big_endian = true};
+  Bytes b;
+  b.big_endian = true;
   b.text("ply\nformat binary_big_endian 1.0\ncomment mixed types\nelement vertex 3\n"
          "property double x\nproperty float32 y\nproperty int16 z\nproperty uchar intensity\n"
          "property float nx\nproperty float ny\nproperty float nz\nend_header\n");

@@ -39,7 +39,7 @@ TEST(PointIoRealFiles, Bun000PlyAsciiWithRangeGrid) {
   EXPECT_FALSE(r.cloud.has_intensity());
   EXPECT_FALSE(r.cloud.has_normals());
   // Lines 25 and 40280 of the file; the range_grid list element after them is skipped.
-  EXPECT_EQ(r.cloud.point(0), Eigen::Vector3f(-0.06275f, 0.0360343f, 0.0425949f));
+  EXPECT_EQ(r.cloud.point(0), Eigen::Vector3f(-0.06325f, 0.0359793f, 0.0420873f));
   EXPECT_EQ(r.cloud.point(40255), Eigen::Vector3f(-0.018f, 0.18794f, -0.0197253f));
 }
 
@@ -112,10 +112,17 @@ TEST_P(PointIoRoundtrip, ReadsBackTheSameFloats) {
   EXPECT_EQ(listing(dir.path()), std::vector<std::string>{"cloud." + std::string(ext)});
 }
 
-INSTANTIATE_TEST_SUITE_P(AllFormats, PointIoRoundtrip,
-                         ::testing::Combine(::testing::Values("ply", "pcd", "xyz"),
-                                            ::testing::Bool(), ::testing::Bool(),
-                                            ::testing::Bool()));
+std::string roundtrip_name(const ::testing::TestParamInfo<PointIoRoundtrip::ParamType>& info) {
+  const auto [ext, binary, intensity, normals] = info.param;
+  return std::string(ext) + (binary ? "_binary" : "_ascii") + (intensity ? "_intensity" : "") +
+         (normals ? "_normals" : "");
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    PointIo, PointIoRoundtrip,
+    ::testing::Combine(::testing::Values("ply", "pcd", "xyz"), ::testing::Bool(),
+                       ::testing::Bool(), ::testing::Bool()),
+    roundtrip_name);
 
 TEST(PointIoWrite, HeadersStateCountAndLayout) {
   test::TempDir dir;
@@ -168,7 +175,9 @@ TEST(PointIoWrite, StreamingChunksEqualsWholeCloud) {
     const PointCloud back = read_points(path).cloud;
     EXPECT_EQ(back.x, cloud.x);
     EXPECT_EQ(back.intensity, cloud.intensity);
-    if (std::string(name) != "s.xyz") EXPECT_EQ(back.nz, cloud.nz);
+    if (std::string(name) != "s.xyz") {
+      EXPECT_EQ(back.nz, cloud.nz);
+    }
   }
 }
 

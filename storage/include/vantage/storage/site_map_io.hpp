@@ -36,7 +36,7 @@ namespace vantage {
 
 struct SiteMapReadOptions {
   /// Force the input CRS instead of detecting it from the coordinate values.
-  std::optional<MapFrame::Crs> crs;
+  std::optional<MapFrame::Crs> crs = std::nullopt;
   /// When the map has no `site` feature, the site is the bounding box of all
   /// features grown by this margin (metres): the scanner's maximum range.
   double site_margin = 100.0;
