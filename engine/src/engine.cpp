@@ -35,7 +35,7 @@ struct Engine::Impl {
         // workers (one on a 2-core machine by default). Both arenas reserve no slot for
         // an external thread, so every cpu and io lane must be a worker.
         parallelism(tbb::global_control::max_allowed_parallelism,
-                    static_cast<std::size_t>(2)),
+                    static_cast<std::size_t>(cpu_threads + io_threads + 1)),
         cpu(cpu_threads, 0),
         io(io_threads, 0) {
     cpu.initialize();
@@ -73,10 +73,10 @@ RunReport Engine::run(JobGraph& graph, const RunOptions& options) {
   if (!options.trace_path.empty()) trace.emplace(options.trace_path);
 
   auto state = std::make_shared<detail::RunState>(
-      detail::RunState::Arenas{&impl_->cpu, &impl_->io, impl_->cpu_threads, impl_->io_threads}, options.cancel);
+      detail::RunState::Arenas{&impl_->cpu, &impl_->io, impl_->cpu_threads, impl_->io_threads}, options);
   state->start(graph);
   state->wait(options);
-  RunReport report = state->report();
+  RunReport report = state->take_report();
   if (trace) trace->commit(report, impl_->cpu_threads, impl_->io_threads);
   return report;
 }

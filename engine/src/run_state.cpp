@@ -57,8 +57,11 @@ void check_deps(const JobSpec& spec, std::size_t graph_size) {
   }
 }
 
-RunState::RunState(Arenas arenas, CancellationToken token)
-    : arenas_(arenas), token_(std::move(token)), start_time_(std::chrono::steady_clock::now()) {}
+RunState::RunState(Arenas arenas, const RunOptions& options)
+    : arenas_(arenas),
+      token_(options.cancel),
+      measure_cpu_time_(options.measure_cpu_time),
+      start_time_(std::chrono::steady_clock::now()) {}
 
 double RunState::seconds_since_start() const {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_time_).count();
@@ -185,7 +188,7 @@ void RunState::execute(JobState& job) {
     const int lane = std::clamp(tbb::this_task_arena::current_thread_index(), 0, lanes - 1);
     job.metrics.thread = lane + (cpu ? 0 : arenas_.cpu_threads);
     job.metrics.start_s = seconds_since_start();
-    const double cpu_start = thread_cpu_seconds();
+    const double cpu_start = measure_cpu_time_ ? thread_cpu_seconds() : 0.0;
     job.running.store(true, std::memory_order_relaxed);
     outcome = JobOutcome::succeeded;
     try {
@@ -214,7 +217,7 @@ void RunState::execute(JobState& job) {
       job.error = "unknown exception";
       job.exception = std::current_exception();
     }
-    job.metrics.cpu_time_s = thread_cpu_seconds() - cpu_start;
+    if (measure_cpu_time_) job.metrics.cpu_time_s = thread_cpu_seconds() - cpu_start;
     job.metrics.wall_time_s = seconds_since_start() - job.metrics.start_s;
     job.running.store(false, std::memory_order_relaxed);
   }
@@ -271,17 +274,17 @@ ProgressSnapshot RunState::snapshot_locked() const {
   return s;
 }
 
-RunReport RunState::report() const {
+RunReport RunState::take_report() {
   std::lock_guard lock(mu_);
   RunReport report;
   report.jobs.reserve(jobs_.size());
-  for (const JobState& job : jobs_) {
+  for (JobState& job : jobs_) {
     JobReport& r = report.jobs.emplace_back();
     r.id = job.id;
-    r.name = job.name;
+    r.name = std::move(job.name);
     r.resource = job.resource;
     r.outcome = job.outcome;
-    r.error = job.error;
+    r.error = std::move(job.error);
     r.metrics = job.metrics;
     r.metrics.units_done = job.units_done.load(std::memory_order_relaxed);
     r.metrics.units_total = job.units_total.load(std::memory_order_relaxed);

@@ -59,7 +59,7 @@ class RunState : public std::enable_shared_from_this<RunState> {
     int io_threads;
   };
 
-  RunState(Arenas arenas, CancellationToken token);
+  RunState(Arenas arenas, const RunOptions& options);
 
   /// Adds the graph's jobs and starts those without dependencies.
   void start(const JobGraph& graph);
@@ -68,8 +68,9 @@ class RunState : public std::enable_shared_from_this<RunState> {
   /// Blocks the caller until every job has finished, calling on_progress about every
   /// interval (and once at the end). Rethrows what on_progress threw, after the wait.
   void wait(const RunOptions& options);
-  /// Every job's report, in id order; call after wait().
-  RunReport report() const;
+  /// Every job's report, in id order; call once, after wait(): it moves the jobs'
+  /// names and errors out.
+  RunReport take_report();
 
   bool cancelled() const noexcept {
     return token_.cancelled() || aborted_.load(std::memory_order_relaxed);
@@ -91,6 +92,7 @@ class RunState : public std::enable_shared_from_this<RunState> {
 
   Arenas arenas_;
   CancellationToken token_;
+  bool measure_cpu_time_;
   std::atomic<bool> aborted_{false};  // set when on_progress threw
   std::chrono::steady_clock::time_point start_time_;
 

@@ -271,6 +271,23 @@ bool PlanningScene::is_free(const Point2& p) const {
   return !blocked;
 }
 
+bool PlanningScene::line_of_sight(const Point2& p, const Point2& q) const {
+  const Point2 d = q - p;
+  const Point2 end = q - 1e-7 * d / std::max(d.norm(), 1e-12);
+  auto crosses = [&](const BlockingSegment& s) {
+    const double d1 = cross(end - p, s.a - p), d2 = cross(end - p, s.b - p);
+    const double d3 = cross(s.b - s.a, p - s.a), d4 = cross(s.b - s.a, end - s.a);
+    return ((d1 > 0 && d2 < 0) || (d1 < 0 && d2 > 0)) && ((d3 > 0 && d4 < 0) || (d3 < 0 && d4 > 0));
+  };
+  bool blocked = false;
+  index_->blocking.query(
+      bgi::intersects(box_of(p, end)) && bgi::satisfies([&](const Value& v) {
+        return !blocked && crosses(segments_[v.second]);
+      }),
+      boost::make_function_output_iterator([&](const Value&) { blocked = true; }));
+  return !blocked;
+}
+
 void PlanningScene::segments_near(const Point2& p, double radius,
                                   std::vector<std::uint32_t>& out) const {
   out.clear();

@@ -92,31 +92,6 @@ std::vector<CoverStep> replay_cover(const std::vector<Candidate>& candidates,
   return steps;
 }
 
-std::vector<CoverStep> prune_redundant(const std::vector<Candidate>& candidates,
-                                       const std::vector<CoverStep>& steps,
-                                       std::size_t edge_count, const CoverOptions& options) {
-  std::vector<std::size_t> order;
-  double total = 0;
-  for (const CoverStep& s : steps) {
-    order.push_back(s.candidate);
-    total += s.new_length;
-  }
-  for (std::size_t k = order.size(); k-- > 0;) {
-    std::vector<std::size_t> trial = order;
-    trial.erase(trial.begin() + static_cast<std::ptrdiff_t>(k));
-    const std::vector<CoverStep> replay = replay_cover(candidates, trial, edge_count);
-    double sum = 0;
-    bool overlap_ok = true;
-    for (std::size_t i = 0; i < replay.size(); ++i) {
-      sum += replay[i].new_length;
-      if (options.overlap > 0 && i > 0 && replay[i].overlap_length < options.overlap)
-        overlap_ok = false;
-    }
-    if (overlap_ok && sum >= total - 1e-6) order = std::move(trial);
-  }
-  return replay_cover(candidates, order, edge_count);
-}
-
 std::vector<IntervalSet> covered_sets(const std::vector<CoverStep>& steps,
                                       std::size_t edge_count) {
   std::vector<IntervalSet> covered(edge_count);

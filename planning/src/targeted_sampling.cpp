@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <random>
 #include <string>
@@ -28,31 +29,47 @@ struct PieceResult {
   std::size_t targets = 0;
 };
 
-// Up to `keep` valid positions that image M (on `edge`), drawn in M's region.
+// One position in M's imaging region (on `edge`): a direction in the grazing cone
+// around the wall's normal, then a distance between the minimum range and the first
+// obstacle that way, log-uniform; none when that interval is empty or the field of view
+// would not point at M. The robot's fit (free space) is the caller's test.
+std::optional<Point2> draw_in_region(const PlanningScene& scene, const ScannerModel& model,
+                                     const BoundaryEdge& edge, const Point2& m,
+                                     const VisibilityFan& fan, std::mt19937_64& rng) {
+  const double cone = std::min(model.max_grazing, std::numbers::pi / 2 - 1e-6);
+  const double r_min = std::max({model.min_range, scene.robot_radius(), 0.01});
+  std::uniform_real_distribution<double> angle(-cone, cone), unit(0.0, 1.0);
+  const double a = angle(rng), u = unit(rng);
+  const Point2 dir = std::cos(a) * edge.normal + std::sin(a) * edge.dir;
+  const double reach = std::min(model.max_range, ray_distance(scene, fan, dir));
+  if (!(reach > r_min)) return std::nullopt;
+  const Point2 pos = m + r_min * std::pow(reach / r_min, u) * dir;
+  if (model.fov < 2 * std::numbers::pi) {
+    const Point2 look = m - pos;
+    const double off =
+        std::remainder(std::atan2(look.y(), look.x()) - model.heading, 2 * std::numbers::pi);
+    if (std::abs(off) > model.fov / 2) return std::nullopt;
+  }
+  return pos;
+}
+
+// Up to `keep` valid positions that image M, from `tries` draws.
 std::vector<Point2> sample_region(const PlanningScene& scene, const ScannerModel& model,
                                   const BoundaryEdge& edge, const Point2& m,
                                   const VisibilityFan& fan, int tries, int keep,
                                   std::mt19937_64& rng) {
   std::vector<Point2> found;
-  const double cone = std::min(model.max_grazing, std::numbers::pi / 2 - 1e-6);
-  const double r_min = std::max({model.min_range, scene.robot_radius(), 0.01});
-  std::uniform_real_distribution<double> angle(-cone, cone), unit(0.0, 1.0);
   for (int i = 0; i < tries && static_cast<int>(found.size()) < keep; ++i) {
-    const double a = angle(rng), u = unit(rng);
-    const Point2 dir = std::cos(a) * edge.normal + std::sin(a) * edge.dir;
-    const double reach = std::min(model.max_range, ray_distance(scene, fan, dir));
-    if (!(reach > r_min)) continue;
-    const double r = r_min * std::pow(reach / r_min, u);  // log-uniform in [r_min, reach]
-    const Point2 pos = m + r * dir;
-    if (model.fov < 2 * std::numbers::pi) {
-      const Point2 look = m - pos;
-      const double off = std::remainder(std::atan2(look.y(), look.x()) - model.heading,
-                                        2 * std::numbers::pi);
-      if (std::abs(off) > model.fov / 2) continue;
-    }
-    if (scene.is_free(pos)) found.push_back(pos);
+    const std::optional<Point2> pos = draw_in_region(scene, model, edge, m, fan, rng);
+    if (pos && scene.is_free(*pos)) found.push_back(*pos);
   }
   return found;
+}
+
+bool inside_window(const ScanWindow& w, const EdgePiece& p) {
+  for (int i = 0; i < w.count; ++i)
+    if (w.parts[i].lo <= p.lo + 1e-9 && w.parts[i].hi >= p.hi - 1e-9) return true;
+  return false;
 }
 
 PieceResult target_piece(const PlanningScene& scene, const ScannerModel& model,
@@ -96,6 +113,53 @@ PieceResult target_piece(const PlanningScene& scene, const ScannerModel& model,
 
 }  // namespace
 
+std::optional<Candidate> sample_covering(const PlanningScene& scene, const ScannerModel& model,
+                                         const std::vector<EdgePiece>& must_see, int tries,
+                                         std::uint64_t seed) {
+  if (must_see.empty()) return std::nullopt;
+  Point2 lo = Point2::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
+  for (const EdgePiece& p : must_see) {
+    const BoundaryEdge& e = scene.edges()[p.edge];
+    for (const double s : {p.lo, p.hi}) {
+      lo = lo.cwiseMin(e.a + s * e.dir);
+      hi = hi.cwiseMax(e.a + s * e.dir);
+    }
+  }
+  if ((hi - lo).norm() > 2 * model.max_range) return std::nullopt;  // out of any one's reach
+  const EdgePiece& longest = *std::max_element(
+      must_see.begin(), must_see.end(),
+      [](const EdgePiece& a, const EdgePiece& b) { return a.length() < b.length(); });
+  const BoundaryEdge& edge = scene.edges()[longest.edge];
+  const Point2 m = edge.a + 0.5 * (longest.lo + longest.hi) * edge.dir;
+  const VisibilityFan fan = visibility_fan(scene, m, model.max_range);
+  std::mt19937_64 rng(splitmix64(seed));
+  for (int t = 0; t < tries; ++t) {
+    const std::optional<Point2> pos = draw_in_region(scene, model, edge, m, fan, rng);
+    if (!pos) continue;
+    const bool in_windows = std::all_of(must_see.begin(), must_see.end(), [&](const EdgePiece& p) {
+      return inside_window(scan_window(*pos, scene.edges()[p.edge], model), p);
+    });
+    if (!in_windows) continue;
+    const bool in_sight = std::all_of(must_see.begin(), must_see.end(), [&](const EdgePiece& p) {
+      const BoundaryEdge& e = scene.edges()[p.edge];
+      const double margin = std::min(1e-6, 0.25 * p.length());
+      return scene.line_of_sight(*pos, e.a + (p.lo + margin) * e.dir) &&
+             scene.line_of_sight(*pos, e.a + 0.5 * (p.lo + p.hi) * e.dir) &&
+             scene.line_of_sight(*pos, e.a + (p.hi - margin) * e.dir);
+    });
+    if (!in_sight || !scene.is_free(*pos)) continue;
+    Candidate c;
+    c.position = *pos;
+    c.targeted = true;
+    c.pieces = scanned_boundary(scene, c.position, model);
+    c.visible_length = total_length(c.pieces);
+    if (std::all_of(must_see.begin(), must_see.end(),
+                    [&](const EdgePiece& p) { return images(c, p); }))
+      return c;
+  }
+  return std::nullopt;
+}
+
 void TargetedOptions::validate() const {
   auto fail = [](const char* field, const std::string& value, const char* rule) {
     throw bad_input(std::string("targeted.") + field + " = " + value + " is out of range: " + rule);
@@ -104,6 +168,7 @@ void TargetedOptions::validate() const {
   if (tries < 1) fail("tries", std::to_string(tries), "must be >= 1");
   if (dense_tries < 1) fail("dense_tries", std::to_string(dense_tries), "must be >= 1");
   if (keep < 1) fail("keep", std::to_string(keep), "must be >= 1");
+  if (exchange_tries < 0) fail("exchange_tries", std::to_string(exchange_tries), "must be >= 0");
 }
 
 TargetedBatch targeted_candidates(const PlanningScene& scene, const ScannerModel& model,

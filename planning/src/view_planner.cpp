@@ -159,7 +159,19 @@ InitialViewResult plan_initial_views(const PlanningScene& scene, const InitialVi
     steps = greedy_cover(cands, n_edges, cover);
     res.cover_time_s += seconds_since(t);
   }
-  if (config.prune) steps = prune_redundant(cands, steps, n_edges, cover);
+  if (config.improve) {
+    t = Clock::now();
+    steps = prune_redundant(cands, steps, n_edges, cover);
+    ReplacementSampler sampler;
+    if (config.targeted.exchange_tries > 0)
+      sampler = [&](const std::vector<EdgePiece>& must_see, std::uint64_t key) {
+        return sample_covering(scene, config.scanner, must_see, config.targeted.exchange_tries,
+                               config.seed ^ key);
+      };
+    steps = exchange_pairs(cands, steps, n_edges, cover, sampler, config.targeted.exchange_pairs);
+    steps = prune_redundant(cands, steps, n_edges, cover);
+    res.cover_time_s += seconds_since(t);
+  }
   res.candidates = cands.size();
 
   const std::vector<IntervalSet> covered = covered_sets(steps, n_edges);

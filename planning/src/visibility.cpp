@@ -4,7 +4,6 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <set>
 
 #include "geometry2.hpp"
 
@@ -12,16 +11,16 @@ namespace vantage::planning {
 
 namespace {
 
-// A segment relative to the sweep origin, oriented counter-clockwise around it:
-// cross(a, b) > 0, so the origin lies to the left of a -> b.
+// A front-facing segment relative to the sweep origin: cross(a, b) > 0, so it runs
+// counter-clockwise around the origin, which lies to its left.
 struct Oriented {
   Point2 a, b;
   std::int32_t seg;
 };
 
-int sign_tol(double v, double scale) {
-  const double tol = 1e-11 * scale;
-  return v > tol ? 1 : (v < -tol ? -1 : 0);
+// Sign of v with a tolerance relative to scale2 (the squared magnitude of its factors).
+int sign_tol(double v, double scale2) {
+  return v * v <= 1e-22 * scale2 ? 0 : (v > 0 ? 1 : -1);
 }
 
 // Whether s1 is nearer than s2 on the rays that cross both. Segments meet only at
@@ -30,15 +29,17 @@ int sign_tol(double v, double scale) {
 bool in_front(const Oriented& s1, const Oriented& s2) {
   const Point2 d1 = s1.b - s1.a;
   const Point2 u = s2.a - s1.a, v = s2.b - s1.a;
-  const int ou = sign_tol(cross(d1, u), d1.norm() * u.norm());
-  const int ov = sign_tol(cross(d1, v), d1.norm() * v.norm());
+  const double n1 = d1.squaredNorm();
+  const int ou = sign_tol(cross(d1, u), n1 * u.squaredNorm());
+  const int ov = sign_tol(cross(d1, v), n1 * v.squaredNorm());
   if (ou * ov >= 0) {
     if (ou + ov != 0) return ou + ov < 0;  // s2 beyond s1's line
   } else {
     const Point2 d2 = s2.b - s2.a;
     const Point2 p = s1.a - s2.a, q = s1.b - s2.a;
-    const int op = sign_tol(cross(d2, p), d2.norm() * p.norm());
-    const int oq = sign_tol(cross(d2, q), d2.norm() * q.norm());
+    const double n2 = d2.squaredNorm();
+    const int op = sign_tol(cross(d2, p), n2 * p.squaredNorm());
+    const int oq = sign_tol(cross(d2, q), n2 * q.squaredNorm());
     if (op + oq != 0) return op + oq > 0;  // s1 on the origin's side of s2's line
   }
   return s1.seg < s2.seg;  // collinear: any fixed order
@@ -76,10 +77,13 @@ VisibilityFan visibility_fan(const PlanningScene& scene, const Point2& origin, d
   for (std::uint32_t id : ids) {
     const BlockingSegment& s = segs[id];
     if (search == SegmentSearch::rtree && point_segment_dist2(origin, s.a, s.b) > range2) continue;
-    Point2 a = s.a - origin, b = s.b - origin;
+    // Free space is left of a -> b, so cross(a, b) > 0 exactly when the origin is on the
+    // free side. A back face (or one seen edge-on) of a closed ring is hidden behind
+    // that ring's front faces from any point of free space: leave it out.
+    const Point2 a = s.a - origin, b = s.b - origin;
     const double c = cross(a, b);
-    if (std::abs(c) <= 1e-12 * a.norm() * b.norm()) continue;  // seen edge-on
-    if (c < 0) std::swap(a, b);
+    if (c * c <= 1e-24 * a.squaredNorm() * b.squaredNorm()) continue;
+    if (c < 0) continue;
     const double ka = pseudo_angle(a);
     double kb = pseudo_angle(b);
     if (kb == 0) kb = 4;
@@ -94,20 +98,24 @@ VisibilityFan visibility_fan(const PlanningScene& scene, const Point2& origin, d
     return x.key != y.key ? x.key < y.key : x.end > y.end;  // ends first at a tie
   });
 
+  // The sweep status: the segments the ray crosses, nearest first. It holds a few
+  // dozen at most, so a sorted vector beats a tree.
   auto cmp = [&act](std::uint32_t i, std::uint32_t j) {
     return i != j && in_front(act[i], act[j]);
   };
-  std::set<std::uint32_t, decltype(cmp)> status(cmp);
-  std::vector<std::set<std::uint32_t, decltype(cmp)>::iterator> where(act.size(), status.end());
+  std::vector<std::uint32_t> status;
+  auto insert = [&](std::uint32_t k) {
+    status.insert(std::upper_bound(status.begin(), status.end(), k, cmp), k);
+  };
   for (std::uint32_t k = 0; k < act.size(); ++k)
-    if (wraps[k]) where[k] = status.insert(k).first;
+    if (wraps[k]) insert(k);
 
   VisibilityFan fan;
   fan.origin = origin;
   fan.keys.push_back(0);
   fan.dirs.emplace_back(1, 0);
   auto emit = [&](double key, const Point2& dir) {
-    const std::int32_t t = status.empty() ? -1 : act[*status.begin()].seg;
+    const std::int32_t t = status.empty() ? -1 : act[status.front()].seg;
     if (!fan.top.empty() && fan.top.back() == t) {
       fan.keys.back() = key;
       fan.dirs.back() = dir;
@@ -124,10 +132,9 @@ VisibilityFan visibility_fan(const PlanningScene& scene, const Point2& origin, d
       cur = e.key;
     }
     if (e.end) {
-      status.erase(where[e.k]);
-      where[e.k] = status.end();
+      status.erase(std::find(status.begin(), status.end(), e.k));
     } else {
-      where[e.k] = status.insert(e.k).first;
+      insert(e.k);
     }
   }
   emit(4, Point2(1, 0));

@@ -40,7 +40,8 @@ FileBuffer load_file(const std::string& path) {
   Fd guard{fd};
   struct stat st {};
   if (::fstat(fd, &st) != 0) fail(path, "cannot read: " + errno_text());
-  if (S_ISDIR(st.st_mode)) fail(path, "cannot read: " + std::make_error_code(std::errc::is_a_directory).message());
+  if (S_ISDIR(st.st_mode))
+    fail(path, "cannot read: " + std::make_error_code(std::errc::is_a_directory).message());
 
   // Regular files are read in one allocation; pipes and the like grow the buffer.
   std::size_t capacity = S_ISREG(st.st_mode) ? static_cast<std::size_t>(st.st_size) + 1 : 1 << 20;
@@ -117,10 +118,20 @@ std::string quote(std::string_view token) {
 
 std::size_t scalar_size(Scalar type) {
   switch (type) {
-    case Scalar::i8: case Scalar::u8: return 1;
-    case Scalar::i16: case Scalar::u16: return 2;
-    case Scalar::i32: case Scalar::u32: case Scalar::f32: return 4;
-    case Scalar::i64: case Scalar::u64: case Scalar::f64: return 8;
+    case Scalar::i8:
+    case Scalar::u8:
+      return 1;
+    case Scalar::i16:
+    case Scalar::u16:
+      return 2;
+    case Scalar::i32:
+    case Scalar::u32:
+    case Scalar::f32:
+      return 4;
+    case Scalar::i64:
+    case Scalar::u64:
+    case Scalar::f64:
+      return 8;
   }
   return 0;
 }
@@ -129,11 +140,29 @@ bool scalar_is_float(Scalar type) { return type == Scalar::f32 || type == Scalar
 
 namespace {
 
-template <std::size_t N> struct Bits;
-template <> struct Bits<1> { using type = std::uint8_t; static type swap(type v) { return v; } };
-template <> struct Bits<2> { using type = std::uint16_t; static type swap(type v) { return __builtin_bswap16(v); } };
-template <> struct Bits<4> { using type = std::uint32_t; static type swap(type v) { return __builtin_bswap32(v); } };
-template <> struct Bits<8> { using type = std::uint64_t; static type swap(type v) { return __builtin_bswap64(v); } };
+// The unsigned integer of N bytes, and its byte swap.
+template <std::size_t N>
+struct Bits;
+template <>
+struct Bits<1> {
+  using type = std::uint8_t;
+  static type swap(type v) { return v; }
+};
+template <>
+struct Bits<2> {
+  using type = std::uint16_t;
+  static type swap(type v) { return __builtin_bswap16(v); }
+};
+template <>
+struct Bits<4> {
+  using type = std::uint32_t;
+  static type swap(type v) { return __builtin_bswap32(v); }
+};
+template <>
+struct Bits<8> {
+  using type = std::uint64_t;
+  static type swap(type v) { return __builtin_bswap64(v); }
+};
 
 template <class T, bool Swap>
 T load_raw(const char* p) {
@@ -147,21 +176,33 @@ T load_raw(const char* p) {
 }
 
 template <class T, bool Swap>
-float load_float(const char* p) { return static_cast<float>(load_raw<T, Swap>(p)); }
+float load_float(const char* p) {
+  return static_cast<float>(load_raw<T, Swap>(p));
+}
 
 template <bool Swap>
 LoadFn loader(Scalar type) {
   switch (type) {
-    case Scalar::i8: return load_float<std::int8_t, Swap>;
-    case Scalar::u8: return load_float<std::uint8_t, Swap>;
-    case Scalar::i16: return load_float<std::int16_t, Swap>;
-    case Scalar::u16: return load_float<std::uint16_t, Swap>;
-    case Scalar::i32: return load_float<std::int32_t, Swap>;
-    case Scalar::u32: return load_float<std::uint32_t, Swap>;
-    case Scalar::i64: return load_float<std::int64_t, Swap>;
-    case Scalar::u64: return load_float<std::uint64_t, Swap>;
-    case Scalar::f32: return load_float<float, Swap>;
-    case Scalar::f64: return load_float<double, Swap>;
+    case Scalar::i8:
+      return load_float<std::int8_t, Swap>;
+    case Scalar::u8:
+      return load_float<std::uint8_t, Swap>;
+    case Scalar::i16:
+      return load_float<std::int16_t, Swap>;
+    case Scalar::u16:
+      return load_float<std::uint16_t, Swap>;
+    case Scalar::i32:
+      return load_float<std::int32_t, Swap>;
+    case Scalar::u32:
+      return load_float<std::uint32_t, Swap>;
+    case Scalar::i64:
+      return load_float<std::int64_t, Swap>;
+    case Scalar::u64:
+      return load_float<std::uint64_t, Swap>;
+    case Scalar::f32:
+      return load_float<float, Swap>;
+    case Scalar::f64:
+      return load_float<double, Swap>;
   }
   return nullptr;
 }
@@ -169,25 +210,36 @@ LoadFn loader(Scalar type) {
 template <bool Swap>
 std::int64_t count_at(const char* p, Scalar type) {
   switch (type) {
-    case Scalar::i8: return load_raw<std::int8_t, Swap>(p);
-    case Scalar::u8: return load_raw<std::uint8_t, Swap>(p);
-    case Scalar::i16: return load_raw<std::int16_t, Swap>(p);
-    case Scalar::u16: return load_raw<std::uint16_t, Swap>(p);
-    case Scalar::i32: return load_raw<std::int32_t, Swap>(p);
-    case Scalar::u32: return load_raw<std::uint32_t, Swap>(p);
-    case Scalar::i64: return load_raw<std::int64_t, Swap>(p);
+    case Scalar::i8:
+      return load_raw<std::int8_t, Swap>(p);
+    case Scalar::u8:
+      return load_raw<std::uint8_t, Swap>(p);
+    case Scalar::i16:
+      return load_raw<std::int16_t, Swap>(p);
+    case Scalar::u16:
+      return load_raw<std::uint16_t, Swap>(p);
+    case Scalar::i32:
+      return load_raw<std::int32_t, Swap>(p);
+    case Scalar::u32:
+      return load_raw<std::uint32_t, Swap>(p);
+    case Scalar::i64:
+      return load_raw<std::int64_t, Swap>(p);
     case Scalar::u64: {
       const std::uint64_t v = load_raw<std::uint64_t, Swap>(p);
       return v > static_cast<std::uint64_t>(INT64_MAX) ? -1 : static_cast<std::int64_t>(v);
     }
-    case Scalar::f32: case Scalar::f64: break;
+    case Scalar::f32:
+    case Scalar::f64:
+      break;
   }
   return -1;
 }
 
 }  // namespace
 
-LoadFn scalar_loader(Scalar type, bool swap) { return swap ? loader<true>(type) : loader<false>(type); }
+LoadFn scalar_loader(Scalar type, bool swap) {
+  return swap ? loader<true>(type) : loader<false>(type);
+}
 
 std::int64_t load_count(const char* p, Scalar type, bool swap) {
   const std::int64_t n = swap ? count_at<true>(p, type) : count_at<false>(p, type);
@@ -212,8 +264,8 @@ void PointBuilder::invalid(const float* v, std::size_t index, std::int64_t line)
   char text[32];
   const auto r = std::to_chars(text, text + sizeof text, v[bad]);
   fail(path_,
-       "point " + std::to_string(index) + ": " + kNames[bad] + " is " +
-           std::string(text, r.ptr) + " (use drop_invalid to skip such points)",
+       "point " + std::to_string(index) + ": " + kNames[bad] + " is " + std::string(text, r.ptr) +
+           " (use drop_invalid to skip such points)",
        line);
 }
 
@@ -253,14 +305,18 @@ PointReadResult read_points(const std::string& path, const PointReadOptions& opt
   const PointFormat format = point_format_from_path(path);
   const point_io::FileBuffer file = point_io::load_file(path);
   switch (format) {
-    case PointFormat::ply: return point_io::read_ply(file, options);
-    case PointFormat::pcd: return point_io::read_pcd(file, options);
-    case PointFormat::xyz: return point_io::read_xyz(file, options);
+    case PointFormat::ply:
+      return point_io::read_ply(file, options);
+    case PointFormat::pcd:
+      return point_io::read_pcd(file, options);
+    case PointFormat::xyz:
+      return point_io::read_xyz(file, options);
   }
   point_io::fail(path, "unknown point format");
 }
 
-void write_points(const std::string& path, const PointCloud& cloud, const PointWriteOptions& options) {
+void write_points(const std::string& path, const PointCloud& cloud,
+                  const PointWriteOptions& options) {
   PointFileWriter writer;
   writer.open(path, point_format_from_path(path), cloud.size(), cloud.has_intensity(),
               cloud.has_normals(), options);

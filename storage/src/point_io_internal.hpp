@@ -40,32 +40,6 @@ inline bool is_space(char c) { return c == ' ' || (c >= '\t' && c <= '\r'); }
 /// Splits [p, end) at '\n'; returns false at the end. The line excludes the '\n'.
 bool next_line(const char*& p, const char* end, std::string_view& line);
 
-/// Whitespace-separated tokens over several lines, tracking the line of each token.
-class Tokens {
- public:
-  Tokens(const char* p, const char* end, std::int64_t line)
-      : p_(p), end_(end), line_(line), token_line_(line) {}
-  bool next(std::string_view& token) {
-    while (p_ < end_ && is_space(*p_)) {
-      if (*p_ == '\n') ++line_;
-      ++p_;
-    }
-    if (p_ == end_) return false;
-    const char* begin = p_;
-    while (p_ < end_ && !is_space(*p_)) ++p_;
-    token = {begin, static_cast<std::size_t>(p_ - begin)};
-    token_line_ = line_;
-    return true;
-  }
-  /// Line of the last token returned (the first line when there was none).
-  std::int64_t line() const { return token_line_; }
-
- private:
-  const char* p_;
-  const char* end_;
-  std::int64_t line_, token_line_;
-};
-
 /// Splits one line into whitespace-separated words.
 class Words {
  public:
@@ -165,6 +139,11 @@ struct Column {
 /// Adds `count` points whose values are in `cols` (indexed by Slot; absent optional
 /// fields have load == nullptr).
 void add_columns(const Column* cols, std::size_t count, PointBuilder& out);
+
+/// Decompresses an LZF block (liblzf's format, which PCD binary_compressed uses) that
+/// must fill exactly out_size bytes; BadInput naming `path` when it is corrupt.
+void lzf_decompress(const std::string& path, const unsigned char* in, std::size_t in_size,
+                    unsigned char* out, std::size_t out_size);
 
 // ---- formats -----------------------------------------------------------------------
 

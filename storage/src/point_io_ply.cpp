@@ -3,7 +3,6 @@
 // header of elements and their properties, then the elements' data in header order.
 #include <algorithm>
 #include <bit>
-#include <limits>
 #include <utility>
 #include <vector>
 
@@ -28,7 +27,8 @@ struct PlyElement {
   std::vector<PlyProperty> props;
 
   bool fixed() const {
-    for (const auto& p : props) if (p.list) return false;
+    for (const auto& p : props)
+      if (p.list) return false;
     return true;
   }
 };
@@ -68,24 +68,32 @@ PlyHeader parse_header(const FileBuffer& f) {
     ++n;
     Words w(line);
     if (n == 1) {
-      if (!w.next(word) || word != "ply" || w.next(word)) fail(path, "not a PLY file (the first line is not 'ply')", 1);
+      if (!w.next(word) || word != "ply" || w.next(word))
+        fail(path, "not a PLY file (the first line is not 'ply')", 1);
       continue;
     }
     if (!w.next(word)) continue;  // blank line
     if (word == "comment" || word == "obj_info") continue;
     if (word == "format") {
       std::string_view kind, version;
-      if (!w.next(kind) || !w.next(version) || w.next(word)) fail(path, "bad format line (expected 'format <kind> 1.0')", n);
-      if (kind == "ascii") h.format = PlyFormat::ascii;
-      else if (kind == "binary_little_endian") h.format = PlyFormat::little;
-      else if (kind == "binary_big_endian") h.format = PlyFormat::big;
-      else fail(path, "unknown PLY format " + quote(kind), n);
-      if (version != "1.0") fail(path, "unsupported PLY version " + quote(version) + " (expected 1.0)", n);
+      if (!w.next(kind) || !w.next(version) || w.next(word))
+        fail(path, "bad format line (expected 'format <kind> 1.0')", n);
+      if (kind == "ascii")
+        h.format = PlyFormat::ascii;
+      else if (kind == "binary_little_endian")
+        h.format = PlyFormat::little;
+      else if (kind == "binary_big_endian")
+        h.format = PlyFormat::big;
+      else
+        fail(path, "unknown PLY format " + quote(kind), n);
+      if (version != "1.0")
+        fail(path, "unsupported PLY version " + quote(version) + " (expected 1.0)", n);
       have_format = true;
     } else if (word == "element") {
       std::string_view name, count;
       PlyElement e;
-      if (!w.next(name) || !w.next(count) || w.next(word)) fail(path, "bad element line (expected 'element <name> <count>')", n);
+      if (!w.next(name) || !w.next(count) || w.next(word))
+        fail(path, "bad element line (expected 'element <name> <count>')", n);
       if (!parse_size(count, e.count)) fail(path, "bad element count " + quote(count), n);
       for (const auto& other : h.elements) {
         if (other.name == name) fail(path, "duplicate element " + quote(name), n);
@@ -101,13 +109,16 @@ PlyHeader parse_header(const FileBuffer& f) {
       if (type == "list") {
         std::string_view count_type;
         prop.list = true;
-        if (!w.next(count_type) || !w.next(type)) fail(path, "bad list property (expected 'property list <count type> <item type> <name>')", n);
+        if (!w.next(count_type) || !w.next(type))
+          fail(path, "bad list property (expected 'property list <count type> <item type> <name>')",
+               n);
         if (!scalar_from_name(count_type, prop.count_type) || scalar_is_float(prop.count_type)) {
           fail(path, "bad list count type " + quote(count_type), n);
         }
       }
       if (!scalar_from_name(type, prop.type)) fail(path, "unknown property type " + quote(type), n);
-      if (!w.next(name) || w.next(word)) fail(path, "bad property line (expected 'property <type> <name>')", n);
+      if (!w.next(name) || w.next(word))
+        fail(path, "bad property line (expected 'property <type> <name>')", n);
       prop.name = name;
       for (const auto& other : h.elements.back().props) {
         if (other.name == name) fail(path, "duplicate property " + quote(name), n);
@@ -132,21 +143,30 @@ struct VertexFields {
 };
 
 VertexFields map_vertex(const PlyElement& v, const std::string& path) {
-  static constexpr std::pair<std::string_view, Slot> kNames[] = {
-      {"x", sx},          {"y", sy},          {"z", sz},
-      {"intensity", sintensity},              {"scalar_intensity", sintensity},
-      {"nx", snx},        {"ny", sny},        {"nz", snz},
-      {"normal_x", snx},  {"normal_y", sny},  {"normal_z", snz}};
+  static constexpr std::pair<std::string_view, Slot> kNames[] = {{"x", sx},
+                                                                 {"y", sy},
+                                                                 {"z", sz},
+                                                                 {"intensity", sintensity},
+                                                                 {"scalar_intensity", sintensity},
+                                                                 {"nx", snx},
+                                                                 {"ny", sny},
+                                                                 {"nz", snz},
+                                                                 {"normal_x", snx},
+                                                                 {"normal_y", sny},
+                                                                 {"normal_z", snz}};
   VertexFields f;
   std::fill(std::begin(f.prop), std::end(f.prop), -1);
   for (std::size_t k = 0; k < v.props.size(); ++k) {
     const PlyProperty& p = v.props[k];
     for (const auto& [name, slot] : kNames) {
       if (p.name != name) continue;
-      if (p.list) fail(path, "vertex property " + quote(p.name) + " is a list, expected a scalar", p.line);
+      if (p.list)
+        fail(path, "vertex property " + quote(p.name) + " is a list, expected a scalar", p.line);
       if (f.prop[slot] >= 0) {
-        fail(path, "vertex properties " + quote(v.props[f.prop[slot]].name) + " and " +
-                       quote(p.name) + " give the same field", p.line);
+        fail(path,
+             "vertex properties " + quote(v.props[f.prop[slot]].name) + " and " + quote(p.name) +
+                 " give the same field",
+             p.line);
       }
       f.prop[slot] = static_cast<int>(k);
     }
@@ -155,7 +175,8 @@ VertexFields map_vertex(const PlyElement& v, const std::string& path) {
     if (f.prop[s] < 0) fail(path, std::string("vertex element has no '") + "xyz"[s] + "' property");
   }
   const int normals = (f.prop[snx] >= 0) + (f.prop[sny] >= 0) + (f.prop[snz] >= 0);
-  if (normals != 0 && normals != 3) fail(path, "vertex element has only some of the normal properties nx ny nz");
+  if (normals != 0 && normals != 3)
+    fail(path, "vertex element has only some of the normal properties nx ny nz");
   f.intensity = f.prop[sintensity] >= 0;
   f.normals = normals == 3;
   return f;
@@ -164,10 +185,13 @@ VertexFields map_vertex(const PlyElement& v, const std::string& path) {
 [[noreturn]] void truncated(const std::string& path, const PlyElement& e, std::size_t item,
                             std::int64_t line) {
   if (e.name == "vertex") {
-    fail(path, "expected " + std::to_string(e.count) + " points, found " + std::to_string(item), line);
+    fail(path, "expected " + std::to_string(e.count) + " points, found " + std::to_string(item),
+         line);
   }
-  fail(path, "data ends inside element '" + e.name + "' (item " + std::to_string(item) + " of " +
-                 std::to_string(e.count) + ")", line);
+  fail(path,
+       "data ends inside element '" + e.name + "' (item " + std::to_string(item) + " of " +
+           std::to_string(e.count) + ")",
+       line);
 }
 
 // Offsets of each property in the binary record at p, and the record's size, for an
@@ -245,48 +269,73 @@ void read_binary(const FileBuffer& f, const PlyHeader& h, const PlyElement* vert
       p += rec;
     }
   }
-  if (p != end) fail(f.path, std::to_string(end - p) + " bytes of unexpected data after the last element");
+  if (p != end)
+    fail(f.path, std::to_string(end - p) + " bytes of unexpected data after the last element");
 }
 
+// One item of an element per line (as every writer does it), so that a line with too
+// few or too many values is caught where it is rather than shifting all that follows.
 void read_ascii(const FileBuffer& f, const PlyHeader& h, const PlyElement* vertex,
                 const VertexFields& vf, PointBuilder& out) {
-  Tokens t(h.data, f.end(), h.lines + 1);
-  std::string_view tok;
+  const char* p = h.data;
+  std::string_view line, tok;
+  std::int64_t n = h.lines;
+  auto next_item = [&] {  // the next non-blank line
+    while (next_line(p, f.end(), line)) {
+      ++n;
+      if (!Words(line).rest().empty()) return true;
+    }
+    return false;
+  };
   float v[slot_count] = {};
   double d = 0;
   for (const PlyElement& e : h.elements) {
+    if (e.props.empty()) continue;  // its items hold nothing, not even a line
     const bool is_vertex = &e == vertex;
     std::vector<int> slot_of(e.props.size(), -1);
     if (is_vertex) {
-      for (int s = 0; s < slot_count; ++s) if (vf.prop[s] >= 0) slot_of[vf.prop[s]] = s;
+      for (int s = 0; s < slot_count; ++s)
+        if (vf.prop[s] >= 0) slot_of[vf.prop[s]] = s;
       out.reserve(e.count, static_cast<std::size_t>(f.end() - h.data) / (2 * e.props.size()) + 1);
     }
-    auto not_a_number = [&](std::size_t item, const PlyProperty& prop) {
-      fail(f.path, quote(tok) + " is not a number (" + e.name + " " + std::to_string(item) +
-                       ", property " + prop.name + ")", t.line());
-    };
     for (std::size_t i = 0; i < e.count; ++i) {
+      if (!next_item()) truncated(f.path, e, i, n);
+      const auto item = [&] { return e.name + " " + std::to_string(i); };  // for messages
+      Words w(line);
       for (std::size_t k = 0; k < e.props.size(); ++k) {
         const PlyProperty& prop = e.props[k];
-        if (!t.next(tok)) truncated(f.path, e, i, t.line());
+        const auto value = [&] {
+          if (!w.next(tok))
+            fail(f.path, "line ends before property " + prop.name + " of " + item(), n);
+          return tok;
+        };
+        const auto not_a_number = [&] {
+          fail(f.path, quote(tok) + " is not a number (" + item() + ", property " + prop.name + ")",
+               n);
+        };
         if (prop.list) {
-          std::size_t n = 0;
-          if (!parse_size(tok, n)) fail(f.path, "bad list count " + quote(tok) + " (" + e.name + " " + std::to_string(i) + ", property " + prop.name + ")", t.line());
-          for (std::size_t j = 0; j < n; ++j) {
-            if (!t.next(tok)) truncated(f.path, e, i, t.line());
-            if (!parse_double(tok, d)) not_a_number(i, prop);
+          std::size_t count = 0;
+          if (!parse_size(value(), count))
+            fail(f.path,
+                 "bad list count " + quote(tok) + " (" + item() + ", property " + prop.name + ")",
+                 n);
+          for (std::size_t j = 0; j < count; ++j) {
+            if (!parse_double(value(), d)) not_a_number();
           }
         } else if (slot_of[k] >= 0 && prop.type == Scalar::f32) {
-          if (!parse_float(tok, v[slot_of[k]])) not_a_number(i, prop);
+          if (!parse_float(value(), v[slot_of[k]])) not_a_number();
         } else {
-          if (!parse_double(tok, d)) not_a_number(i, prop);
+          if (!parse_double(value(), d)) not_a_number();
           if (slot_of[k] >= 0) v[slot_of[k]] = static_cast<float>(d);
         }
       }
-      if (is_vertex) out.add(v, i, t.line());
+      if (w.next(tok))
+        fail(f.path, "unexpected value " + quote(tok) + " after the properties of " + item(), n);
+      if (is_vertex) out.add(v, i, n);
     }
   }
-  if (t.next(tok)) fail(f.path, "unexpected data after the last element: " + quote(tok), t.line());
+  if (next_item())
+    fail(f.path, "unexpected data after the last element: " + quote(Words(line).rest()), n);
 }
 
 }  // namespace
@@ -294,13 +343,16 @@ void read_ascii(const FileBuffer& f, const PlyHeader& h, const PlyElement* verte
 PointReadResult read_ply(const FileBuffer& file, const PointReadOptions& options) {
   const PlyHeader h = parse_header(file);
   const PlyElement* vertex = nullptr;
-  for (const auto& e : h.elements) if (e.name == "vertex") vertex = &e;
+  for (const auto& e : h.elements)
+    if (e.name == "vertex") vertex = &e;
   if (!vertex) fail(file.path, "no vertex element in the header");
   const VertexFields vf = map_vertex(*vertex, file.path);
   if (vertex->count == 0) fail(file.path, "contains no points");
   PointBuilder out(file.path, vf.intensity, vf.normals, options.drop_invalid);
-  if (h.format == PlyFormat::ascii) read_ascii(file, h, vertex, vf, out);
-  else read_binary(file, h, vertex, vf, out);
+  if (h.format == PlyFormat::ascii)
+    read_ascii(file, h, vertex, vf, out);
+  else
+    read_binary(file, h, vertex, vf, out);
   return out.finish();
 }
 

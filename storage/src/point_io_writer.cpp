@@ -137,12 +137,15 @@ void PointFileWriter::open(const std::string& path, PointFormat format, std::siz
   try {
     switch (format) {
       case PointFormat::ply:
-        state_->write_all(point_io::ply_header(total_points, has_intensity, has_normals, state_->binary));
+        state_->write_all(
+            point_io::ply_header(total_points, has_intensity, has_normals, state_->binary));
         break;
       case PointFormat::pcd:
-        state_->write_all(point_io::pcd_header(total_points, has_intensity, has_normals, state_->binary));
+        state_->write_all(
+            point_io::pcd_header(total_points, has_intensity, has_normals, state_->binary));
         break;
-      case PointFormat::xyz: break;
+      case PointFormat::xyz:
+        break;
     }
   } catch (...) {
     discard();
@@ -169,8 +172,10 @@ void PointFileWriter::append(const PointCloud& chunk) {
     constexpr std::size_t kSlice = 65536;  // bounds the encode buffer for huge chunks
     for (std::size_t b = 0; b < chunk.size(); b += kSlice) {
       const std::size_t e = std::min(chunk.size(), b + kSlice);
-      if (s.binary) encode_binary(cols, b, e, s.buffer);
-      else encode_text(cols, b, e, s.buffer);
+      if (s.binary)
+        encode_binary(cols, b, e, s.buffer);
+      else
+        encode_text(cols, b, e, s.buffer);
       s.write_all(s.buffer);
     }
     s.written += chunk.size();

@@ -50,8 +50,10 @@ PointReadResult read_xyz(const FileBuffer& file, const PointReadOptions& options
     if (count == 0) continue;
     if (count < 0) fail(file.path, "empty value between commas", n);
     if (count != 3 && count != 4) {
-      fail(file.path, "line has " + std::to_string(count) +
-                          " values, expected 3 (x y z) or 4 (x y z intensity)", n);
+      fail(file.path,
+           "line has " + std::to_string(count) +
+               " values, expected 3 (x y z) or 4 (x y z intensity)",
+           n);
     }
     if (columns == 0) {
       columns = count;
@@ -59,12 +61,15 @@ PointReadResult read_xyz(const FileBuffer& file, const PointReadOptions& options
       out.emplace(file.path, count == 4, false, options.drop_invalid);
       out->reserve(file.size / 24, file.size / 24);  // a typical line is 24-40 bytes
     } else if (count != columns) {
-      fail(file.path, "line has " + std::to_string(count) + " values, but line " +
-                          std::to_string(first_line) + " has " + std::to_string(columns), n);
+      fail(file.path,
+           "line has " + std::to_string(count) + " values, but line " + std::to_string(first_line) +
+               " has " + std::to_string(columns),
+           n);
     }
     for (int k = 0; k < count; ++k) {
       if (!parse_float(values[k], v[k])) {
-        fail(file.path, quote(values[k]) + " is not a number (point " + std::to_string(point) + ")", n);
+        fail(file.path, quote(values[k]) + " is not a number (point " + std::to_string(point) + ")",
+             n);
       }
     }
     out->add(v, point++, n);

@@ -33,15 +33,20 @@ std::string quote_non_finite(const std::string& text, std::vector<std::size_t>& 
       ++i;
       continue;
     }
-    if (c == '"') in_string = true;
     std::size_t end = i;
     if (c == '-' || c == '+' || c == 'N' || c == 'I' || std::isdigit(static_cast<unsigned char>(c)))
       while (end < text.size() && (std::isalnum(static_cast<unsigned char>(text[end])) ||
                                    text[end] == '-' || text[end] == '+' || text[end] == '.'))
         ++end;
+    if (end == i) {
+      in_string = c == '"';
+      out += c;
+      ++i;
+      continue;
+    }
     const std::string token = text.substr(i, end - i);
     bool quote = token == "NaN" || token == "Infinity" || token == "-Infinity";
-    if (!quote && !token.empty() && token != "-") {
+    if (!quote) {
       char* stop = nullptr;
       const double v = std::strtod(token.c_str(), &stop);
       quote = *stop == '\0' && !std::isfinite(v);
@@ -49,14 +54,10 @@ std::string quote_non_finite(const std::string& text, std::vector<std::size_t>& 
     if (quote) {
       shifts.push_back(i);
       out += '"' + token + '"';
-      i = end;
-    } else if (end > i) {
-      out += token;
-      i = end;
     } else {
-      out += c;
-      ++i;
+      out += token;
     }
+    i = end;
   }
   return out;
 }
@@ -80,6 +81,8 @@ json parse_json(const std::string& text, const std::string& path) {
     if (colon != std::string::npos) reason = reason.substr(colon + 2);
     throw bad_input("JSON syntax error at column " + std::to_string(pos.column) + ": " + reason,
                     {.file = path, .line = pos.line});
+  } catch (const json::exception& e) {
+    throw bad_input(std::string("JSON error: ") + e.what(), {.file = path});
   }
 }
 
@@ -100,7 +103,7 @@ std::string describe(const json& j) {
 struct FeatureReader {
   const std::string& path;
   MapFeature proto;  // kind, id, name, height, source_index
-  std::string part;  // "polygon 2 of MultiPolygon: " for a MultiPolygon's part
+  std::string part;  // "polygon 2 of the MultiPolygon: " for a MultiPolygon's part
 
   [[noreturn]] void fail(const std::string& what) const {
     throw bad_input(part + what, feature_location(path, proto));
@@ -218,7 +221,8 @@ void read_feature(const json& f, std::int64_t index, const std::string& path, Pa
   r.proto.kind = kind_of(props, r);
   if (props.contains("name") && props["name"].is_string())
     r.proto.name = props["name"].get<std::string>();
-  const bool blocks = r.proto.kind == FeatureKind::building || r.proto.kind == FeatureKind::obstacle;
+  const bool blocks =
+      r.proto.kind == FeatureKind::building || r.proto.kind == FeatureKind::obstacle;
   if (blocks && props.contains("height") && !props["height"].is_null()) {
     const json& h = props["height"];
     std::optional<double> metres;
@@ -236,6 +240,7 @@ void read_feature(const json& f, std::int64_t index, const std::string& path, Pa
     MapFeature feature = r.proto;
     feature.polygon = r.polygon(coords, "coordinates");
     out.features.push_back(std::move(feature));
+    out.parts.emplace_back();
     return;
   }
   if (!coords.is_array() || coords.empty())
@@ -246,6 +251,7 @@ void read_feature(const json& f, std::int64_t index, const std::string& path, Pa
     MapFeature feature = r.proto;
     feature.polygon = r.polygon(coords[k], "coordinates[" + std::to_string(k) + "]");
     out.features.push_back(std::move(feature));
+    out.parts.push_back(r.part);
   }
 }
 

@@ -87,6 +87,16 @@ std::optional<Point2> find_meet(const Ring2& a, const Ring2& b, bool same) {
   return std::nullopt;
 }
 
+bool collinear(const Ring2& r) {
+  Point2 far = r[0];
+  for (const Point2& p : r)
+    if ((p - r[0]).squaredNorm() > (far - r[0]).squaredNorm()) far = p;
+  const Point2 d = far - r[0];
+  for (const Point2& p : r)
+    if (std::abs(cross(d, p - r[0])) > 1e-12 * d.squaredNorm()) return false;
+  return true;
+}
+
 std::optional<Point2> find_spike(const Ring2& r) {
   for (std::size_t i = 0, n = r.size(); i < n; ++i) {
     const Point2 in = r[i] - r[(i + n - 1) % n], out = r[(i + 1) % n] - r[i];
@@ -95,25 +105,24 @@ std::optional<Point2> find_spike(const Ring2& r) {
   return std::nullopt;
 }
 
-std::optional<site_map_detail::PolygonFault> ring_fault(const Ring2& ring, const std::string& name) {
+std::optional<site_map_detail::PolygonFault> ring_fault(const Ring2& ring,
+                                                        const std::string& name) {
   BPolygon alone;
   alone.outer() = to_bg(ring);
   bg::correct(alone);
   bg::validity_failure_type failure = bg::no_failure;
   if (bg::is_valid(alone, failure)) return std::nullopt;
+  if (collinear(ring))
+    return site_map_detail::PolygonFault{name + " has zero area (its vertices are collinear)", {}};
   // A bow-tie has zero signed area, so correct() cannot orient it and is_valid()
   // blames the orientation: look for the crossing first.
   if (failure == bg::failure_self_intersections || failure == bg::failure_wrong_orientation) {
     if (auto at = find_meet(ring, ring, true))
       return site_map_detail::PolygonFault{name + " intersects itself (self-intersection)", at};
-    if (failure == bg::failure_wrong_orientation) failure = bg::failure_wrong_topological_dimension;
   }
   switch (failure) {
     case bg::failure_few_points:
       return site_map_detail::PolygonFault{name + " has fewer than 3 distinct vertices", {}};
-    case bg::failure_wrong_topological_dimension:
-      return site_map_detail::PolygonFault{name + " has zero area (its vertices are collinear)",
-                                           {}};
     case bg::failure_spikes:
       return site_map_detail::PolygonFault{
           name + " has a spike (an edge doubles back along the one before it)", find_spike(ring)};

@@ -18,6 +18,9 @@ struct ParsedMap {
   /// Rings without the closing vertex and without consecutive duplicates, each
   /// with at least three distinct vertices; coordinates as in the file.
   std::vector<MapFeature> features;
+  /// Parallel to features: "polygon 2 of the MultiPolygon: " for a part of a
+  /// multi-polygon feature, "" otherwise; prefixes its geometry faults.
+  std::vector<std::string> parts;
   std::vector<std::string> warnings;
   /// OSM: coordinates are always lon/lat, and a feature whose geometry is invalid
   /// is skipped with a warning rather than failing the read.

@@ -103,7 +103,8 @@ std::string read_file(const std::string& path) {
   if (std::filesystem::is_directory(path, ec))
     throw bad_input("cannot read site map: it is a directory", {.file = path});
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw bad_input(std::string("cannot open site map: ") + std::strerror(errno), {.file = path});
+  if (!in)
+    throw bad_input(std::string("cannot open site map: ") + std::strerror(errno), {.file = path});
   std::ostringstream text;
   text << in.rdbuf();
   if (in.bad()) throw bad_input("cannot read site map: read error", {.file = path});
@@ -151,9 +152,12 @@ void project_to_local(std::vector<MapFeature>& features, const MapProjection& pr
                           " is not a WGS84 longitude/latitude in degrees (the map is read as "
                           "wgs84; use --crs local for metres)",
                       feature_location(path, feature));
+  });
+  for_each_vertex(features, [&](const MapFeature& feature, Point2& p) {
     const Point2 local = projection.to_local(p);
     if (!std::isfinite(local.x()) || !std::isfinite(local.y()))
-      throw bad_input("coordinate " + format_point(p) + " cannot be projected",
+      throw bad_input("coordinate " + format_point(p) +
+                          " is too far from the map's centre to project to a local frame",
                       feature_location(path, feature));
     p = local;
   });
@@ -164,13 +168,14 @@ void project_to_local(std::vector<MapFeature>& features, const MapProjection& pr
 void check_features(ParsedMap& parsed, const MapProjection& projection, const std::string& path) {
   std::vector<MapFeature> kept;
   kept.reserve(parsed.features.size());
-  for (MapFeature& feature : parsed.features) {
+  for (std::size_t i = 0; i < parsed.features.size(); ++i) {
+    MapFeature& feature = parsed.features[i];
     const std::optional<PolygonFault> fault = check_and_orient(feature.polygon);
     if (!fault) {
       kept.push_back(std::move(feature));
       continue;
     }
-    std::string what = fault->what;
+    std::string what = parsed.parts[i] + fault->what;
     if (fault->at) what += " near " + format_point(projection.to_input(*fault->at));
     if (!parsed.lenient_geometry) throw bad_input(what, feature_location(path, feature));
     parsed.warnings.push_back(located(feature_location(path, feature), what + "; skipped"));
@@ -199,7 +204,9 @@ SiteMap read_site_map(const std::string& path, const SiteMapReadOptions& options
   const std::string text = read_file(path);
   ParsedMap parsed = looks_like_xml(text) ? parse_osm(text, path) : parse_geojson(text, path);
   if (parsed.features.empty())
-    throw bad_input("the map has no Polygon or MultiPolygon features", {.file = path});
+    throw bad_input("the map has no Polygon or MultiPolygon features (in OSM XML: no closed "
+                    "building or barrier ways, no building multipolygons)",
+                    {.file = path});
 
   Bounds input_bounds;
   for_each_vertex(parsed.features, [&](const MapFeature&, Point2& p) { input_bounds.add(p); });

@@ -62,7 +62,8 @@ class OsmReader {
         nodes_[id] = lat && lon ? Point2(*lon, *lat) : Point2(nan, nan);
       } else if (name == "way") {
         NodeIds& refs = ways_[id];
-        for (const pugi::xml_node nd : e.children("nd")) refs.push_back(nd.attribute("ref").as_llong());
+        for (const pugi::xml_node nd : e.children("nd"))
+          refs.push_back(nd.attribute("ref").as_llong());
       } else if (name == "relation" && tag(e, "type") == "multipolygon" && is_building(e)) {
         for (const pugi::xml_node m : e.children("member"))
           if (std::string_view(m.attribute("type").value()) == "way" &&
@@ -93,6 +94,7 @@ class OsmReader {
         if (auto ring = resolve(refs, proto)) {
           proto.polygon.outer = std::move(*ring);
           out_.features.push_back(std::move(proto));
+          out_.parts.emplace_back();
         }
       } else if (tag(e, "type") == "multipolygon" && is_building(e)) {
         proto.kind = FeatureKind::building;
@@ -207,10 +209,13 @@ class OsmReader {
       }
       holder->holes.push_back(std::move(*ring));
     }
-    for (Polygon2& p : polygons) {
+    for (std::size_t k = 0; k < polygons.size(); ++k) {
       MapFeature feature = proto;
-      feature.polygon = std::move(p);
+      feature.polygon = std::move(polygons[k]);
       out_.features.push_back(std::move(feature));
+      out_.parts.push_back(polygons.size() > 1 ? "polygon " + std::to_string(k) +
+                                                     " of the multipolygon: "
+                                               : "");
     }
   }
 
@@ -232,7 +237,8 @@ ParsedMap parse_osm(const std::string& text, const std::string& path) {
                     {.file = path, .line = pos.line});
   }
   const pugi::xml_node osm = doc.child("osm");
-  if (!osm) throw bad_input("not an OpenStreetMap XML file (no <osm> root element)", {.file = path});
+  if (!osm)
+    throw bad_input("not an OpenStreetMap XML file (no <osm> root element)", {.file = path});
   ParsedMap out;
   out.always_wgs84 = true;
   out.lenient_geometry = true;

@@ -108,6 +108,12 @@ TEST_P(EngineReport, MetricsRecordTimesUnitsAndWorkerLanes) {
   EXPECT_GE(report.jobs[fail].metrics.thread, 0);
   EXPECT_EQ(report.jobs[skipped].metrics.thread, -1);
   EXPECT_EQ(report.jobs[skipped].metrics.wall_time_s, 0.0);
+
+  RunOptions options;
+  options.measure_cpu_time = false;
+  const RunReport unmeasured = engine.run(graph, options);
+  EXPECT_EQ(unmeasured.jobs[spin].metrics.cpu_time_s, 0.0);
+  EXPECT_GE(unmeasured.jobs[spin].metrics.wall_time_s, 0.03);
 }
 
 INSTANTIATE_TEST_SUITE_P(Threads, EngineReport, kThreadCounts, threads_name);

@@ -1,6 +1,7 @@
 // Point file variants built byte by byte: PLY in both byte orders, with elements in any
 // order and list properties; PCD binary with skipped fields and binary_compressed (LZF);
 // XYZ separators and comments.
+#include <limits>
 #include <string>
 
 #include "point_io_test_support.hpp"
@@ -22,9 +23,10 @@ PointReadResult read_bytes(const std::string& name, const std::string& bytes,
 TEST(PointIoPly, BigEndianMixedTypes) {
   Bytes b;
   b.big_endian = true;
-  b.text("ply\nformat binary_big_endian 1.0\ncomment mixed types\nelement vertex 3\n"
-         "property double x\nproperty float32 y\nproperty int16 z\nproperty uchar intensity\n"
-         "property float nx\nproperty float ny\nproperty float nz\nend_header\n");
+  b.text(
+      "ply\nformat binary_big_endian 1.0\ncomment mixed types\nelement vertex 3\n"
+      "property double x\nproperty float32 y\nproperty int16 z\nproperty uchar intensity\n"
+      "property float nx\nproperty float ny\nproperty float nz\nend_header\n");
   const double xs[] = {1.5, -2.25, 1e10};
   const float ys[] = {0.1f, -7.5f, 3.25e-7f};
   const std::int16_t zs[] = {-3, 7, 32767};
@@ -46,16 +48,31 @@ TEST(PointIoPly, BigEndianMixedTypes) {
 
 TEST(PointIoPly, BinaryFaceBeforeVertexAndListsAfter) {
   Bytes b;
-  b.text("ply\nformat binary_little_endian 1.0\nelement face 2\n"
-         "property list uchar int vertex_indices\nproperty uchar flags\n"
-         "element vertex 2\nproperty float x\nproperty float y\nproperty float z\n"
-         "property float confidence\nproperty uchar red\nproperty uchar green\n"
-         "property uchar blue\nproperty float scalar_intensity\n"
-         "element edge 1\nproperty list ushort uint pair\nend_header\n");
+  b.text(
+      "ply\nformat binary_little_endian 1.0\nelement face 2\n"
+      "property list uchar int vertex_indices\nproperty uchar flags\n"
+      "element vertex 2\nproperty float x\nproperty float y\nproperty float z\n"
+      "property float confidence\nproperty uchar red\nproperty uchar green\n"
+      "property uchar blue\nproperty float scalar_intensity\n"
+      "element edge 1\nproperty list ushort uint pair\nend_header\n");
   b.put<std::uint8_t>(3).put(0).put(1).put(2).put<std::uint8_t>(9);
   b.put<std::uint8_t>(4).put(0).put(1).put(2).put(3).put<std::uint8_t>(1);
-  b.put(1.0f).put(2.0f).put(3.0f).put(0.5f).put<std::uint8_t>(255).put<std::uint8_t>(0).put<std::uint8_t>(7).put(10.0f);
-  b.put(4.0f).put(5.0f).put(6.0f).put(0.9f).put<std::uint8_t>(1).put<std::uint8_t>(2).put<std::uint8_t>(3).put(20.0f);
+  b.put(1.0f)
+      .put(2.0f)
+      .put(3.0f)
+      .put(0.5f)
+      .put<std::uint8_t>(255)
+      .put<std::uint8_t>(0)
+      .put<std::uint8_t>(7)
+      .put(10.0f);
+  b.put(4.0f)
+      .put(5.0f)
+      .put(6.0f)
+      .put(0.9f)
+      .put<std::uint8_t>(1)
+      .put<std::uint8_t>(2)
+      .put<std::uint8_t>(3)
+      .put(20.0f);
   b.put<std::uint16_t>(2).put<std::uint32_t>(0).put<std::uint32_t>(1);
   const PointCloud c = read_bytes("face.ply", b.data).cloud;
   ASSERT_EQ(c.size(), 2u);
@@ -67,8 +84,9 @@ TEST(PointIoPly, BinaryFaceBeforeVertexAndListsAfter) {
 
 TEST(PointIoPly, BinaryVertexWithListProperty) {
   Bytes b;
-  b.text("ply\nformat binary_little_endian 1.0\nelement vertex 3\nproperty float x\n"
-         "property list uchar float extras\nproperty float y\nproperty float z\nend_header\n");
+  b.text(
+      "ply\nformat binary_little_endian 1.0\nelement vertex 3\nproperty float x\n"
+      "property list uchar float extras\nproperty float y\nproperty float z\nend_header\n");
   b.put(1.0f).put<std::uint8_t>(2).put(9.0f).put(9.0f).put(2.0f).put(3.0f);
   b.put(4.0f).put<std::uint8_t>(0).put(5.0f).put(6.0f);
   b.put(7.0f).put<std::uint8_t>(1).put(9.0f).put(8.0f).put(9.0f);
@@ -80,22 +98,30 @@ TEST(PointIoPly, BinaryVertexWithListProperty) {
 }
 
 TEST(PointIoPly, EveryScalarTypeName) {
-  for (const char* type : {"char", "uchar", "short", "ushort", "int", "uint", "float", "double",
-                           "int8", "uint8", "int16", "uint16", "int32", "uint32", "float32",
-                           "float64"}) {
+  for (const char* type :
+       {"char", "uchar", "short", "ushort", "int", "uint", "float", "double", "int8", "uint8",
+        "int16", "uint16", "int32", "uint32", "float32", "float64"}) {
     SCOPED_TRACE(type);
     const std::string t = type;
     Bytes b;
     b.text("ply\nformat binary_little_endian 1.0\nelement vertex 1\nproperty " + t +
            " x\nproperty float y\nproperty float z\nend_header\n");
-    if (t == "char" || t == "int8") b.put<std::int8_t>(100);
-    else if (t == "uchar" || t == "uint8") b.put<std::uint8_t>(100);
-    else if (t == "short" || t == "int16") b.put<std::int16_t>(100);
-    else if (t == "ushort" || t == "uint16") b.put<std::uint16_t>(100);
-    else if (t == "int" || t == "int32") b.put<std::int32_t>(100);
-    else if (t == "uint" || t == "uint32") b.put<std::uint32_t>(100);
-    else if (t == "float" || t == "float32") b.put(100.0f);
-    else b.put(100.0);
+    if (t == "char" || t == "int8")
+      b.put<std::int8_t>(100);
+    else if (t == "uchar" || t == "uint8")
+      b.put<std::uint8_t>(100);
+    else if (t == "short" || t == "int16")
+      b.put<std::int16_t>(100);
+    else if (t == "ushort" || t == "uint16")
+      b.put<std::uint16_t>(100);
+    else if (t == "int" || t == "int32")
+      b.put<std::int32_t>(100);
+    else if (t == "uint" || t == "uint32")
+      b.put<std::uint32_t>(100);
+    else if (t == "float" || t == "float32")
+      b.put(100.0f);
+    else
+      b.put(100.0);
     b.put(1.0f).put(2.0f);
     EXPECT_EQ(read_bytes("t.ply", b.data).cloud.point(0), Eigen::Vector3f(100, 1, 2));
   }
@@ -122,8 +148,9 @@ TEST(PointIoPly, AsciiFaceFirstCrlfAndNormalAliases) {
 
 TEST(PointIoPly, DropInvalidCountsNaNPoints) {
   Bytes b;
-  b.text("ply\nformat binary_little_endian 1.0\nelement vertex 4\nproperty float x\n"
-         "property float y\nproperty float z\nend_header\n");
+  b.text(
+      "ply\nformat binary_little_endian 1.0\nelement vertex 4\nproperty float x\n"
+      "property float y\nproperty float z\nend_header\n");
   const float nan = std::numeric_limits<float>::quiet_NaN();
   const float inf = std::numeric_limits<float>::infinity();
   b.put(1.0f).put(1.0f).put(1.0f).put(nan).put(0.0f).put(0.0f);
@@ -133,20 +160,19 @@ TEST(PointIoPly, DropInvalidCountsNaNPoints) {
   EXPECT_EQ(r.cloud.x, (std::vector<float>{1.0f, 2.0f}));
 }
 
-std::string pcd_head(const std::string& fields, const std::string& size,
-                     const std::string& type, const std::string& count, std::size_t n,
-                     const std::string& data) {
+std::string pcd_head(const std::string& fields, const std::string& size, const std::string& type,
+                     const std::string& count, std::size_t n, const std::string& data) {
   const std::string pts = std::to_string(n);
-  return "# .PCD v0.7 - Point Cloud Data file format\nVERSION .7\nFIELDS " + fields +
-         "\nSIZE " + size + "\nTYPE " + type + "\nCOUNT " + count + "\nWIDTH " + pts +
+  return "# .PCD v0.7 - Point Cloud Data file format\nVERSION .7\nFIELDS " + fields + "\nSIZE " +
+         size + "\nTYPE " + type + "\nCOUNT " + count + "\nWIDTH " + pts +
          "\nHEIGHT 1\nVIEWPOINT 1 2 3 1 0 0 0\nPOINTS " + pts + "\nDATA " + data + "\n";
 }
 
 TEST(PointIoPcd, BinarySkipsPaddingRgbAndMultiCountFields) {
   Bytes b;
   b.text(pcd_head("x y z _ rgb intensity normal_x normal_y normal_z curvature fpfh",
-                  "8 4 4 1 4 2 4 4 4 4 4", "F F F U F U F F F F F", "1 1 1 4 1 1 1 1 1 1 3",
-                  2, "binary"));
+                  "8 4 4 1 4 2 4 4 4 4 4", "F F F U F U F F F F F", "1 1 1 4 1 1 1 1 1 1 3", 2,
+                  "binary"));
   for (int i = 0; i < 2; ++i) {
     b.put(0.25 + i).put(2.0f * i).put(-3.0f).put<std::uint32_t>(0xdeadbeef).put(1.0f);
     b.put<std::uint16_t>(static_cast<std::uint16_t>(1000 + i)).put(0.0f).put(1.0f).put(0.0f);
@@ -256,7 +282,7 @@ TEST(PointIoPcd, CompressedRoundtripWithFarReferences) {
     cloud.ny[i] = cloud.ny[i % 75];
     cloud.nz[i] = 1.0f;
   }
-  const std::vector<float>* fields[] = {&cloud.x, &cloud.y, &cloud.z, &cloud.intensity,
+  const std::vector<float>* fields[] = {&cloud.x,  &cloud.y,  &cloud.z, &cloud.intensity,
                                         &cloud.nx, &cloud.ny, &cloud.nz};
   Bytes soa;
   for (const auto* f : fields) {
@@ -266,8 +292,8 @@ TEST(PointIoPcd, CompressedRoundtripWithFarReferences) {
   const std::string lzf = lzf_compress(raw);
   ASSERT_LT(lzf.size(), raw.size());
   Bytes b;
-  b.text(pcd_head("x y z intensity normal_x normal_y normal_z", "4 4 4 4 4 4 4",
-                  "F F F F F F F", "1 1 1 1 1 1 1", cloud.size(), "binary_compressed"));
+  b.text(pcd_head("x y z intensity normal_x normal_y normal_z", "4 4 4 4 4 4 4", "F F F F F F F",
+                  "1 1 1 1 1 1 1", cloud.size(), "binary_compressed"));
   b.put(static_cast<std::uint32_t>(lzf.size())).put(static_cast<std::uint32_t>(raw.size()));
   test::expect_same(read_bytes("c.pcd", b.data + lzf).cloud, cloud);
 }

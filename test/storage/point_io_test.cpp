@@ -118,11 +118,11 @@ std::string roundtrip_name(const ::testing::TestParamInfo<PointIoRoundtrip::Para
          (normals ? "_normals" : "");
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    PointIo, PointIoRoundtrip,
-    ::testing::Combine(::testing::Values("ply", "pcd", "xyz"), ::testing::Bool(),
-                       ::testing::Bool(), ::testing::Bool()),
-    roundtrip_name);
+INSTANTIATE_TEST_SUITE_P(PointIo, PointIoRoundtrip,
+                         ::testing::Combine(::testing::Values("ply", "pcd", "xyz"),
+                                            ::testing::Bool(), ::testing::Bool(),
+                                            ::testing::Bool()),
+                         roundtrip_name);
 
 TEST(PointIoWrite, HeadersStateCountAndLayout) {
   test::TempDir dir;
@@ -138,10 +138,10 @@ TEST(PointIoWrite, HeadersStateCountAndLayout) {
 
   write_points(dir.file("a.pcd"), cloud, {.binary = false});
   const std::string pcd = slurp(dir.file("a.pcd"));
-  for (const char* line : {"\nVERSION 0.7\n", "\nFIELDS x y z intensity normal_x normal_y normal_z\n",
-                           "\nSIZE 4 4 4 4 4 4 4\n", "\nTYPE F F F F F F F\n", "\nWIDTH 10\n",
-                           "\nHEIGHT 1\n", "\nVIEWPOINT 0 0 0 1 0 0 0\n", "\nPOINTS 10\n",
-                           "\nDATA ascii\n"}) {
+  for (const char* line :
+       {"\nVERSION 0.7\n", "\nFIELDS x y z intensity normal_x normal_y normal_z\n",
+        "\nSIZE 4 4 4 4 4 4 4\n", "\nTYPE F F F F F F F\n", "\nWIDTH 10\n", "\nHEIGHT 1\n",
+        "\nVIEWPOINT 0 0 0 1 0 0 0\n", "\nPOINTS 10\n", "\nDATA ascii\n"}) {
     EXPECT_NE(pcd.find(line), std::string::npos) << line;
   }
 }
@@ -200,8 +200,9 @@ TEST(PointIoWrite, FailedWriteLeavesNoFileBehind) {
 
   // The target is a directory: the rename fails and the temporary file goes away.
   fs::create_directory(dir.file("taken.pcd"));
-  EXPECT_TRUE(throws_bad_input([&] { write_points(dir.file("taken.pcd"), random_cloud(5, true, false)); },
-                               {"taken.pcd", "cannot rename"}));
+  EXPECT_TRUE(
+      throws_bad_input([&] { write_points(dir.file("taken.pcd"), random_cloud(5, true, false)); },
+                       {"taken.pcd", "cannot rename"}));
   EXPECT_EQ(listing(dir.path()), std::vector<std::string>{"taken.pcd"});
   EXPECT_TRUE(fs::is_empty(dir.file("taken.pcd")));
 }
@@ -233,7 +234,8 @@ TEST(PointIoWrite, ChunkMismatchesAreRejected) {
   PointCloud broken = random_cloud(3, false, false);
   broken.y.pop_back();
   EXPECT_TRUE(throws_bad_input([&] { write_points(path, broken); }, {"m.pcd", "inconsistent"}));
-  EXPECT_TRUE(throws_bad_input([&] { write_points(path, PointCloud{}); }, {"m.pcd", "no points to write"}));
+  EXPECT_TRUE(
+      throws_bad_input([&] { write_points(path, PointCloud{}); }, {"m.pcd", "no points to write"}));
   EXPECT_TRUE(listing(dir.path()).empty());
 }
 

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <bit>
+#include <cmath>
 #include <cstdint>
 #include <cstring>
 #include <initializer_list>
@@ -28,7 +29,8 @@ template <class F>
     const std::string msg = e.what();
     for (const auto part : parts) {
       if (msg.find(part) == std::string::npos) {
-        return ::testing::AssertionFailure() << "message \"" << msg << "\" lacks \"" << part << "\"";
+        return ::testing::AssertionFailure()
+               << "message \"" << msg << "\" lacks \"" << part << "\"";
       }
     }
     return ::testing::AssertionSuccess() << msg;

@@ -53,7 +53,7 @@ TEST_P(SiteMapFault, NamesFeatureAndFaultAndExitsTwo) {
 }
 
 INSTANTIATE_TEST_SUITE_P(
-    Fixtures, SiteMapFault,
+    SiteMapFixtures, SiteMapFault,
     ::testing::Values(
         Fault{"bad_self_intersection.geojson", "feature 1 (id bowtie)",
               "outer ring intersects itself (self-intersection) near (5, 5)"},
@@ -93,11 +93,12 @@ class SiteMapInlineFault : public ::testing::TestWithParam<InlineFault> {};
 TEST_P(SiteMapInlineFault, NamesFeatureAndFault) {
   test::TempDir dir;
   const std::string path = dir.file("map.geojson");
-  test::write_text(path,
-                   std::string(R"({"type":"FeatureCollection","features":[
-{"type":"Feature","properties":{"kind":"site"},"geometry":{"type":"Polygon","coordinates":[[[-50,-50],[50,-50],[50,50],[-50,50],[-50,-50]]]}},
-{"type":"Feature","id":"x","properties":{"kind":"building"},"geometry":)") +
-                       GetParam().geometry + "}]}");
+  const std::string site =
+      R"({"type":"Feature","properties":{"kind":"site"},"geometry":{"type":"Polygon",)"
+      R"("coordinates":[[[-50,-50],[50,-50],[50,50],[-50,50],[-50,-50]]]}})";
+  test::write_text(path, R"({"type":"FeatureCollection","features":[)" + site +
+                             R"(,{"type":"Feature","id":"x","properties":{"kind":"building"},)"
+                             R"("geometry":)" + GetParam().geometry + "}]}");
   const std::string message = read_error(path);
   EXPECT_NE(message.find("feature 1 (id x): "), std::string::npos) << message;
   EXPECT_NE(message.find(GetParam().what), std::string::npos) << message;
@@ -105,26 +106,39 @@ TEST_P(SiteMapInlineFault, NamesFeatureAndFault) {
 }
 
 INSTANTIATE_TEST_SUITE_P(
-    Geometry, SiteMapInlineFault,
+    SiteMapGeometry, SiteMapInlineFault,
     ::testing::Values(
         InlineFault{"HoleCrossingOuter",
-                    R"({"type":"Polygon","coordinates":[[[0,0],[10,0],[10,10],[0,10],[0,0]],[[5,5],[15,5],[15,8],[5,8],[5,5]]]})",
+                    R"({"type":"Polygon","coordinates":[[[0,0],[10,0],[10,10],[0,10],[0,0]],)"
+                    R"([[5,5],[15,5],[15,8],[5,8],[5,5]]]})",
                     "hole 1 crosses the outer ring near (10, 5)"},
         InlineFault{"HolesCrossingEachOther",
-                    R"({"type":"Polygon","coordinates":[[[0,0],[20,0],[20,20],[0,20],[0,0]],[[2,2],[8,2],[8,8],[2,8],[2,2]],[[6,6],[12,6],[12,12],[6,12],[6,6]]]})",
-                    "its rings intersect each other"},
+                    R"({"type":"Polygon","coordinates":[[[0,0],[20,0],[20,20],[0,20],[0,0]],)"
+                    R"([[2,2],[8,2],[8,8],[2,8],[2,2]],[[6,6],[12,6],[12,12],[6,12],[6,6]]]})",
+                    "its rings intersect each other near (8, 6)"},
         InlineFault{"NestedTooDeep",
                     R"({"type":"Polygon","coordinates":[[[[0,0],[1,0],[1,1],[0,0]]]]})",
                     "coordinates[0][0][0] is an array where a number belongs"},
         InlineFault{"HoleWithSelfIntersection",
-                    R"({"type":"Polygon","coordinates":[[[0,0],[20,0],[20,20],[0,20],[0,0]],[[2,2],[8,8],[8,2],[2,8],[2,2]]]})",
+                    R"({"type":"Polygon","coordinates":[[[0,0],[20,0],[20,20],[0,20],[0,0]],)"
+                    R"([[2,2],[8,8],[8,2],[2,8],[2,2]]]})",
                     "hole 1 intersects itself (self-intersection) near (5, 5)"},
         InlineFault{"Collinear",
                     R"({"type":"Polygon","coordinates":[[[0,0],[5,0],[10,0],[0,0]]]})",
-                    "outer ring"},
+                    "outer ring has zero area"},
+        InlineFault{"Spike",
+                    R"({"type":"Polygon","coordinates":)"
+                    R"([[[0,0],[10,0],[10,10],[10,20],[10,10],[0,10],[0,0]]]})",
+                    "outer ring has a spike (an edge doubles back along the one before it) near "
+                    "(10, 20)"},
         InlineFault{"MultiPolygonPart",
-                    R"({"type":"MultiPolygon","coordinates":[[[[0,0],[1,0],[1,1],[0,0]]],[[[0,0],[1,0],[1,1]]]]})",
+                    R"({"type":"MultiPolygon","coordinates":[[[[0,0],[1,0],[1,1],[0,0]]],)"
+                    R"([[[0,0],[1,0],[1,1]]]]})",
                     "polygon 1 of the MultiPolygon: outer ring is not closed"},
+        InlineFault{"MultiPolygonPartGeometry",
+                    R"({"type":"MultiPolygon","coordinates":[[[[0,0],[1,0],[1,1],[0,0]]],)"
+                    R"([[[0,0],[10,10],[10,0],[0,10],[0,0]]]]})",
+                    "polygon 1 of the MultiPolygon: outer ring intersects itself"},
         InlineFault{"UnknownGeometryType", R"({"type":"Polgon","coordinates":[]})",
                     "unknown geometry type 'Polgon'"}),
     [](const ::testing::TestParamInfo<InlineFault>& info) { return info.param.name; });

@@ -24,9 +24,11 @@ class OsmWriter {
   OsmWriter() {
     xml_ << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
          << "<osm version=\"0.6\" generator=\"CGImap 0.8.10 (1234 spike-07.openstreetmap.org)\" "
-            "copyright=\"OpenStreetMap and contributors\" attribution=\"http://www.openstreetmap.org/"
-            "copyright\" license=\"http://opendatacommons.org/licenses/odbl/1-0/\">\n"
-         << " <bounds minlat=\"42.3550\" minlon=\"-71.1000\" maxlat=\"42.3700\" maxlon=\"-71.0800\"/>\n";
+            "copyright=\"OpenStreetMap and contributors\" "
+            "attribution=\"http://www.openstreetmap.org/copyright\" "
+            "license=\"http://opendatacommons.org/licenses/odbl/1-0/\">\n"
+         << " <bounds minlat=\"42.3550\" minlon=\"-71.1000\" maxlat=\"42.3700\" "
+            "maxlon=\"-71.0800\"/>\n";
   }
 
   // A way through new nodes at the given points (metres); closed repeats the first.
@@ -53,7 +55,8 @@ class OsmWriter {
                 std::map<std::string, std::string> tags) {
     tags["type"] = "multipolygon";
     relations_ << "  <relation id=\"" << next_relation_++ << "\" visible=\"true\" version=\"4\" "
-               << "changeset=\"9002\" timestamp=\"2022-01-02T03:04:05Z\" user=\"mapper\" uid=\"77\">\n";
+               << "changeset=\"9002\" timestamp=\"2022-01-02T03:04:05Z\" user=\"mapper\" "
+                  "uid=\"77\">\n";
     for (const auto& [ref, role] : members)
       relations_ << "   <member type=\"way\" ref=\"" << ref << "\" role=\"" << role << "\"/>\n";
     tags_to(relations_, tags);
@@ -209,7 +212,9 @@ TEST(SiteMapOsm, LoadsAGeneratedCampusExport) {
   double east = 0;
   for (int i = 19; i < 300; i += 20) east = std::max(east, 19 * 60 + 25 + (i % 7) * 3.0);
   const double width = east + 30 + 2 * 50;
-  EXPECT_NEAR(site[0]->polygon.outer[1].x() - site[0]->polygon.outer[0].x(), width, 0.05);
+  // The generator's metres scale longitude at each node's own latitude, which is
+  // not a planar frame: across 900 m of latitude it differs by 1e-4 from a true one.
+  EXPECT_NEAR(site[0]->polygon.outer[1].x() - site[0]->polygon.outer[0].x(), width, width * 1e-4);
 }
 
 TEST(SiteMapOsm, IncompleteDataIsSkippedWithAWarning) {
@@ -253,7 +258,8 @@ TEST(SiteMapOsm, InvalidBuildingIsSkippedNotFatal) {
 TEST(SiteMapOsm, XmlSyntaxErrorNamesTheLineAndLocalCrsIsRefused) {
   test::TempDir dir;
   const std::string path = dir.file("broken.osm");
-  test::write_text(path, "<?xml version=\"1.0\"?>\n<osm version=\"0.6\">\n <node id=\"1\" lat=\"1\"\n</osm>\n");
+  test::write_text(path, "<?xml version=\"1.0\"?>\n<osm version=\"0.6\">\n"
+                         " <node id=\"1\" lat=\"1\"\n</osm>\n");
   try {
     read_site_map(path);
     FAIL() << "expected an error";

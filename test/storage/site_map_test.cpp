@@ -101,8 +101,10 @@ TEST(SiteMapGeoJson, SkipsPointsAndLinesWithAWarning) {
   const std::string path = dir.file("mixed.geojson");
   test::write_text(path, collection({
       rect_feature("building", "b", 0, 0, 10, 10),
-      R"({"type":"Feature","id":"gate","properties":{},"geometry":{"type":"Point","coordinates":[1,2]}})",
-      R"({"type":"Feature","properties":{"kind":"obstacle"},"geometry":{"type":"LineString","coordinates":[[0,0],[5,5]]}})",
+      R"({"type":"Feature","id":"gate","properties":{},)"
+      R"("geometry":{"type":"Point","coordinates":[1,2]}})",
+      R"({"type":"Feature","properties":{"kind":"obstacle"},)"
+      R"("geometry":{"type":"LineString","coordinates":[[0,0],[5,5]]}})",
       R"({"type":"Feature","properties":{"kind":"building"},"geometry":null})"}));
   const SiteMap map = read_site_map(path);
   ASSERT_EQ(map.warnings.size(), 3u);
@@ -131,8 +133,10 @@ TEST(SiteMapGeoJson, MultiPolygonBecomesOneFeaturePerPolygonWithNumericId) {
 TEST(SiteMapGeoJson, HeightThatIsNotANumberIsIgnoredWithAWarning) {
   test::TempDir dir;
   const std::string path = dir.file("h.geojson");
-  test::write_text(path, collection({rect_feature("building", "a", 0, 0, 10, 10, R"(,"height":"tall")"),
-                                     rect_feature("building", "b", 20, 0, 30, 10, R"(,"height":"12.5m")")}));
+  test::write_text(path, collection({rect_feature("building", "a", 0, 0, 10, 10,
+                                                  R"(,"height":"tall")"),
+                                     rect_feature("building", "b", 20, 0, 30, 10,
+                                                  R"(,"height":"12.5m")")}));
   const SiteMap map = read_site_map(path);
   EXPECT_FALSE(by_id(map, "a").height);
   EXPECT_DOUBLE_EQ(*by_id(map, "b").height, 12.5);

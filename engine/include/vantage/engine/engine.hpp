@@ -117,6 +117,10 @@ struct RunOptions {
   /// through a temporary file renamed at the end (never a partial file). A path that
   /// cannot be created throws a BadInput Error before any job runs.
   std::string trace_path;
+  /// Per-job CPU time (JobMetrics::cpu_time_s) costs two clock_gettime(
+  /// CLOCK_THREAD_CPUTIME_ID) system calls per job, about 3 us each on some virtual
+  /// machines: turn it off for graphs of many microsecond-sized jobs.
+  bool measure_cpu_time = true;
 };
 
 class JobGraph {

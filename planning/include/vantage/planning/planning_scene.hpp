@@ -62,6 +62,9 @@ class PlanningScene {
 
   /// True when a robot centred at p fits in free space.
   bool is_free(const Point2& p) const;
+  /// Whether the open segment p-q crosses no blocking segment (q may lie on one: the
+  /// test stops a hair short of it).
+  bool line_of_sight(const Point2& p, const Point2& q) const;
   /// Indices of the blocking segments that may come within `radius` of p (an R-tree
   /// box query: a superset; callers test the exact distance). Replaces `out`.
   void segments_near(const Point2& p, double radius, std::vector<std::uint32_t>& out) const;

@@ -10,6 +10,8 @@
 //   score = new_length + overlap_weight * overlap_length.
 // Not thread-safe; pure functions of their arguments.
 #include <cstddef>
+#include <functional>
+#include <optional>
 #include <vector>
 
 #include "vantage/planning/interval_set.hpp"
@@ -51,6 +53,26 @@ std::vector<CoverStep> replay_cover(const std::vector<Candidate>& candidates,
 std::vector<CoverStep> prune_redundant(const std::vector<Candidate>& candidates,
                                        const std::vector<CoverStep>& steps,
                                        std::size_t edge_count, const CoverOptions& options);
+
+/// Proposes a new candidate that images every piece of `must_see` (or none); `key`
+/// seeds its random choices. Called from several threads at once.
+using ReplacementSampler =
+    std::function<std::optional<Candidate>(const std::vector<EdgePiece>& must_see, std::uint64_t key)>;
+
+/// 2-for-1 exchange local search after the greedy: while some candidate images
+/// everything that only two of the chosen views image, it replaces both (as long as the
+/// overlap rule still holds). Candidates come from the pool first, then from `sample`
+/// (appended to `candidates`) for at most `sampled_pairs` pairs per pass, those with
+/// the least to replace. Pairs are views that image a common edge. Returns the views
+/// in greedy order.
+std::vector<CoverStep> exchange_pairs(std::vector<Candidate>& candidates,
+                                      const std::vector<CoverStep>& steps,
+                                      std::size_t edge_count, const CoverOptions& options,
+                                      const ReplacementSampler& sample = {},
+                                      std::size_t sampled_pairs = 128);
+
+/// Whether the candidate images all of `piece`.
+bool images(const Candidate& candidate, const EdgePiece& piece);
 
 /// The union of the steps' newly covered pieces, one IntervalSet per edge.
 std::vector<IntervalSet> covered_sets(const std::vector<CoverStep>& steps,

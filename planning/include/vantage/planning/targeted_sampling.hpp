@@ -18,6 +18,7 @@
 // Deterministic: every uncovered piece draws from its own generator seeded by (seed,
 // piece index), whatever the thread count.
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 #include "vantage/planning/constraints.hpp"
@@ -31,6 +32,8 @@ struct TargetedOptions {
   int tries = 64;         ///< samples of a target's region before trying densely
   int dense_tries = 2048; ///< samples before the chunk is declared unreachable
   int keep = 2;           ///< candidates kept per target
+  int exchange_tries = 4096;  ///< samples per pair of views in the exchange search
+  std::size_t exchange_pairs = 128;  ///< pairs sampled per exchange pass
   /// Names the bad field ("targeted.chunk", ...) in a BadInput Error.
   void validate() const;
 };
@@ -40,6 +43,14 @@ struct TargetedBatch {
   std::vector<EdgePiece> unreachable;  ///< chunks that no valid position images
   std::size_t targets = 0;             ///< target points sampled
 };
+
+/// A candidate that images every piece of `must_see`, drawn in the visibility region of
+/// the longest piece's midpoint (as above) and checked against the scanner constraints
+/// before its visibility is computed; none after `tries` samples. For the exchange
+/// local search (set_cover.hpp). Thread-safe.
+std::optional<Candidate> sample_covering(const PlanningScene& scene, const ScannerModel& model,
+                                         const std::vector<EdgePiece>& must_see, int tries,
+                                         std::uint64_t seed);
 
 /// Runs in parallel over the pieces (tbb::parallel_for, in the caller's arena).
 TargetedBatch targeted_candidates(const PlanningScene& scene, const ScannerModel& model,

@@ -38,7 +38,9 @@ struct InitialViewConfig {
   double min_gain = 0.01;      ///< metres; the cover stops when no view adds more
   int targeted_rounds = 3;     ///< rounds of targeted resampling (0: the seed's method)
   TargetedOptions targeted;
-  bool prune = true;           ///< drop views the others make redundant
+  /// After the cover: drop views the others make redundant and replace pairs of views
+  /// by one candidate where possible (set_cover.hpp).
+  bool improve = true;
   SegmentSearch search = SegmentSearch::rtree;  ///< `all`: the brute-force baseline
 
   /// Throws a BadInput Error naming the field (e.g. "samples", "scanner.fov").

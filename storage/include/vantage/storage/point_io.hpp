@@ -9,6 +9,7 @@
 // - PLY: the `vertex` element (other elements, list properties included, are skipped)
 //   with scalar properties x, y, z (required), intensity or scalar_intensity, and
 //   nx ny nz or normal_x normal_y normal_z; any scalar type; other properties skipped.
+//   In ascii files each item of an element is one line.
 // - PCD (VERSION .5 to .7 or none): fields x y z, intensity, normal_x normal_y
 //   normal_z; other fields (rgb, curvature, `_` padding, COUNT > 1) skipped. Points are
 //   returned as stored: VIEWPOINT is parsed but not applied.

@@ -34,7 +34,9 @@ struct MapFeature {
   std::optional<double> height;   ///< metres, for buildings and obstacles
   std::string id;                 ///< the feature's id in the source file, if any
   std::string name;               ///< its name property (regions), if any
-  std::int64_t source_index = 0;  ///< 0-based index of the feature in the source file
+  /// 0-based index of the feature in the source file (OSM: among its ways and
+  /// relations); what errors and warnings name as "feature N".
+  std::int64_t source_index = 0;
   /// True for a feature the reader made rather than read: the automatic site
   /// (id "auto-site", source_index -1) when the map has no `site` feature.
   bool generated = false;
@@ -45,7 +47,8 @@ struct MapFrame {
   enum class Crs { local_metres, wgs84 };
   Crs crs = Crs::local_metres;
   /// For wgs84: the longitude/latitude (degrees) of the local frame's origin; the
-  /// projection is PROJ's transverse Mercator centred there.
+  /// projection is PROJ's transverse Mercator centred there (MapProjection,
+  /// site_projection.hpp, converts both ways).
   double origin_lon = 0, origin_lat = 0;
 };
 /// "local" or "wgs84", the spelling of the CLI's --crs flag.
