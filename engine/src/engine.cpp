@@ -72,11 +72,12 @@ RunReport Engine::run(JobGraph& graph, const RunOptions& options) {
   std::optional<detail::TraceFile> trace;
   if (!options.trace_path.empty()) trace.emplace(options.trace_path);
 
-  auto state = std::make_shared<detail::RunState>(
-      detail::RunState::Arenas{&impl_->cpu, &impl_->io, impl_->cpu_threads, impl_->io_threads}, options);
-  state->start(graph);
-  state->wait(options);
-  RunReport report = state->take_report();
+  detail::RunState state(
+      detail::RunState::Arenas{&impl_->cpu, &impl_->io, impl_->cpu_threads, impl_->io_threads},
+      options);
+  state.start(graph);
+  state.wait(options);
+  RunReport report = state.take_report();
   if (trace) trace->commit(report, impl_->cpu_threads, impl_->io_threads);
   return report;
 }

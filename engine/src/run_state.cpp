@@ -6,8 +6,26 @@
 
 #include "vantage/engine/error.hpp"
 
+#if defined(__SANITIZE_THREAD__)
+#include <sanitizer/tsan_interface.h>
+#endif
+
 namespace vantage::detail {
 namespace {
+
+// libtbb is not built with ThreadSanitizer, which therefore cannot see that
+// arena.enqueue() orders everything the launching thread did before the task runs.
+// These annotations tell it, per job, so that TSan reports only real races.
+void handoff_release([[maybe_unused]] JobState* job) {
+#if defined(__SANITIZE_THREAD__)
+  __tsan_release(job);
+#endif
+}
+void handoff_acquire([[maybe_unused]] JobState* job) {
+#if defined(__SANITIZE_THREAD__)
+  __tsan_acquire(job);
+#endif
+}
 
 double thread_cpu_seconds() {
   timespec ts{};
@@ -50,8 +68,8 @@ void check_deps(const JobSpec& spec, std::size_t graph_size) {
   for (JobId dep : spec.deps) {
     if (dep >= graph_size) {
       throw bad_input("depends on job " + std::to_string(dep) +
-                          ", which is not in the graph (" + std::to_string(graph_size) +
-                          " jobs)",
+                          ", which is not in the graph (graph size " +
+                          std::to_string(graph_size) + ")",
                       ErrorLocation{.job = spec.name});
     }
   }
@@ -128,6 +146,7 @@ void RunState::resolve_locked(JobState& job, Todo& todo, Launches& launches) {
     device_busy_ = true;
   }
   job.launched = true;
+  ++in_flight_;
   launches.push_back(&job);
 }
 
@@ -153,7 +172,7 @@ void RunState::drain_locked(Todo& todo, Launches& launches) {
     }
     job->dependents = {};
   }
-  if (done_locked()) done_cv_.notify_all();
+  if (idle_locked()) done_cv_.notify_all();
 }
 
 void RunState::release_device_locked(Todo& todo, Launches& launches) {
@@ -165,16 +184,23 @@ void RunState::release_device_locked(Todo& todo, Launches& launches) {
       continue;
     }
     next->launched = true;  // the device stays busy, now with `next`
+    ++in_flight_;
     launches.push_back(next);
     return;
   }
   device_busy_ = false;
 }
 
+// Safe without the lock: jobs in `launches` are counted in flight but not enqueued
+// yet, so run() cannot return (and destroy this state) before the last enqueue.
 void RunState::launch(const Launches& launches) {
   for (JobState* job : launches) {
     tbb::task_arena& arena = job->resource == ResourceClass::cpu ? *arenas_.cpu : *arenas_.io;
-    arena.enqueue([self = shared_from_this(), job] { self->execute(*job); });
+    handoff_release(job);
+    arena.enqueue([this, job] {
+      handoff_acquire(job);
+      execute(*job);
+    });
   }
 }
 
@@ -227,13 +253,15 @@ void RunState::execute(JobState& job) {
   {
     std::lock_guard lock(mu_);
     drain_locked(todo, launches);
+    --in_flight_;  // after this, only `launches` may keep this task using the state
+    if (idle_locked()) done_cv_.notify_all();
   }
   launch(launches);
 }
 
 void RunState::wait(const RunOptions& options) {
   std::unique_lock lock(mu_);
-  const auto done = [this] { return done_locked(); };
+  const auto done = [this] { return idle_locked(); };
   if (!options.on_progress) {
     done_cv_.wait(lock, done);
     return;

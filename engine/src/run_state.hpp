@@ -6,17 +6,19 @@
 // Locking: everything marked "guarded" is only touched with `mu` held. A JobState is
 // reached through a stable pointer (std::deque never moves its elements), but the
 // deque itself is only indexed with `mu` held, because submit() may grow it.
-// A RunState is shared (shared_ptr) by run() and every task it enqueues, so a worker
-// that is still returning from its last task never touches freed memory.
+// Lifetime: run() owns the RunState and destroys it on return. Every enqueued task is
+// counted in `in_flight_` until its last touch of the state, and run() waits for the
+// count to reach zero as well as for every job to finish: nothing of a run (its
+// state, the jobs' exceptions) outlives run() or dies on a worker thread.
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
 #include <cstdint>
 #include <deque>
 #include <exception>
-#include <memory>
 #include <mutex>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <tbb/task_arena.h>
@@ -50,7 +52,7 @@ struct JobState {
 /// Throws BadInput naming the job when one of spec.deps is not below graph_size.
 void check_deps(const JobSpec& spec, std::size_t graph_size);
 
-class RunState : public std::enable_shared_from_this<RunState> {
+class RunState {
  public:
   struct Arenas {
     tbb::task_arena* cpu;
@@ -88,7 +90,7 @@ class RunState : public std::enable_shared_from_this<RunState> {
   void launch(const Launches& launches);
   void execute(JobState& job);
   ProgressSnapshot snapshot_locked() const;
-  bool done_locked() const { return finished_ == jobs_.size(); }
+  bool idle_locked() const { return finished_ == jobs_.size() && in_flight_ == 0; }
 
   Arenas arenas_;
   CancellationToken token_;
@@ -100,6 +102,7 @@ class RunState : public std::enable_shared_from_this<RunState> {
   std::condition_variable done_cv_;
   std::deque<JobState> jobs_;             // guarded (indexing)
   std::size_t finished_ = 0;              // guarded
+  std::size_t in_flight_ = 0;             // tasks launched and not yet done; guarded
   bool device_busy_ = false;              // guarded
   std::deque<JobState*> device_queue_;    // ready device jobs; guarded
   std::exception_ptr first_error_;        // guarded

@@ -221,7 +221,7 @@ TEST(EngineGraph, AddRejectsAnUnknownDependency) {
   } catch (const Error& e) {
     EXPECT_EQ(e.kind(), ErrorKind::BadInput);
     EXPECT_EQ(e.where().job, "second");
-    EXPECT_EQ(e.detail(), "depends on job 5, which is not in the graph (1 jobs)");
+    EXPECT_EQ(e.detail(), "depends on job 5, which is not in the graph (graph size 1)");
   }
   EXPECT_EQ(graph.size(), 1u);
 }

@@ -150,7 +150,7 @@ TEST_P(EngineSubmit, SubmitWithUnknownDependencyFailsTheSubmitter) {
   ASSERT_EQ(report.jobs.size(), 1u);
   EXPECT_EQ(report.jobs[0].outcome, JobOutcome::failed);
   EXPECT_EQ(report.jobs[0].error,
-            "job 'ghost_child': depends on job 42, which is not in the graph (1 jobs)");
+            "job 'ghost_child': depends on job 42, which is not in the graph (graph size 1)");
 }
 
 INSTANTIATE_TEST_SUITE_P(Threads, EngineSubmit, kThreadCounts, threads_name);

@@ -6,6 +6,7 @@
 #include <random>
 #include <thread>
 
+#include "point_io_test_support.hpp"
 #include "test_support.hpp"
 #include "vantage/engine/error.hpp"
 #include "vantage/storage/scan_store.hpp"
@@ -13,6 +14,7 @@
 namespace vantage {
 namespace {
 
+using test::expect_same;
 using test::TempDir;
 
 PointCloud random_cloud(std::size_t n, unsigned seed, bool intensity, bool normals) {
@@ -33,17 +35,6 @@ PointCloud random_cloud(std::size_t n, unsigned seed, bool intensity, bool norma
     }
   }
   return c;
-}
-
-void expect_same(const PointCloud& a, const PointCloud& b) {
-  ASSERT_EQ(a.size(), b.size());
-  EXPECT_EQ(a.x, b.x);
-  EXPECT_EQ(a.y, b.y);
-  EXPECT_EQ(a.z, b.z);
-  EXPECT_EQ(a.intensity, b.intensity);
-  EXPECT_EQ(a.nx, b.nx);
-  EXPECT_EQ(a.ny, b.ny);
-  EXPECT_EQ(a.nz, b.nz);
 }
 
 template <class F>

@@ -178,7 +178,9 @@ class Engine {
   /// Runs every job of `graph` (and those submitted while running) in dependency
   /// order, independent jobs in parallel. A job that throws fails; its dependents
   /// are skipped, other jobs still run. Never throws for a job's failure: see
-  /// RunReport::rethrow_if_failed().
+  /// RunReport::rethrow_if_failed(). Throws only for the run itself: a trace path that
+  /// cannot be created (BadInput, before any job runs) or written (Runtime), a call
+  /// while a run is in progress (Runtime), or what on_progress threw.
   RunReport run(JobGraph& graph, const RunOptions& options = {});
 
   /// Runs `fn` inside the cpu arena (for parallel loops outside a graph) and returns
