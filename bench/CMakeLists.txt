@@ -11,6 +11,14 @@ if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/engine_bench.cpp")
   vantage_bench(engine vantage::engine)
 endif()
 
+if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/roadmap_bench.cpp")
+  vantage_bench(roadmap vantage::planning)
+endif()
+
+if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/plan_views_bench.cpp")
+  vantage_bench(plan_views vantage::planning)
+endif()
+
 # The store benchmark compares against PCL's binary PCD. PCL's CMake config drags in
 # VTK, whose Debian config needs MPI targets; only pcl_common and pcl_io are used, so
 # they are found directly.
@@ -23,4 +31,20 @@ if(PCL_INCLUDE_DIR AND PCL_COMMON_LIBRARY AND PCL_IO_LIBRARY)
   target_link_libraries(store_bench PRIVATE ${PCL_IO_LIBRARY} ${PCL_COMMON_LIBRARY})
 else()
   message(STATUS "PCL not found: bench/store_bench is not built")
+endif()
+
+# Voxel integration against OctoMap's insertPointCloud (liboctomap-dev).
+find_package(octomap QUIET)
+if(octomap_FOUND AND EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/voxel_bench.cpp")
+  vantage_bench(voxel vantage::mapping TBB::tbb)
+  target_include_directories(voxel_bench SYSTEM PRIVATE ${OCTOMAP_INCLUDE_DIRS})
+  target_link_libraries(voxel_bench PRIVATE ${OCTOMAP_LIBRARIES})
+else()
+  message(STATUS "OctoMap not found: bench/voxel_bench is not built")
+endif()
+if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/nbv_bench.cpp")
+  vantage_bench(nbv vantage::planning TBB::tbb)
+endif()
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/tour_bench.cpp)
+  vantage_bench(tour vantage::planning TBB::tbb)
 endif()

@@ -4,8 +4,8 @@
 // courtyard), some rotated, with small recesses cut into long facades (the seed's
 // "small, recessed areas", section 4.1), plus a few lawns that are keep-outs. With the
 // defaults: several hundred buildings and about 5,000 vertices on 0.8 km x 0.8 km.
-// The site is the bounding box grown by 15 m, marked "auto-site" (not a wall), as the
-// map reader generates it.
+// The site is the bounding box grown by 15 m, marked generated (not a wall), as the
+// map reader makes it for a map without a site feature.
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -131,7 +131,8 @@ inline SiteMap make_campus(const CampusOptions& opt = {}) {
   site.kind = FeatureKind::site;
   site.polygon.outer = box_ring(-m, -m, opt.cols * opt.cell + m, opt.rows * opt.cell + m);
   site.id = "auto-site";
-  site.source_index = index;
+  site.generated = true;
+  site.source_index = -1;
   map.features.push_back(std::move(site));
   return map;
 }

@@ -27,6 +27,11 @@ void add_global_options(CLI::App& app, GlobalOptions& globals) {
 void register_commands(CLI::App& app, GlobalOptions& globals) {
   register_store_commands(app, globals);
   register_map_command(app, globals);
+  register_integrate_command(app, globals);
+  register_nbv_command(app, globals);
+  register_path_command(app, globals);
+  register_plan_views_command(app, globals);
+  register_tour_command(app, globals);
 }
 
 int run_selected(CLI::App& app, const GlobalOptions& globals) {

@@ -29,5 +29,10 @@ int run_selected(CLI::App& app, const GlobalOptions& globals);
 // One per command file.
 void register_store_commands(CLI::App& app, const GlobalOptions& globals);
 void register_map_command(CLI::App& app, const GlobalOptions& globals);
+void register_integrate_command(CLI::App& app, const GlobalOptions& globals);
+void register_nbv_command(CLI::App& app, const GlobalOptions& globals);
+void register_path_command(CLI::App& app, const GlobalOptions& globals);
+void register_plan_views_command(CLI::App& app, const GlobalOptions& globals);
+void register_tour_command(CLI::App& app, const GlobalOptions& globals);
 
 }  // namespace vantage::cli

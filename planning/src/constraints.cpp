@@ -19,10 +19,11 @@ double wrap_pi(double a) {  // into (-pi, pi]
   return a <= -kPi ? a + 2 * kPi : a;
 }
 
-void check(bool ok, const char* field, double value, const char* rule) {
-  if (!ok)
-    throw bad_input(std::string("scanner.") + field + " = " + std::to_string(value) +
-                    " is out of range: " + rule);
+void check(bool ok, const char* field, double value, const char* rule, bool angle = false) {
+  if (ok) return;
+  std::string shown = std::to_string(value);
+  if (angle) shown += " rad (" + std::to_string(value * 180 / kPi) + " deg)";
+  throw bad_input(std::string("scanner.") + field + " = " + shown + " is out of range: " + rule);
 }
 
 }  // namespace
@@ -33,9 +34,9 @@ void ScannerModel::validate() const {
   check(std::isfinite(max_range) && max_range > min_range, "max_range", max_range,
         "must be finite and larger than min_range");
   check(max_grazing > 0 && max_grazing <= kPi / 2, "max_grazing", max_grazing,
-        "must be in (0, 90] degrees");
-  check(fov > 0 && fov <= 2 * kPi, "fov", fov, "must be in (0, 360] degrees");
-  check(std::isfinite(heading), "heading", heading, "must be finite");
+        "must be in (0, 90] degrees", true);
+  check(fov > 0 && fov <= 2 * kPi, "fov", fov, "must be in (0, 360] degrees", true);
+  check(std::isfinite(heading), "heading", heading, "must be finite", true);
 }
 
 ScanWindow scan_window(const Point2& p, const BoundaryEdge& edge, const ScannerModel& m) {

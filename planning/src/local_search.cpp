@@ -4,8 +4,6 @@
 // piecemeal; replacing two views by one candidate that images everything only they
 // image keeps the coverage and saves a view.
 #include <algorithm>
-#include <cstdio>
-#include <cstdlib>
 #include <map>
 #include <optional>
 #include <unordered_map>
@@ -164,7 +162,6 @@ std::vector<CoverStep> exchange_pairs(std::vector<Candidate>& cands,
       state.replace(p.a, p.b, c);
       improved = true;
     }
-    if (getenv("DBG")) { int np=0,nf=0; for (auto& p: props) { np += p.pool.has_value(); nf += p.fresh.has_value(); } fprintf(stderr, "pass %d pairs %zu pool %d fresh %d sel %zu\n", pass, props.size(), np, nf, state.selection().size()); }
     if (!improved) break;
   }
   return greedy_order(cands, state.selection(), edge_count, options);

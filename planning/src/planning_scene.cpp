@@ -162,7 +162,7 @@ PlanningScene::PlanningScene(const SiteMap& map, double robot_radius, double sit
     switch (mf.kind) {
       case FeatureKind::site: {
         ix.sites.push_back(normalized(mf.polygon));
-        const bool wall = mf.id != "auto-site";
+        const bool wall = !mf.generated && mf.id != "auto-site";
         if (wall) {
           add_ring_edges(ix.sites.back().outer, fi, false, true);
           for (const Ring2& h : ix.sites.back().holes) add_ring_edges(h, fi, false, true);

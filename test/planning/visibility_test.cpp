@@ -126,8 +126,9 @@ TEST(Visibility, AgreesWithDenseBruteForceOnRandomMaps) {
   struct Case {
     double min_range, max_range, grazing_deg, fov_deg;
   };
-  const Case cases[] = {{0, 1000, 90, 360}, {1, 15, 70, 360}, {2, 25, 60, 200}, {0.5, 10, 80, 90}};
+  const Case cases[] = {{0, 1000, 90, 360}, {1, 15, 70, 360}, {2, 25, 60, 200}, {0.5, 20, 80, 120}};
   double worst = 0;
+  int compared = 0;
   for (std::uint64_t seed = 1; seed <= 6; ++seed) {
     const SiteMap map = test::random_map(seed);
     const PlanningScene scene(map, 0.3, 100);
@@ -141,13 +142,16 @@ TEST(Visibility, AgreesWithDenseBruteForceOnRandomMaps) {
       m.fov = c.fov_deg * kDeg;
       m.heading = uh(rng) * kDeg;
       int tested = 0;
-      while (tested < 3) {
+      while (tested < 5) {
         const Point2 p(ux(rng), uy(rng));
         if (!scene.is_free(p)) continue;
         ++tested;
         const double exact = total_length(scanned_boundary(scene, p, m));
         const double brute = test::brute_force_scanned(scene, p, m);
-        if (brute < 5) continue;  // too little in view for a relative comparison
+        // 5 cm samples misplace each interval end by up to 2.5 cm: compare where at
+        // least 20 m are in view.
+        if (brute < 20) continue;
+        ++compared;
         const double rel = std::abs(exact - brute) / brute;
         worst = std::max(worst, rel);
         EXPECT_LT(rel, 0.005) << "seed " << seed << " at " << p.transpose() << ": sweep " << exact
@@ -155,7 +159,9 @@ TEST(Visibility, AgreesWithDenseBruteForceOnRandomMaps) {
       }
     }
   }
-  std::printf("worst relative difference to brute force: %.4f%%\n", 100 * worst);
+  std::printf("%d comparisons, worst relative difference to brute force: %.4f%%\n", compared,
+              100 * worst);
+  EXPECT_GE(compared, 60);
 }
 
 TEST(Visibility, RayDistanceFindsTheNearestWall) {

@@ -6,7 +6,8 @@
 // Boundary: every ring edge of buildings and obstacles (holes included) and, when the
 // map has an explicit `site` feature, the site outline (the seed's hallway walls are the
 // site boundary and are covered in its Fig. 5). A generated site box (no `site` feature,
-// or the reader's id "auto-site") is neither boundary nor a wall. Keep-outs do not block
+// or the reader's MapFeature::generated one, id "auto-site") is neither boundary nor
+// a wall. Keep-outs do not block
 // sight and are not boundary.
 //
 // Free space: inside the site, outside obstacles and keep-outs, and at least the robot

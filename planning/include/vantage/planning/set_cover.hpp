@@ -69,7 +69,7 @@ std::vector<CoverStep> exchange_pairs(std::vector<Candidate>& candidates,
                                       const std::vector<CoverStep>& steps,
                                       std::size_t edge_count, const CoverOptions& options,
                                       const ReplacementSampler& sample = {},
-                                      std::size_t sampled_pairs = 128);
+                                      std::size_t sampled_pairs = 256);
 
 /// Whether the candidate images all of `piece`.
 bool images(const Candidate& candidate, const EdgePiece& piece);

@@ -33,7 +33,7 @@ struct TargetedOptions {
   int dense_tries = 2048; ///< samples before the chunk is declared unreachable
   int keep = 2;           ///< candidates kept per target
   int exchange_tries = 4096;  ///< samples per pair of views in the exchange search
-  std::size_t exchange_pairs = 128;  ///< pairs sampled per exchange pass
+  std::size_t exchange_pairs = 256;  ///< pairs sampled per exchange pass
   /// Names the bad field ("targeted.chunk", ...) in a BadInput Error.
   void validate() const;
 };

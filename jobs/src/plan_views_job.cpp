@@ -1,0 +1,86 @@
+#include "vantage/jobs/plan_views_job.hpp"
+
+#include <unistd.h>
+
+#include <atomic>
+#include <filesystem>
+#include <fstream>
+
+#include "vantage/engine/error.hpp"
+#include "vantage/planning/plan_output.hpp"
+#include "vantage/storage/site_projection.hpp"
+
+namespace vantage::jobs {
+
+namespace {
+
+// Text to `path` through a temporary beside it and a rename: never a partial file.
+void write_atomically(const std::string& path, const std::string& text) {
+  static std::atomic<int> counter{0};
+  const std::string tmp =
+      path + ".tmp." + std::to_string(::getpid()) + "." + std::to_string(counter++);
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    out << text;
+    out.flush();
+    if (!out) {
+      std::error_code ec;
+      std::filesystem::remove(tmp, ec);
+      throw runtime_failure("cannot write " + path, ErrorLocation{path});
+    }
+  }
+  std::error_code ec;
+  std::filesystem::rename(tmp, path, ec);
+  if (ec) {
+    std::filesystem::remove(tmp, ec);
+    throw runtime_failure("cannot write " + path + ": " + ec.message(), ErrorLocation{path});
+  }
+}
+
+}  // namespace
+
+PlanViewsResult plan_views(Engine& engine, const PlanViewsRequest& request,
+                           const RunOptions& options) {
+  request.planner.validate();
+  SiteMapReadOptions read = request.read;
+  if (request.site_margin_from_range) read.site_margin = request.planner.scanner.max_range;
+  read.validate();
+
+  PlanViewsResult result;
+  JobGraph graph;
+  const JobId read_job = graph.add("read map", ResourceClass::io, {}, [&](JobContext& ctx) {
+    ctx.throw_if_cancelled();
+    result.map = read_site_map(request.map_path, read);
+  });
+  const JobId plan_job =
+      graph.add("plan views", ResourceClass::cpu, {read_job}, [&](JobContext& ctx) {
+        planning::PlanHooks hooks;
+        hooks.cancelled = [&ctx] { return ctx.cancelled(); };
+        hooks.add_done = [&ctx](std::uint64_t n) { ctx.add_done(n); };
+        hooks.set_total = [&ctx](std::uint64_t n) { ctx.set_total(n); };
+        result.plan = planning::plan_initial_views(result.map, request.planner, hooks);
+      });
+  if (!request.views_path.empty() || !request.svg_path.empty()) {
+    graph.add("write views", ResourceClass::io, {plan_job}, [&](JobContext& ctx) {
+      ctx.throw_if_cancelled();
+      if (!request.views_path.empty()) {
+        const MapProjection projection(result.map.frame);
+        write_atomically(request.views_path, planning::views_geojson(result.plan, projection));
+      }
+      if (!request.svg_path.empty()) {
+        try {
+          write_atomically(request.svg_path, planning::plan_svg(result.map, result.plan));
+        } catch (...) {  // all outputs or none
+          std::error_code ec;
+          if (!request.views_path.empty()) std::filesystem::remove(request.views_path, ec);
+          throw;
+        }
+      }
+    });
+  }
+  result.report = engine.run(graph, options);
+  result.report.rethrow_if_failed();
+  return result;
+}
+
+}  // namespace vantage::jobs

@@ -1,0 +1,128 @@
+#pragma once
+// Next-best view from the three-state voxel model (seed section 5).
+//
+// Candidates are ground-plane cells inside the 2-D free space (PlanningScene::is_free:
+// site minus obstacles and keep-outs, minus the robot radius) at the scanner's height.
+// Targets are frontier voxels (unseen with a seen-empty face neighbour). The seed's
+// tally: the ray from a target's centre to a candidate's centre counts for that
+// candidate when it passes
+//  - the occlusion constraint: every voxel the closed segment touches, except the two
+//    endpoint voxels, is seen-empty (an occupied or an unseen one blocks it; a segment
+//    through a voxel edge or corner touches every voxel sharing it), and
+//  - the range constraint: min_range <= length <= max_range,
+//  - and, when enabled, the grazing-angle constraint: the angle between the ray and the
+//    surface normal estimated at the target (the direction that best separates its
+//    unseen from its seen-empty neighbours, seed section 5) is at most max_grazing;
+//    with grazing_weight each ray counts cos(angle) in the weighted gain instead.
+// Score (seed section 5, "a weighted sum"): with W the weighted gain and Wmax its best,
+//   score = W + Wmax * (overlap_weight * O + localization_weight * L
+//                       - travel_weight * d / diagonal),
+// O the fraction of the seen surface (occupied voxels with an empty face neighbour)
+// visible from the candidate, L a coverage map's value in [0, 1] at the candidate, d the
+// straight-line distance from `from`, diagonal that of the volume's ground box.
+// Termination: done when no candidate would resolve min_gain targets.
+//
+// Coordinates: voxel indices of the volume; a voxel (i, j, k) has its centre at
+// (index + 0.5) * voxel_size in the world frame (metres). Everything is deterministic:
+// ties go to the lowest candidate index; weighted sums are integers (1e-6 units).
+#include <Eigen/Core>
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <vector>
+
+#include "vantage/mapping/png_image.hpp"
+#include "vantage/mapping/voxel_grid.hpp"
+#include "vantage/storage/site_map.hpp"
+
+namespace vantage::planning {
+
+class PlanningScene;
+using mapping::DenseVolume;
+using mapping::Index3;
+
+struct NbvConfig {
+  double min_range = 1.0;        ///< metres
+  double max_range = 100.0;      ///< metres (the seed's scanner)
+  double scanner_height = 1.5;   ///< metres above z = 0; candidates sit in that voxel layer
+  double max_grazing = 1.5707963267948966;  ///< radians; pi/2 = constraint off
+  bool grazing_weight = false;   ///< weight rays by cos(grazing) instead of rejecting
+  double overlap_weight = 0;     ///< >= 0
+  double travel_weight = 0;      ///< >= 0
+  double localization_weight = 0;  ///< >= 0
+  std::optional<Point2> from;    ///< current position (world, metres) for the travel term
+  std::int64_t min_gain = 10;    ///< terminate below this many targets
+  int candidate_step = 1;        ///< use every n-th ground cell in x and y
+  /// Names the bad field; throws a BadInput Error.
+  void validate() const;
+  bool grazing_on() const noexcept { return grazing_weight || max_grazing < 1.5707963267948966; }
+};
+
+/// Per-candidate tallies: count (rays passing every hard constraint) and the weighted
+/// gain in 1e-6 units (count * 1e6 without grazing_weight).
+struct Tally {
+  std::vector<std::int64_t> count;
+  std::vector<std::int64_t> weighted;
+};
+
+/// The candidate layer index of `config.scanner_height`.
+int candidate_layer(const DenseVolume& volume, const NbvConfig& config);
+
+/// Free-space ground cells of the volume's x-y box at `layer` (parallel over rows).
+std::vector<Index3> nbv_candidates(const PlanningScene& scene, const DenseVolume& volume, int layer,
+                                   int step = 1);
+
+/// Seen surface: occupied voxels with a seen-empty face neighbour (overlap targets).
+std::vector<Index3> seen_surface(const DenseVolume& volume);
+
+/// The seed's loops as written: every target, every candidate, the whole ray traced,
+/// then the constraints checked. The reference for tally_fast.
+Tally tally_brute_force(const DenseVolume& volume, const std::vector<Index3>& targets,
+                        const std::vector<Index3>& candidates, const NbvConfig& config,
+                        bool grazing = true);
+
+/// The same tallies, fast: candidates within range only (a disk on the candidate
+/// layer), rays stopped at their first blocking voxel, endpoint neighbourhoods shared
+/// by all rays of a target or candidate, parallel over targets in the caller's arena.
+/// `cancelled` is polled between tasks (a Cancelled Error when it returns true).
+Tally tally_fast(const DenseVolume& volume, const std::vector<Index3>& targets,
+                 const std::vector<Index3>& candidates, const NbvConfig& config, bool grazing = true,
+                 const std::function<bool()>& cancelled = {});
+
+/// Localization preference in [0, 1] at a ground position (seed section 5: GPS or WiFi
+/// coverage maps from the simulator or the localization module).
+using CoverageMap = std::function<double(const Point2&)>;
+
+/// GPS sky view from building heights: the mean over `azimuths` directions of
+/// 1 - sin(elevation of the highest building edge seen), antenna at `antenna_height`
+/// (metres); buildings without a height count as `default_height`.
+CoverageMap gps_sky_view(const SiteMap& map, double antenna_height = 1.5,
+                         double default_height = 10.0, int azimuths = 36);
+
+struct NbvResult {
+  bool found = false;  ///< at least one candidate
+  bool done = false;   ///< best gain < min_gain: terminate
+  std::size_t best = 0;
+  Index3 best_voxel = Index3::Zero();
+  Eigen::Vector3d best_position = Eigen::Vector3d::Zero();  ///< world, metres
+  std::int64_t gain = 0;      ///< targets the best candidate resolves
+  std::int64_t max_gain = 0;  ///< over all candidates
+  double score = 0;
+  std::size_t frontier = 0, candidates = 0;
+  Tally tally;
+  std::vector<double> scores;
+};
+
+/// One decision: frontier, tally (fast, or brute force), constraints, score.
+NbvResult next_best_view(const DenseVolume& volume, const std::vector<Index3>& candidates,
+                         const NbvConfig& config, const CoverageMap& localization = {},
+                         bool brute_force = false, const std::function<bool()>& cancelled = {});
+
+/// Seed Fig. 14: the candidate layer seen from above, one cell per voxel, `scale`
+/// pixels each, north up: unseen yellow (green inside a building footprint), occupied
+/// black, empty white, earlier scan positions red, the chosen view orange.
+mapping::RgbImage nbv_figure(const DenseVolume& volume, int layer, const SiteMap* map,
+                             const std::vector<Eigen::Vector3d>& scan_positions,
+                             const std::optional<Eigen::Vector3d>& chosen, int scale = 0);
+
+}  // namespace vantage::planning

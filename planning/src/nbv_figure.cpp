@@ -1,0 +1,65 @@
+// Seed Fig. 14: the voxel map projected on the ground plane.
+#include <algorithm>
+#include <cmath>
+
+#include "vantage/planning/nbv.hpp"
+
+namespace vantage::planning {
+
+namespace {
+
+bool in_ring(const Ring2& ring, const Point2& p) {
+  bool in = false;
+  for (std::size_t i = 0, j = ring.size() - 1; i < ring.size(); j = i++) {
+    const Point2 &a = ring[i], &b = ring[j];
+    if ((a.y() > p.y()) != (b.y() > p.y()) && p.x() < (b.x() - a.x()) * (p.y() - a.y()) / (b.y() - a.y()) + a.x())
+      in = !in;
+  }
+  return in;
+}
+
+bool in_footprint(const SiteMap& map, const Point2& p) {
+  for (const MapFeature& f : map.features) {
+    if (f.kind != FeatureKind::building || !in_ring(f.polygon.outer, p)) continue;
+    if (std::none_of(f.polygon.holes.begin(), f.polygon.holes.end(), [&](const Ring2& h) { return in_ring(h, p); }))
+      return true;
+  }
+  return false;
+}
+
+}  // namespace
+
+mapping::RgbImage nbv_figure(const DenseVolume& v, int layer, const SiteMap* map,
+                             const std::vector<Eigen::Vector3d>& scan_positions,
+                             const std::optional<Eigen::Vector3d>& chosen, int scale) {
+  const int nx = v.dims.x(), ny = v.dims.y();
+  if (scale <= 0) scale = std::max(1, 600 / std::max(nx, ny));
+  mapping::RgbImage img(nx * scale, ny * scale);
+  std::vector<std::uint32_t> cell(static_cast<std::size_t>(nx) * ny);
+  for (int y = 0; y < ny; ++y)
+    for (int x = 0; x < nx; ++x) {
+      const Index3 i(v.origin.x() + x, v.origin.y() + y, layer);
+      std::uint32_t c = 0xFFFF00;  // unseen: yellow
+      switch (v.at(i)) {
+        case mapping::VoxelState::occupied: c = 0x000000; break;
+        case mapping::VoxelState::empty: c = 0xFFFFFF; break;
+        case mapping::VoxelState::unseen:
+          if (map && in_footprint(*map, {(i.x() + 0.5) * v.voxel_size, (i.y() + 0.5) * v.voxel_size})) c = 0x00A000;
+          break;
+      }
+      cell[static_cast<std::size_t>(y) * nx + x] = c;
+    }
+  auto mark = [&](const Eigen::Vector3d& p, std::uint32_t color) {
+    const int x = static_cast<int>(std::floor(p.x() / v.voxel_size)) - v.origin.x();
+    const int y = static_cast<int>(std::floor(p.y() / v.voxel_size)) - v.origin.y();
+    if (x >= 0 && y >= 0 && x < nx && y < ny) cell[static_cast<std::size_t>(y) * nx + x] = color;
+  };
+  for (const auto& p : scan_positions) mark(p, 0xFF0000);
+  if (chosen) mark(*chosen, 0xFF8000);
+  for (int py = 0; py < img.height; ++py)
+    for (int px = 0; px < img.width; ++px)
+      img.put(px, py, cell[static_cast<std::size_t>(ny - 1 - py / scale) * nx + px / scale]);
+  return img;
+}
+
+}  // namespace vantage::planning

@@ -1,0 +1,230 @@
+// The seed's next-best-view tally (section 5): brute force as the seed writes it, and a
+// fast version that returns identical tallies.
+#include <tbb/blocked_range.h>
+#include <tbb/enumerable_thread_specific.h>
+#include <tbb/parallel_for.h>
+
+#include <atomic>
+#include <cmath>
+
+#include "nbv_ray.hpp"
+#include "vantage/engine/error.hpp"
+#include "vantage/planning/nbv.hpp"
+
+namespace vantage::planning {
+
+namespace {
+
+using mapping::VoxelState;
+
+struct Strides {
+  std::ptrdiff_t s[3];
+  explicit Strides(const DenseVolume& v)
+      : s{1, v.dims.x(), static_cast<std::ptrdiff_t>(v.dims.x()) * v.dims.y()} {}
+};
+
+// What both tallies decide for one ray that passed the occlusion test: the range
+// constraint, then the grazing constraint and weight (1e-6 units; -1 = rejected).
+struct PairRule {
+  double min2, max2, vs2, cos_max;
+  bool grazing, weight;
+  PairRule(const NbvConfig& c, double vs, bool use_grazing)
+      : min2(c.min_range * c.min_range), max2(c.max_range * c.max_range), vs2(vs * vs),
+        cos_max(std::cos(c.max_grazing)), grazing(use_grazing && c.grazing_on()),
+        weight(use_grazing && c.grazing_weight) {}
+  bool in_range(std::int64_t q) const {
+    const double l2 = static_cast<double>(q) * vs2;
+    return l2 >= min2 && l2 <= max2;
+  }
+  std::int64_t weight_of(const Eigen::Vector3d& n, const Index3& d, std::int64_t q) const {
+    if (!grazing || n.isZero() || q == 0) return 1000000;
+    const double c = n.dot(d.cast<double>()) / std::sqrt(static_cast<double>(q));
+    if (c < cos_max) return -1;
+    return weight ? std::llround(std::max(c, 0.0) * 1e6) : 1000000;
+  }
+};
+
+// Surface normal at a target (seed section 5, grazing-angle constraint): the direction
+// from its unseen towards its seen-empty 26-neighbours; zero when there is none.
+Eigen::Vector3d target_normal(const DenseVolume& v, const Index3& t) {
+  Eigen::Vector3d n = Eigen::Vector3d::Zero();
+  for (int dz = -1; dz <= 1; ++dz)
+    for (int dy = -1; dy <= 1; ++dy)
+      for (int dx = -1; dx <= 1; ++dx) {
+        const Index3 o(dx, dy, dz);
+        if (o.isZero() || !v.contains(t + o)) continue;
+        const VoxelState s = v.at(t + o);
+        if (s == VoxelState::empty) n += o.cast<double>().normalized();
+        if (s == VoxelState::unseen) n -= o.cast<double>().normalized();
+      }
+  const double len = n.norm();
+  return len > 1e-9 ? Eigen::Vector3d(n / len) : Eigen::Vector3d::Zero();
+}
+
+// Bits (dx+1) + 3(dy+1) + 9(dz+1) of the 26-neighbours that are not seen-empty.
+std::uint32_t blocked_neighbours(const DenseVolume& v, const Index3& c) {
+  std::uint32_t m = 0;
+  for (int dz = -1; dz <= 1; ++dz)
+    for (int dy = -1; dy <= 1; ++dy)
+      for (int dx = -1; dx <= 1; ++dx)
+        if (v.at(c + Index3(dx, dy, dz)) != VoxelState::empty) m |= 1u << ((dx + 1) + 3 * (dy + 1) + 9 * (dz + 1));
+  return m;
+}
+
+// The first voxels a segment touches after `a` step along the axes of largest |d| (and
+// the last before `b` by symmetry): every non-empty subset of those steps. True when one
+// of them, other than the far endpoint, is blocked in `mask` (a's or b's neighbours).
+bool end_blocked(std::uint32_t mask, const Index3& d, int sign) {
+  const Index3 ad = d.cwiseAbs();
+  const int m = ad.maxCoeff();
+  if (m == 0) return false;  // a zero-length ray (the target is the candidate)
+  int axes = 0;
+  for (int i = 0; i < 3; ++i)
+    if (ad[i] == m) axes |= 1 << i;
+  for (int sub = 1; sub < 8; ++sub) {
+    if ((sub & axes) != sub) continue;
+    Index3 o = Index3::Zero();
+    for (int i = 0; i < 3; ++i)
+      if (sub & (1 << i)) o[i] = d[i] > 0 ? sign : -sign;
+    if (sub == axes && m == 1) continue;  // that voxel is the other endpoint
+    if (mask & (1u << ((o.x() + 1) + 3 * (o.y() + 1) + 9 * (o.z() + 1)))) return true;
+  }
+  return false;
+}
+
+void check_inputs(const DenseVolume& v, const std::vector<Index3>& targets, const std::vector<Index3>& cands) {
+  if (v.states.size() != static_cast<std::size_t>(v.dims.prod())) throw bad_input("dense volume: size does not match dims");
+  for (const Index3& t : targets)
+    if (!v.contains(t)) throw bad_input("next-best view: a target lies outside the volume");
+  for (const Index3& c : cands)
+    if (!v.contains(c)) throw bad_input("next-best view: a candidate lies outside the volume");
+}
+
+}  // namespace
+
+int candidate_layer(const DenseVolume& volume, const NbvConfig& config) {
+  return static_cast<int>(std::floor(config.scanner_height / volume.voxel_size));
+}
+
+std::vector<Index3> seen_surface(const DenseVolume& v) {
+  std::vector<Index3> out;
+  for (int z = 0; z < v.dims.z(); ++z)
+    for (int y = 0; y < v.dims.y(); ++y)
+      for (int x = 0; x < v.dims.x(); ++x) {
+        const Index3 i = v.origin + Index3(x, y, z);
+        if (v.at(i) != VoxelState::occupied) continue;
+        for (int k = 0; k < 6; ++k) {
+          Index3 o = Index3::Zero();
+          o[k / 2] = k % 2 ? 1 : -1;
+          if (v.at(i + o) == VoxelState::empty) {
+            out.push_back(i);
+            break;
+          }
+        }
+      }
+  return out;
+}
+
+Tally tally_brute_force(const DenseVolume& v, const std::vector<Index3>& targets,
+                        const std::vector<Index3>& cands, const NbvConfig& config, bool grazing) {
+  config.validate();
+  check_inputs(v, targets, cands);
+  const PairRule rule(config, v.voxel_size, grazing);
+  const Strides st(v);
+  Tally out{std::vector<std::int64_t>(cands.size(), 0), std::vector<std::int64_t>(cands.size(), 0)};
+  for (const Index3& t : targets) {
+    const Eigen::Vector3d n = rule.grazing ? target_normal(v, t) : Eigen::Vector3d::Zero();
+    for (std::size_t c = 0; c < cands.size(); ++c) {
+      const bool clear = detail::segment_clear<false>(v.states.data(), st.s, t, cands[c],
+                                                      static_cast<std::ptrdiff_t>(v.offset(t)),
+                                                      static_cast<std::ptrdiff_t>(v.offset(cands[c])));
+      const Index3 d = cands[c] - t;
+      const std::int64_t q = d.cast<std::int64_t>().squaredNorm();
+      if (!clear || !rule.in_range(q)) continue;
+      const std::int64_t w = rule.weight_of(n, d, q);
+      if (w < 0) continue;
+      ++out.count[c];
+      out.weighted[c] += w;
+    }
+  }
+  return out;
+}
+
+Tally tally_fast(const DenseVolume& v, const std::vector<Index3>& targets, const std::vector<Index3>& cands,
+                 const NbvConfig& config, bool grazing, const std::function<bool()>& cancelled) {
+  config.validate();
+  check_inputs(v, targets, cands);
+  const std::size_t nc = cands.size();
+  Tally out{std::vector<std::int64_t>(nc, 0), std::vector<std::int64_t>(nc, 0)};
+  if (nc == 0 || targets.empty()) return out;
+  const int layer = cands.front().z();
+  for (const Index3& c : cands)
+    if (c.z() != layer) throw bad_input("next-best view: candidates must share one voxel layer");
+  const PairRule rule(config, v.voxel_size, grazing);
+  const Strides st(v);
+  const int nx = v.dims.x(), ny = v.dims.y();
+  // Candidate lookup on the layer, and every candidate's blocked neighbours (shared by
+  // all the rays that end there).
+  std::vector<std::int32_t> at(static_cast<std::size_t>(nx) * ny, -1);
+  std::vector<std::uint32_t> cmask(nc);
+  for (std::size_t c = 0; c < nc; ++c) {
+    const Index3 l = cands[c] - v.origin;
+    at[static_cast<std::size_t>(l.y()) * nx + l.x()] = static_cast<std::int32_t>(c);
+    cmask[c] = blocked_neighbours(v, cands[c]);
+  }
+  const double r2 = config.max_range * config.max_range / rule.vs2;
+  const int reach = static_cast<int>(std::floor(std::sqrt(r2))) + 1;
+  const bool walled_skip = rule.min2 > 3 * rule.vs2;
+  struct Local {
+    std::vector<std::int64_t> count, weighted;
+  };
+  tbb::enumerable_thread_specific<Local> locals([nc] { return Local{std::vector<std::int64_t>(nc, 0), std::vector<std::int64_t>(nc, 0)}; });
+  std::atomic<bool> stop{false};
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, targets.size(), 16), [&](const tbb::blocked_range<std::size_t>& r) {
+    if (stop.load(std::memory_order_relaxed) || (cancelled && cancelled())) {
+      stop = true;
+      return;
+    }
+    Local& l = locals.local();
+    for (std::size_t ti = r.begin(); ti != r.end(); ++ti) {
+      const Index3& t = targets[ti];
+      const int dz = layer - t.z();
+      if (static_cast<double>(dz) * dz > r2) continue;  // range pruning: no candidate reachable
+      const std::uint32_t tmask = blocked_neighbours(v, t);
+      // Walled in: every ray is blocked at its first step (unless it is one step long).
+      if (walled_skip && (tmask | (1u << 13)) == (1u << 27) - 1) continue;
+      const Eigen::Vector3d n = rule.grazing ? target_normal(v, t) : Eigen::Vector3d::Zero();
+      const std::ptrdiff_t ot = static_cast<std::ptrdiff_t>(v.offset(t));
+      const Index3 lt = t - v.origin;
+      for (int dy = std::max(-reach, -lt.y()); dy <= std::min(reach, ny - 1 - lt.y()); ++dy) {
+        const double rem = r2 - static_cast<double>(dz) * dz - static_cast<double>(dy) * dy;
+        if (rem < 0) continue;
+        const int xr = static_cast<int>(std::floor(std::sqrt(rem))) + 1;
+        const std::int32_t* row = &at[static_cast<std::size_t>(lt.y() + dy) * nx];
+        for (int dx = std::max(-xr, -lt.x()); dx <= std::min(xr, nx - 1 - lt.x()); ++dx) {
+          const std::int32_t c = row[lt.x() + dx];
+          if (c < 0) continue;
+          const Index3 d(dx, dy, dz);
+          const std::int64_t q = d.cast<std::int64_t>().squaredNorm();
+          if (!rule.in_range(q)) continue;
+          if (end_blocked(tmask, d, 1) || end_blocked(cmask[static_cast<std::size_t>(c)], d, -1)) continue;
+          const std::int64_t w = rule.weight_of(n, d, q);
+          if (w < 0) continue;
+          const Index3& b = cands[static_cast<std::size_t>(c)];
+          if (!detail::segment_clear<true>(v.states.data(), st.s, t, b, ot, static_cast<std::ptrdiff_t>(v.offset(b)))) continue;
+          ++l.count[static_cast<std::size_t>(c)];
+          l.weighted[static_cast<std::size_t>(c)] += w;
+        }
+      }
+    }
+  });
+  if (stop) throw Error(ErrorKind::Cancelled, "next-best-view tally cancelled");
+  for (const Local& l : locals)
+    for (std::size_t c = 0; c < nc; ++c) {
+      out.count[c] += l.count[c];
+      out.weighted[c] += l.weighted[c];
+    }
+  return out;
+}
+
+}  // namespace vantage::planning

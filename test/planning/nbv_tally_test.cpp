@@ -1,0 +1,189 @@
+// The next-best-view tally (seed section 5): fast == brute force on random scenes at 1, 2
+// and 4 threads, and each constraint on hand-built cases.
+#include <gtest/gtest.h>
+#include <tbb/task_arena.h>
+
+#include <numbers>
+#include <random>
+
+#include "vantage/planning/nbv.hpp"
+
+namespace vantage::planning {
+namespace {
+
+using mapping::VoxelState;
+
+DenseVolume filled(Index3 dims, VoxelState s) {
+  DenseVolume v;
+  v.dims = dims;
+  v.states.assign(static_cast<std::size_t>(dims.prod()), s);
+  return v;
+}
+
+DenseVolume random_volume(std::mt19937_64& rng, Index3 dims, double p_empty, double p_occ) {
+  DenseVolume v = filled(dims, VoxelState::unseen);
+  v.origin = Index3(-3, 2, 0);
+  std::uniform_real_distribution<double> u(0, 1);
+  for (auto& s : v.states) {
+    const double x = u(rng);
+    s = x < p_empty ? VoxelState::empty : (x < p_empty + p_occ ? VoxelState::occupied : VoxelState::unseen);
+  }
+  return v;
+}
+
+std::vector<Index3> layer_cells(const DenseVolume& v, int layer) {
+  std::vector<Index3> c;
+  for (int y = 0; y < v.dims.y(); ++y)
+    for (int x = 0; x < v.dims.x(); ++x) c.push_back(v.origin + Index3(x, y, layer));
+  return c;
+}
+
+TEST(NbvTally, FastEqualsBruteForceOnRandomScenes) {
+  std::mt19937_64 rng(5);
+  for (int trial = 0; trial < 6; ++trial) {
+    const DenseVolume v = random_volume(rng, {26, 21, 7}, 0.82 + 0.02 * trial, 0.04);
+    const auto targets = mapping::frontier(v);
+    const auto cands = layer_cells(v, 1);
+    NbvConfig cfg;
+    cfg.min_range = trial % 2 ? 0.0 : 2.5;
+    cfg.max_range = 6.0 + 3 * trial;
+    if (trial >= 2) cfg.max_grazing = 1.1;
+    cfg.grazing_weight = trial >= 4;
+    const Tally brute = tally_brute_force(v, targets, cands, cfg);
+    std::int64_t total = 0;
+    for (auto c : brute.count) total += c;
+    EXPECT_GT(total, 0) << trial;
+    for (int threads : {1, 2, 4}) {
+      Tally fast;
+      tbb::task_arena(threads).execute([&] { fast = tally_fast(v, targets, cands, cfg); });
+      EXPECT_EQ(fast.count, brute.count) << "trial " << trial << ", " << threads << " threads";
+      EXPECT_EQ(fast.weighted, brute.weighted) << "trial " << trial << ", " << threads << " threads";
+    }
+  }
+}
+
+TEST(NbvTally, OcclusionByOccupiedAndByUnseen) {
+  DenseVolume v = filled({10, 3, 3}, VoxelState::empty);
+  const Index3 t(0, 1, 1), c(9, 1, 1);
+  v.set(t, VoxelState::unseen);
+  NbvConfig cfg;
+  cfg.min_range = 0;
+  EXPECT_EQ(tally_brute_force(v, {t}, {c}, cfg).count[0], 1);
+  EXPECT_EQ(tally_fast(v, {t}, {c}, cfg).count[0], 1);
+  for (VoxelState s : {VoxelState::occupied, VoxelState::unseen}) {
+    v.set({5, 1, 1}, s);
+    EXPECT_EQ(tally_brute_force(v, {t}, {c}, cfg).count[0], 0) << to_string(s);
+    EXPECT_EQ(tally_fast(v, {t}, {c}, cfg).count[0], 0) << to_string(s);
+    v.set({5, 1, 1}, VoxelState::empty);
+  }
+  v.set(c, VoxelState::occupied);  // endpoints are excluded
+  EXPECT_EQ(tally_fast(v, {t}, {c}, cfg).count[0], 1);
+}
+
+TEST(NbvTally, RayThroughAVoxelEdgeIsBlockedByEitherSide) {
+  DenseVolume v = filled({3, 3, 3}, VoxelState::empty);
+  const Index3 t(0, 0, 1), c(2, 2, 1);  // passes the edges at (0.5, 0.5) and (1.5, 1.5)
+  v.set(t, VoxelState::unseen);
+  NbvConfig cfg;
+  cfg.min_range = 0;
+  EXPECT_EQ(tally_fast(v, {t}, {c}, cfg).count[0], 1);
+  for (const Index3& side : {Index3(1, 0, 1), Index3(0, 1, 1), Index3(2, 1, 1), Index3(1, 1, 1)}) {
+    v.set(side, VoxelState::occupied);
+    EXPECT_EQ(tally_brute_force(v, {t}, {c}, cfg).count[0], 0) << side.transpose();
+    EXPECT_EQ(tally_fast(v, {t}, {c}, cfg).count[0], 0) << side.transpose();
+    v.set(side, VoxelState::empty);
+  }
+  v.set({2, 0, 1}, VoxelState::occupied);  // not touched
+  EXPECT_EQ(tally_fast(v, {t}, {c}, cfg).count[0], 1);
+}
+
+TEST(NbvTally, RangeConstraint) {
+  DenseVolume v = filled({12, 3, 3}, VoxelState::empty);
+  v.voxel_size = 0.5;
+  const Index3 t(0, 1, 1), c(10, 1, 1);  // 5 m apart
+  v.set(t, VoxelState::unseen);
+  NbvConfig cfg;
+  cfg.min_range = 1.0;
+  cfg.max_range = 5.0;
+  EXPECT_EQ(tally_fast(v, {t}, {c}, cfg).count[0], 1);  // bounds are inclusive
+  cfg.max_range = 4.9;
+  EXPECT_EQ(tally_fast(v, {t}, {c}, cfg).count[0], 0);
+  EXPECT_EQ(tally_brute_force(v, {t}, {c}, cfg).count[0], 0);
+  cfg.max_range = 10;
+  cfg.min_range = 5.1;
+  EXPECT_EQ(tally_fast(v, {t}, {c}, cfg).count[0], 0);
+  EXPECT_EQ(tally_brute_force(v, {t}, {c}, cfg).count[0], 0);
+}
+
+TEST(NbvTally, GrazingAngleFromTheUnseenEmptyBoundary) {
+  // Unseen for x <= 1 plus the target at x = 2: the estimated surface normal is +x.
+  DenseVolume v = filled({12, 12, 3}, VoxelState::empty);
+  for (int z = 0; z < 3; ++z)
+    for (int y = 0; y < 12; ++y)
+      for (int x = 0; x <= 1; ++x) v.set({x, y, z}, VoxelState::unseen);
+  const Index3 t(2, 5, 1), straight(10, 5, 1), oblique(4, 11, 1);  // 0 and 71.6 degrees
+  v.set(t, VoxelState::unseen);
+  NbvConfig cfg;
+  cfg.min_range = 0;
+  const double deg = std::numbers::pi / 180;
+  cfg.max_grazing = 60 * deg;
+  for (bool fast : {false, true}) {
+    auto run = [&] { return fast ? tally_fast(v, {t}, {straight, oblique}, cfg) : tally_brute_force(v, {t}, {straight, oblique}, cfg); };
+    cfg.max_grazing = 60 * deg;
+    cfg.grazing_weight = false;
+    EXPECT_EQ(run().count, (std::vector<std::int64_t>{1, 0}));
+    cfg.max_grazing = 80 * deg;
+    EXPECT_EQ(run().count, (std::vector<std::int64_t>{1, 1}));
+    cfg.max_grazing = std::numbers::pi / 2;
+    cfg.grazing_weight = true;
+    const Tally w = run();
+    EXPECT_EQ(w.count, (std::vector<std::int64_t>{1, 1}));
+    EXPECT_EQ(w.weighted[0], 1000000);
+    EXPECT_NEAR(w.weighted[1] * 1e-6, std::cos(std::atan2(6.0, 2.0)), 1e-6);
+  }
+}
+
+TEST(NextBestView, TravelLocalizationOverlapAndTermination) {
+  // Two candidates that see the same single target; the weights decide between them.
+  DenseVolume v = filled({21, 5, 3}, VoxelState::empty);
+  v.set({10, 2, 1}, VoxelState::unseen);
+  const std::vector<Index3> cands = {{2, 2, 1}, {18, 2, 1}};
+  NbvConfig cfg;
+  cfg.min_range = 0;
+  cfg.min_gain = 0;
+  NbvResult r = next_best_view(v, cands, cfg);
+  ASSERT_TRUE(r.found);
+  EXPECT_EQ(r.tally.count[0], r.tally.count[1]);
+  EXPECT_EQ(r.best, 0u);  // tie: the lowest index
+  cfg.travel_weight = 1.0;
+  cfg.from = Point2(19.0, 2.0);
+  EXPECT_EQ(next_best_view(v, cands, cfg).best, 1u);
+  cfg.travel_weight = 0;
+  cfg.localization_weight = 1.0;
+  EXPECT_EQ(next_best_view(v, cands, cfg, [](const Point2& p) { return p.x() < 10 ? 0.2 : 0.9; }).best, 1u);
+  EXPECT_EQ(next_best_view(v, cands, cfg, [](const Point2& p) { return p.x() < 10 ? 0.9 : 0.2; }).best, 0u);
+  cfg.localization_weight = 0;
+  // Overlap: seen surface at x = 0, hidden from the right candidate by the target.
+  v.set({0, 1, 1}, VoxelState::occupied);
+  v.set({0, 2, 1}, VoxelState::occupied);
+  cfg.overlap_weight = 1.0;
+  const NbvResult o = next_best_view(v, {{18, 2, 1}, {2, 2, 1}}, cfg);
+  EXPECT_EQ(o.best, 1u);
+  EXPECT_EQ(o.best, next_best_view(v, {{18, 2, 1}, {2, 2, 1}}, cfg, {}, true).best);
+  cfg.min_gain = 1000;
+  EXPECT_TRUE(next_best_view(v, cands, cfg).done);
+}
+
+TEST(NbvConfig, ValidateNamesTheField) {
+  NbvConfig cfg;
+  cfg.max_range = 0.5;
+  try {
+    cfg.validate();
+    FAIL();
+  } catch (const std::exception& e) {
+    EXPECT_NE(std::string(e.what()).find("max_range"), std::string::npos);
+  }
+}
+
+}  // namespace
+}  // namespace vantage::planning
