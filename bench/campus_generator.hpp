@@ -19,8 +19,8 @@ namespace vantage::fixtures {
 
 struct CampusOptions {
   int cols = 20, rows = 20;
-  double cell = 40.0;        ///< metres per block, streets included
-  double occupancy = 0.92;   ///< fraction of blocks with a building
+  double cell = 40.0;       ///< metres per block, streets included
+  double occupancy = 0.92;  ///< fraction of blocks with a building
   std::uint64_t seed = 7;
 };
 
@@ -39,7 +39,8 @@ inline Ring2 add_recesses(const Ring2& ring, int count, std::mt19937_64& rng) {
   std::vector<char> pick(ring.size(), 0);
   for (int i : order) {
     if (count == 0) break;
-    const Point2 a = ring[static_cast<std::size_t>(i)], b = ring[(static_cast<std::size_t>(i) + 1) % ring.size()];
+    const Point2 a = ring[static_cast<std::size_t>(i)],
+                 b = ring[(static_cast<std::size_t>(i) + 1) % ring.size()];
     if ((b - a).norm() >= 8.0) {
       pick[static_cast<std::size_t>(i)] = 1;
       --count;
@@ -94,11 +95,18 @@ inline SiteMap make_campus(const CampusOptions& opt = {}) {
         poly.outer = box_ring(x0, y0, x1, y1);
       } else if (kind < 0.55) {  // L: cut the top-right corner
         const double ax = uni(6, w - 6), ay = uni(6, h - 6);
-        poly.outer = {{x0, y0}, {x1, y0}, {x1, y0 + ay}, {x0 + ax, y0 + ay}, {x0 + ax, y1}, {x0, y1}};
+        poly.outer = {{x0, y0},           {x1, y0},      {x1, y0 + ay},
+                      {x0 + ax, y0 + ay}, {x0 + ax, y1}, {x0, y1}};
       } else if (kind < 0.8) {  // U: open to the top
         const double arm = uni(6, std::min(8.0, (w - 4) / 2)), base = uni(6, h - 6);
-        poly.outer = {{x0, y0}, {x1, y0}, {x1, y1}, {x1 - arm, y1}, {x1 - arm, y0 + base},
-                      {x0 + arm, y0 + base}, {x0 + arm, y1}, {x0, y1}};
+        poly.outer = {{x0, y0},
+                      {x1, y0},
+                      {x1, y1},
+                      {x1 - arm, y1},
+                      {x1 - arm, y0 + base},
+                      {x0 + arm, y0 + base},
+                      {x0 + arm, y1},
+                      {x0, y1}};
       } else {  // closed courtyard (a hole)
         poly.outer = box_ring(x0, y0, x1, y1);
         const double t = uni(5, std::min(7.0, std::min(w, h) / 2 - 2));
@@ -114,7 +122,8 @@ inline SiteMap make_campus(const CampusOptions& opt = {}) {
       if (std::max(half, halfy) > opt.cell / 2 - 4) angle = 0;
       const double ca = std::cos(angle), sa = std::sin(angle);
       auto place = [&](Ring2& ring) {
-        for (Point2& p : ring) p = Point2(cx + ca * p.x() - sa * p.y(), cy + sa * p.x() + ca * p.y());
+        for (Point2& p : ring)
+          p = Point2(cx + ca * p.x() - sa * p.y(), cy + sa * p.x() + ca * p.y());
       };
       place(poly.outer);
       for (Ring2& hole : poly.holes) place(hole);

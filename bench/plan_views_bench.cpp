@@ -4,6 +4,7 @@
 // visibility against the brute-force baseline that sweeps every segment of the map,
 // per candidate and for the whole plan, with their ratios printed at the end.
 #include <benchmark/benchmark.h>
+#include <unistd.h>
 #include <tbb/task_arena.h>
 
 #include <cstdio>
@@ -62,23 +63,34 @@ void BM_Visibility(benchmark::State& state, SegmentSearch search) {
     for (const Point2& p : points) seen += total_length(scanned_boundary(scene, p, model, search));
     benchmark::DoNotOptimize(seen);
   }
-  state.counters["per_candidate_us"] =
-      benchmark::Counter(static_cast<double>(points.size()),
-                         benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+  state.counters["per_candidate_us"] = benchmark::Counter(
+      static_cast<double>(points.size()),
+      benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
   state.counters["visible_m"] = seen / static_cast<double>(points.size());
 }
 
 BENCHMARK_CAPTURE(BM_Visibility, rtree, SegmentSearch::rtree)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_Visibility, all_segments, SegmentSearch::all)->Unit(benchmark::kMillisecond);
+// CPU is the process's (both worker threads), so that a loaded machine can be told apart.
 BENCHMARK_CAPTURE(BM_PlanViews, rtree, SegmentSearch::rtree)
-    ->Arg(250)->Arg(500)->Arg(1000)->Arg(2000)
-    ->Unit(benchmark::kMillisecond)->UseRealTime();
+    ->Arg(250)
+    ->Arg(500)
+    ->Arg(1000)
+    ->Arg(2000)
+    ->Unit(benchmark::kMillisecond)
+    ->MeasureProcessCPUTime()
+    ->UseRealTime();
 BENCHMARK_CAPTURE(BM_PlanViews, all_segments, SegmentSearch::all)
-    ->Arg(1000)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(1);
+    ->Arg(1000)
+    ->Unit(benchmark::kMillisecond)
+    ->MeasureProcessCPUTime()
+    ->UseRealTime()
+    ->Iterations(1);
 
 // Prints each R-tree variant's speed-up over its brute-force baseline after the table.
 class RatioReporter : public benchmark::ConsoleReporter {
  public:
+  RatioReporter() : ConsoleReporter(isatty(STDOUT_FILENO) ? OO_ColorTabular : OO_Tabular) {}
   void ReportRuns(const std::vector<Run>& runs) override {
     for (const Run& r : runs) times_[r.benchmark_name()] = r.GetAdjustedRealTime();
     ConsoleReporter::ReportRuns(runs);
@@ -86,7 +98,8 @@ class RatioReporter : public benchmark::ConsoleReporter {
   void Finalize() override {
     ConsoleReporter::Finalize();
     ratio("BM_Visibility/rtree", "BM_Visibility/all_segments");
-    ratio("BM_PlanViews/rtree/1000/real_time", "BM_PlanViews/all_segments/1000/iterations:1/real_time");
+    ratio("BM_PlanViews/rtree/1000/process_time/real_time",
+          "BM_PlanViews/all_segments/1000/iterations:1/process_time/real_time");
   }
 
  private:

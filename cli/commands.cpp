@@ -32,6 +32,7 @@ void register_commands(CLI::App& app, GlobalOptions& globals) {
   register_path_command(app, globals);
   register_plan_views_command(app, globals);
   register_tour_command(app, globals);
+  register_sim_command(app, globals);
 }
 
 int run_selected(CLI::App& app, const GlobalOptions& globals) {

@@ -34,5 +34,6 @@ void register_nbv_command(CLI::App& app, const GlobalOptions& globals);
 void register_path_command(CLI::App& app, const GlobalOptions& globals);
 void register_plan_views_command(CLI::App& app, const GlobalOptions& globals);
 void register_tour_command(CLI::App& app, const GlobalOptions& globals);
+void register_sim_command(CLI::App& app, const GlobalOptions& globals);
 
 }  // namespace vantage::cli

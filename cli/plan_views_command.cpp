@@ -2,13 +2,13 @@
 // scanning positions from the 2-D site map by randomized art-gallery planning with the
 // scanner's constraints. Writes views.geojson and an SVG figure; --json prints one
 // summary object on stdout, the human summary goes to stderr.
-#include <nlohmann/json.hpp>
-
 #include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <memory>
 #include <numbers>
+
+#include <nlohmann/json.hpp>
 
 #include "commands.hpp"
 #include "run_support.hpp"
@@ -40,7 +40,8 @@ CLI::Validator within(double lo, double hi, bool lo_open, const std::string& uni
   return CLI::Validator(
       [=](std::string& text) -> std::string {
         double v = 0;
-        if (!CLI::detail::lexical_cast(text, v) || !std::isfinite(v)) return text + " is not a number";
+        if (!CLI::detail::lexical_cast(text, v) || !std::isfinite(v))
+          return text + " is not a number";
         if (v < lo || v > hi || (lo_open && v == lo)) return text + " is outside " + range;
         return {};
       },
@@ -110,10 +111,12 @@ void register_plan_views_command(CLI::App& app, const GlobalOptions& globals) {
       "range, grazing-angle and field-of-view constraints, greedy set cover)");
   cmd->add_option("MAP", a->map, "Site map: .geojson/.json FeatureCollection or .osm XML")
       ->required();
-  cmd->add_option("--samples", a->samples, "Candidate positions drawn uniformly in free space (count)")
+  cmd->add_option("--samples", a->samples,
+                  "Candidate positions drawn uniformly in free space (count)")
       ->check(within(1, 1e7, false, "candidates"))
       ->capture_default_str();
-  cmd->add_option("--seed", a->seed, "Seed of every random choice (integer)")->capture_default_str();
+  cmd->add_option("--seed", a->seed, "Seed of every random choice (integer)")
+      ->capture_default_str();
   cmd->add_option("--min-range", a->min_range, "Scanner minimum range (metres)")
       ->check(within(0, 1e6, false, "m"))
       ->capture_default_str();
@@ -154,8 +157,9 @@ void register_plan_views_command(CLI::App& app, const GlobalOptions& globals) {
   cmd->add_option("-o,--output", a->output,
                   "Write the views as GeoJSON Points in selection order, in the map's CRS "
                   "(file; default: none)");
-  cmd->add_option("--svg", a->svg,
-                  "Write a figure of the map, views and covered boundary (SVG file; default: none)");
+  cmd->add_option(
+      "--svg", a->svg,
+      "Write a figure of the map, views and covered boundary (SVG file; default: none)");
   cmd->add_flag("--json", a->json, "Print one JSON summary object on stdout");
   add_command(cmd, [a, &globals] { return run_plan_views(*a, globals); });
 }

@@ -163,7 +163,7 @@ void register_tour_command(CLI::App& app, const GlobalOptions& globals) {
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
   cmd->add_option("--iterations", a->iterations,
-                  "Double-bridge kicks per restart (count; default 0 = automatic, 20 per node)")
+                  "Double-bridge kicks per restart (count; default 0 = automatic, max(1000, 20 per node))")
       ->capture_default_str();
   cmd->add_option("--restarts", a->restarts,
                   "Independent seeded searches run in parallel; the best wins (count)")

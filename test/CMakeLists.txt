@@ -22,6 +22,7 @@ endfunction()
 
 vantage_module_tests(engine vantage::engine nlohmann_json::nlohmann_json)
 vantage_module_tests(storage vantage::storage PkgConfig::SQLITE3)
+vantage_module_tests(hw vantage::hw TBB::tbb nlohmann_json::nlohmann_json)
 vantage_module_tests(mapping vantage::mapping TBB::tbb)
 vantage_module_tests(planning vantage::planning)
 vantage_module_tests(jobs vantage::jobs)

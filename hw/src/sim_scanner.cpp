@@ -67,11 +67,16 @@ ScanResult simulate_scan(const Scene& scene, const Pose& T_world_scan, const Sca
   const Eigen::Matrix3f R = T_world_scan.rotation().cast<float>();
   const Eigen::Vector3f origin = T_world_scan.translation().cast<float>();
   const float cos_graze = static_cast<float>(std::cos(s.max_grazing));
-  std::vector<float> sin_el(rows), cos_el(rows);
+  std::vector<float> sin_el(rows), cos_el(rows), sin_az(cols), cos_az(cols);
   for (std::size_t r = 0; r < rows; ++r) {
     const double el = s.v_min + r * s.v_resolution;
     sin_el[r] = static_cast<float>(std::sin(el));
     cos_el[r] = static_cast<float>(std::cos(el));
+  }
+  for (std::size_t c = 0; c < cols; ++c) {
+    const double az = -s.h_fov / 2 + c * s.h_resolution;
+    sin_az[c] = static_cast<float>(std::sin(az));
+    cos_az[c] = static_cast<float>(std::cos(az));
   }
   // Ray i = column * rows + row; packets of 16 consecutive rays share a column
   // (coherent directions), so a packet never spans more than two columns.
@@ -84,9 +89,7 @@ ScanResult simulate_scan(const Scene& scene, const Pose& T_world_scan, const Sca
       const int m = static_cast<int>(std::min<std::size_t>(16, n - first));
       for (int k = 0; k < m; ++k) {
         const std::size_t i = first + k, c = i / rows, r = i % rows;
-        const double az = -s.h_fov / 2 + c * s.h_resolution;
-        const Eigen::Vector3f d(cos_el[r] * static_cast<float>(std::cos(az)),
-                                cos_el[r] * static_cast<float>(std::sin(az)), sin_el[r]);
+        const Eigen::Vector3f d(cos_el[r] * cos_az[c], cos_el[r] * sin_az[c], sin_el[r]);
         rays[k].origin = origin;
         rays[k].direction = R * d;
         rays[k].tnear = static_cast<float>(s.min_range);
@@ -125,10 +128,9 @@ ScanResult simulate_scan(const Scene& scene, const Pose& T_world_scan, const Sca
       continue;
     }
     const std::size_t c = i / rows, r = i % rows;
-    const double az = -s.h_fov / 2 + c * s.h_resolution;
     const float rg = range[i];
-    out.cloud.x.push_back(rg * cos_el[r] * static_cast<float>(std::cos(az)));
-    out.cloud.y.push_back(rg * cos_el[r] * static_cast<float>(std::sin(az)));
+    out.cloud.x.push_back(rg * cos_el[r] * cos_az[c]);
+    out.cloud.y.push_back(rg * cos_el[r] * sin_az[c]);
     out.cloud.z.push_back(rg * sin_el[r]);
     if (s.intensity) out.cloud.intensity.push_back(inten[i]);
     out.timestamp.push_back(s.duration * static_cast<double>(c) / static_cast<double>(cols));

@@ -87,6 +87,7 @@ struct Simulator::Impl {
 namespace {
 
 double wrap(double a) { return std::atan2(std::sin(a), std::cos(a)); }
+constexpr std::uint32_t kNothing = ~0u;
 
 class SimScanner final : public Scanner {
  public:
@@ -241,7 +242,7 @@ FollowResult Simulator::follow(const std::vector<Point2>& path, const FollowOpti
       const double left = (pts[seg] - Point2(s.x, s.y)).norm();
       if (left < 1e-9) break;
       const double want = std::min(step, left);
-      std::uint32_t obj = 0;
+      std::uint32_t obj = kNothing;
       Point2 where(0, 0);
       const double reach = s.cfg.robot_radius + s.cfg.safety + want;
       const double free = s.free_ahead(reach, obj, where) - s.cfg.robot_radius - s.cfg.safety;
@@ -258,7 +259,7 @@ FollowResult Simulator::follow(const std::vector<Point2>& path, const FollowOpti
       res.distance += go - lost;
       s.time += go / options.speed;
       s.record();
-      if (free < want) {
+      if (obj != kNothing && free < want) {
         res.status = FollowStatus::blocked;
         res.stopped_at = {s.x, s.y};
         res.obstacle_at = where;

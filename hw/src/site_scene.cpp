@@ -86,6 +86,13 @@ std::string feature_name(const MapFeature& f) {
 
 }  // namespace
 
+const MapFeature* obstacle_at(const SiteMap& map, const Point2& p) {
+  for (const MapFeature* f : map.obstacles()) {
+    if (in_ring(f->polygon.outer, p)) return f;
+  }
+  return nullptr;
+}
+
 SceneMesh build_scene_mesh(const SiteMap& map, const SceneDescription& d) {
   SceneMesh mesh;
   std::mt19937_64 rng(d.seed);

@@ -11,6 +11,7 @@
 
 #include "vantage/engine/error.hpp"
 #include "vdb_impl.hpp"
+#include "voxel_blocks.hpp"
 
 namespace vantage::mapping {
 
@@ -28,45 +29,58 @@ constexpr int kOccupied = static_cast<int>(VoxelState::occupied);
 // Amanatides-Woo traversal from voxel-unit point `a` to `b`, visiting every voxel from
 // floor(a) to floor(b) inclusive. Each axis takes exactly |floor(b) - floor(a)| steps
 // (an axis with none left never wins), so rounding can never overshoot the end voxel.
+// visit(x, y, z, axis): the voxel, and the axis just stepped along (-1 for the first);
+// the serial and the parallel integration share this walk, so they visit the same
+// voxels. The state is kept per axis in scalars (not arrays indexed by the axis), which
+// keeps it in registers: this loop is most of an integration's time.
 template <class Visit>
 void walk(const Eigen::Vector3d& a, const Eigen::Vector3d& b, Visit&& visit) {
-  openvdb::Coord c(static_cast<int>(std::floor(a.x())), static_cast<int>(std::floor(a.y())),
-                   static_cast<int>(std::floor(a.z())));
-  const openvdb::Coord end(static_cast<int>(std::floor(b.x())), static_cast<int>(std::floor(b.y())),
-                           static_cast<int>(std::floor(b.z())));
-  const Eigen::Vector3d d = b - a;
   constexpr double inf = std::numeric_limits<double>::infinity();
-  int step[3], left[3];
-  double t_max[3], t_delta[3];
-  for (int i = 0; i < 3; ++i) {
-    step[i] = d[i] > 0 ? 1 : -1;
-    left[i] = std::abs(end[i] - c[i]);
-    if (left[i] == 0) {
-      t_max[i] = inf;
-      t_delta[i] = inf;
-      continue;
+  struct Axis {
+    int c, step, left;
+    double t_max, t_delta;
+    Axis(double from, double to) {
+      c = static_cast<int>(std::floor(from));
+      const double d = to - from;
+      step = d > 0 ? 1 : -1;
+      left = std::abs(static_cast<int>(std::floor(to)) - c);
+      if (left == 0) {
+        t_max = t_delta = inf;
+        return;
+      }
+      t_delta = 1.0 / std::abs(d);
+      t_max = (d > 0 ? (c + 1 - from) : (from - c)) * t_delta;
     }
-    t_delta[i] = 1.0 / std::abs(d[i]);
-    const double to_edge = d[i] > 0 ? (c[i] + 1 - a[i]) : (a[i] - c[i]);
-    t_max[i] = to_edge * t_delta[i];
-  }
-  visit(c);
-  for (int n = left[0] + left[1] + left[2]; n > 0; --n) {
-    const int i = t_max[0] < t_max[1] ? (t_max[0] < t_max[2] ? 0 : 2) : (t_max[1] < t_max[2] ? 1 : 2);
-    c[i] += step[i];
-    if (--left[i] == 0)
-      t_max[i] = inf;
-    else
-      t_max[i] += t_delta[i];
-    visit(c);
+    void advance() {
+      c += step;
+      if (--left == 0)
+        t_max = inf;
+      else
+        t_max += t_delta;
+    }
+  };
+  Axis x(a.x(), b.x()), y(a.y(), b.y()), z(a.z(), b.z());
+  visit(x.c, y.c, z.c, -1);
+  for (int n = x.left + y.left + z.left; n > 0; --n) {
+    if (x.t_max < y.t_max && x.t_max < z.t_max) {
+      x.advance();
+      visit(x.c, y.c, z.c, 0);
+    } else if (!(x.t_max < y.t_max) && y.t_max < z.t_max) {
+      y.advance();
+      visit(x.c, y.c, z.c, 1);
+    } else {
+      z.advance();
+      visit(x.c, y.c, z.c, 2);
+    }
   }
 }
 
-// One point: the ray back to the scanner (possibly cut at max_range) marks empty, the
-// point's voxel occupied. `mark(coord, state)` applies the max rule.
-template <class Mark>
+// One point: the ray back to the scanner (possibly cut at max_range) marks empty
+// (visit_empty, a walk visitor), the point's voxel occupied (mark_occupied).
+template <class VisitEmpty, class MarkOccupied>
 void integrate_point(const Eigen::Vector3d& p, const Eigen::Vector3d& origin, double inv_size,
-                     double max_range, IntegrateStats& stats, Mark&& mark) {
+                     double max_range, IntegrateStats& stats, VisitEmpty&& visit_empty,
+                     MarkOccupied&& mark_occupied) {
   if (!p.allFinite()) {
     ++stats.skipped;
     return;
@@ -80,14 +94,32 @@ void integrate_point(const Eigen::Vector3d& p, const Eigen::Vector3d& origin, do
     hit = false;
     ++stats.truncated;
   }
-  walk(end * inv_size, origin * inv_size, [&](const openvdb::Coord& c) { mark(c, kEmpty); });
+  walk(end * inv_size, origin * inv_size, visit_empty);
   if (hit) {
     const Eigen::Vector3d s = p * inv_size;
-    mark(openvdb::Coord(static_cast<int>(std::floor(s.x())), static_cast<int>(std::floor(s.y())),
-                        static_cast<int>(std::floor(s.z()))),
-         kOccupied);
+    mark_occupied(openvdb::Coord(static_cast<int>(std::floor(s.x())), static_cast<int>(std::floor(s.y())),
+                                 static_cast<int>(std::floor(s.z()))));
   }
 }
+
+// Walk visitor for the parallel integration: sets the voxel's "empty" bit in its 8^3
+// block, keeping the block's words and the voxel's offset in it across steps and looking
+// the block up only when the walk leaves it (a ray crosses a block in several steps).
+struct BlockMarker {
+  VoxelBlocks& blocks;
+  std::uint64_t* words = nullptr;
+  int origin[3] = {0, 0, 0};
+  void operator()(int x, int y, int z, int axis) {
+    const int c[3] = {x, y, z};
+    if (axis < 0 || (c[axis] & ~7) != origin[axis]) {
+      for (int i = 0; i < 3; ++i) origin[i] = c[i] & ~7;
+      words = blocks.empty_words(openvdb::Coord(origin[0], origin[1], origin[2]));
+    }
+    const unsigned n = (static_cast<unsigned>(x & 7) << 6) | (static_cast<unsigned>(y & 7) << 3) |
+                       static_cast<unsigned>(z & 7);
+    words[n >> 6] |= std::uint64_t{1} << (n & 63);
+  }
+};
 
 template <class Acc>
 void mark_max(Acc& acc, const openvdb::Coord& c, int state) {
@@ -108,8 +140,10 @@ IntegrateStats integrate_scan_serial(VoxelGrid& grid, const PointCloud& points,
   Accessor acc(grid.impl().grid->tree());
   const double inv = 1.0 / grid.voxel_size();
   for (std::size_t i = 0; i < points.size(); ++i)
-    integrate_point(point_of(points, i), origin, inv, config.max_range, stats,
-                    [&](const openvdb::Coord& c, int s) { mark_max(acc, c, s); });
+    integrate_point(
+        point_of(points, i), origin, inv, config.max_range, stats,
+        [&](int x, int y, int z, int) { mark_max(acc, openvdb::Coord(x, y, z), kEmpty); },
+        [&](const openvdb::Coord& c) { mark_max(acc, c, kOccupied); });
   return stats;
 }
 
@@ -117,11 +151,14 @@ IntegrateStats integrate_scan(VoxelGrid& grid, const PointCloud& points,
                               const Eigen::Vector3d& origin, const IntegrateConfig& config,
                               const std::function<bool()>& cancelled) {
   config.validate();
-  // Each worker writes its own tree; trees are merged with max afterwards, which does
-  // not depend on which worker saw which point.
+  // Rays of one scan share most of their voxels (all of them converge on the scanner),
+  // so, as OctoMap does with its key sets, each worker first collects the distinct
+  // voxels it marks, and the grid is written once per distinct voxel. The sets are
+  // bitmasks per 8^3 block (VoxelBlocks), cheap to set and to OR together. Marks are
+  // combined with max, which is order-independent, so the result equals the serial
+  // reference exactly whatever the split between workers.
   struct Local {
-    openvdb::Int32Tree tree{0};
-    Accessor acc{tree};
+    VoxelBlocks blocks;
     IntegrateStats stats;
   };
   tbb::enumerable_thread_specific<Local> locals;
@@ -135,18 +172,23 @@ IntegrateStats integrate_scan(VoxelGrid& grid, const PointCloud& points,
                         return;
                       }
                       Local& l = locals.local();
+                      BlockMarker marker{l.blocks};
                       for (std::size_t i = r.begin(); i != r.end(); ++i)
-                        integrate_point(point_of(points, i), origin, inv, config.max_range, l.stats,
-                                        [&](const openvdb::Coord& c, int s) { mark_max(l.acc, c, s); });
+                        integrate_point(point_of(points, i), origin, inv, config.max_range, l.stats, marker,
+                                        [&](const openvdb::Coord& c) { l.blocks.mark(c, true); });
                     });
   if (stop) throw Error(ErrorKind::Cancelled, "scan integration cancelled");
   IntegrateStats stats;
+  Local* base = nullptr;
+  for (Local& l : locals)
+    if (!base || l.blocks.size() > base->blocks.size()) base = &l;
   for (Local& l : locals) {
-    merge_max(grid.impl().grid->tree(), l.tree);
+    if (&l != base) base->blocks.merge(l.blocks);
     stats.points += l.stats.points;
     stats.truncated += l.stats.truncated;
     stats.skipped += l.stats.skipped;
   }
+  if (base) base->blocks.write_max(grid.impl().grid->tree());
   return stats;
 }
 

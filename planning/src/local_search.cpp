@@ -3,12 +3,12 @@
 // the largest gain first, which can leave slivers that several later views cover
 // piecemeal; replacing two views by one candidate that images everything only they
 // image keeps the coverage and saves a view.
+#include <tbb/parallel_for.h>
+
 #include <algorithm>
 #include <map>
 #include <optional>
 #include <unordered_map>
-
-#include <tbb/parallel_for.h>
 
 #include "cover_state.hpp"
 #include "vantage/planning/set_cover.hpp"
@@ -17,7 +17,8 @@ namespace vantage::planning {
 
 namespace {
 
-constexpr int kMaxPasses = 6;
+constexpr int kMaxPasses = 6;      // passes over all pairs
+constexpr int kSampledPasses = 3;  // of which the sampler joins the first
 
 bool overlap_holds(const std::vector<CoverStep>& steps, const CoverOptions& options) {
   for (std::size_t i = 1; i < steps.size(); ++i)
@@ -26,7 +27,8 @@ bool overlap_holds(const std::vector<CoverStep>& steps, const CoverOptions& opti
 }
 
 bool images_all(const Candidate& c, const std::vector<EdgePiece>& pieces) {
-  return std::all_of(pieces.begin(), pieces.end(), [&](const EdgePiece& p) { return images(c, p); });
+  return std::all_of(pieces.begin(), pieces.end(),
+                     [&](const EdgePiece& p) { return images(c, p); });
 }
 
 // The selection in greedy order (largest gain first), when that keeps every view.
@@ -64,8 +66,8 @@ bool images(const Candidate& c, const EdgePiece& piece) {
 }
 
 std::vector<CoverStep> prune_redundant(const std::vector<Candidate>& cands,
-                                       const std::vector<CoverStep>& steps,
-                                       std::size_t edge_count, const CoverOptions& options) {
+                                       const std::vector<CoverStep>& steps, std::size_t edge_count,
+                                       const CoverOptions& options) {
   std::vector<std::size_t> sel;
   for (const CoverStep& s : steps) sel.push_back(s.candidate);
   CoverState state(cands, edge_count, sel);
@@ -103,8 +105,10 @@ std::vector<CoverStep> exchange_pairs(std::vector<Candidate>& cands,
     std::unordered_map<std::size_t, std::vector<EdgePiece>> unique;
     std::map<std::pair<std::size_t, std::size_t>, std::vector<EdgePiece>> shared;
     for (const CoverState::RareAtom& r : state.rare_atoms()) {
-      if (r.a == r.b) unique[r.a].push_back(r.piece);
-      else shared[{std::min(r.a, r.b), std::max(r.a, r.b)}].push_back(r.piece);
+      if (r.a == r.b)
+        unique[r.a].push_back(r.piece);
+      else
+        shared[{std::min(r.a, r.b), std::max(r.a, r.b)}].push_back(r.piece);
     }
     auto append = [](std::vector<EdgePiece>& out, const auto& map, const auto& key) {
       if (auto it = map.find(key); it != map.end())
@@ -130,7 +134,7 @@ std::vector<CoverStep> exchange_pairs(std::vector<Candidate>& cands,
           break;
         }
     });
-    if (sample) {  // the pairs with least to replace, where the pool has nothing
+    if (sample && pass < kSampledPasses) {  // pairs with least to replace, none in the pool
       std::vector<std::size_t> order;
       for (std::size_t k = 0; k < props.size(); ++k)
         if (!props[k].pool && !props[k].missing.empty()) order.push_back(k);
@@ -140,7 +144,8 @@ std::vector<CoverStep> exchange_pairs(std::vector<Candidate>& cands,
       order.resize(std::min(order.size(), sampled_pairs));
       tbb::parallel_for(std::size_t{0}, order.size(), [&](std::size_t i) {
         Proposal& p = props[order[i]];
-        p.fresh = sample(p.missing, (p.a * 0x9E3779B97F4A7C15ull) ^ (p.b + (std::uint64_t(pass) << 40)));
+        p.fresh =
+            sample(p.missing, (p.a * 0x9E3779B97F4A7C15ull) ^ (p.b + (std::uint64_t(pass) << 40)));
       });
     }
     bool improved = false;

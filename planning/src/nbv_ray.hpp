@@ -13,6 +13,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <cstdlib>
+#include <vector>
 
 #include "vantage/mapping/voxel_grid.hpp"
 
@@ -70,5 +71,74 @@ bool segment_clear(const VoxelState* s, const std::ptrdiff_t stride[3], const In
   }
   return clear;
 }
+
+/// segment_clear<true> with empty-space skipping, same answer. `room[o]` = D means
+/// every voxel within Chebyshev distance D - 1 of voxel o is seen-empty (0: o is not).
+/// While D >= 2 the walk jumps, in one go, over every face crossing before the first
+/// axis makes its D-th crossing from here: all voxels touched meanwhile (edge and corner
+/// ones included) lie in that cube, so they are seen-empty and need no look-up. Crossing
+/// k of axis i is at parameter (2k + 1) / (2 len_i); counts are found in integers, so
+/// the walk resumes in exactly the state the plain walk would reach.
+inline bool segment_clear_skip(const VoxelState* s, const std::uint8_t* room, const std::ptrdiff_t stride[3],
+                               const Index3& a, const Index3& b, std::ptrdiff_t oa, std::ptrdiff_t ob) {
+  std::int64_t len[3], num[3] = {1, 1, 1}, left[3];
+  std::ptrdiff_t st[3];
+  for (int i = 0; i < 3; ++i) {
+    const int d = b[i] - a[i];
+    len[i] = left[i] = std::abs(d);
+    st[i] = d > 0 ? stride[i] : -stride[i];
+  }
+  std::ptrdiff_t cur = oa;
+  while (cur != ob) {
+    const std::int64_t D = room[cur];
+    if (D >= 2) {
+      // The axis whose D-th crossing comes first: smallest (num + 2(D - 1)) / len.
+      int j = -1;
+      for (int i = 0; i < 3; ++i)
+        if (left[i] >= D && (j < 0 || (num[i] + 2 * (D - 1)) * len[j] < (num[j] + 2 * (D - 1)) * len[i])) j = i;
+      if (j < 0) return true;  // the rest of the segment stays in the cube; b is excluded
+      const std::int64_t n = num[j] + 2 * (D - 1);
+      for (int i = 0; i < 3; ++i) {
+        if (left[i] == 0) continue;
+        // Odd x >= num[i] with x / len[i] < n / len[j]: crossings strictly before.
+        const std::int64_t q = (n * len[i] - 1) / len[j];
+        std::int64_t m = q < num[i] ? 0 : (q - num[i]) / 2 + 1;
+        if (m > left[i]) m = left[i];
+        cur += m * st[i];
+        left[i] -= m;
+        num[i] += 2 * m;
+      }
+      continue;
+    }
+    int best = -1;
+    for (int i = 0; i < 3; ++i)
+      if (left[i] > 0 && (best < 0 || num[i] * len[best] < num[best] * len[i])) best = i;
+    int mask = 0;
+    for (int i = 0; i < 3; ++i)
+      if (left[i] > 0 && num[i] * len[best] == num[best] * len[i]) mask |= 1 << i;
+    if ((mask & (mask - 1)) != 0) {
+      for (int sub = 1; sub < mask; ++sub) {
+        if ((sub & mask) != sub) continue;
+        std::ptrdiff_t o = cur;
+        for (int i = 0; i < 3; ++i)
+          if (sub & (1 << i)) o += st[i];
+        if (s[o] != VoxelState::empty) return false;
+      }
+    }
+    for (int i = 0; i < 3; ++i)
+      if (mask & (1 << i)) {
+        cur += st[i];
+        --left[i];
+        num[i] += 2;
+      }
+    if (cur != ob && s[cur] != VoxelState::empty) return false;
+  }
+  return true;
+}
+
+/// Per voxel of `v`, the `room` of segment_clear_skip: 0 unless seen-empty, else the
+/// D of a cube of seen-empty voxels around it found from 4^3 blocks (nbv_room.cpp);
+/// blocks in z are aligned on the candidate layer `layer`.
+std::vector<std::uint8_t> empty_room(const mapping::DenseVolume& v, int layer);
 
 }  // namespace vantage::planning::detail

@@ -4,6 +4,7 @@
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 
@@ -162,19 +163,28 @@ Tally tally_fast(const DenseVolume& v, const std::vector<Index3>& targets, const
     if (c.z() != layer) throw bad_input("next-best view: candidates must share one voxel layer");
   const PairRule rule(config, v.voxel_size, grazing);
   const Strides st(v);
-  const int nx = v.dims.x(), ny = v.dims.y();
-  // Candidate lookup on the layer, and every candidate's blocked neighbours (shared by
-  // all the rays that end there).
-  std::vector<std::int32_t> at(static_cast<std::size_t>(nx) * ny, -1);
-  std::vector<std::uint32_t> cmask(nc);
-  for (std::size_t c = 0; c < nc; ++c) {
-    const Index3 l = cands[c] - v.origin;
-    at[static_cast<std::size_t>(l.y()) * nx + l.x()] = static_cast<std::int32_t>(c);
-    cmask[c] = blocked_neighbours(v, cands[c]);
+  const int ny = v.dims.y();
+  // Candidates by row of the layer, sorted by x (compressed rows): a target visits only
+  // the candidates inside its range disk, not every cell of it (with candidates every
+  // n cells, a cell scan would look at n^2 empty cells per candidate). And every
+  // candidate's blocked neighbours, shared by all the rays that end there.
+  std::vector<std::size_t> row_start(static_cast<std::size_t>(ny) + 1, 0);
+  for (const Index3& c : cands) ++row_start[static_cast<std::size_t>(c.y() - v.origin.y()) + 1];
+  for (int y = 0; y < ny; ++y) row_start[y + 1] += row_start[y];
+  std::vector<std::pair<int, std::int32_t>> row_cands(nc);
+  {
+    std::vector<std::size_t> fill(row_start.begin(), row_start.end() - 1);
+    for (std::size_t c = 0; c < nc; ++c)
+      row_cands[fill[static_cast<std::size_t>(cands[c].y() - v.origin.y())]++] = {cands[c].x() - v.origin.x(),
+                                                                                   static_cast<std::int32_t>(c)};
+    for (int y = 0; y < ny; ++y) std::sort(row_cands.begin() + row_start[y], row_cands.begin() + row_start[y + 1]);
   }
+  std::vector<std::uint32_t> cmask(nc);
+  for (std::size_t c = 0; c < nc; ++c) cmask[c] = blocked_neighbours(v, cands[c]);
   const double r2 = config.max_range * config.max_range / rule.vs2;
   const int reach = static_cast<int>(std::floor(std::sqrt(r2))) + 1;
   const bool walled_skip = rule.min2 > 3 * rule.vs2;
+  const std::vector<std::uint8_t> room = detail::empty_room(v, layer);
   struct Local {
     std::vector<std::int64_t> count, weighted;
   };
@@ -200,18 +210,21 @@ Tally tally_fast(const DenseVolume& v, const std::vector<Index3>& targets, const
         const double rem = r2 - static_cast<double>(dz) * dz - static_cast<double>(dy) * dy;
         if (rem < 0) continue;
         const int xr = static_cast<int>(std::floor(std::sqrt(rem))) + 1;
-        const std::int32_t* row = &at[static_cast<std::size_t>(lt.y() + dy) * nx];
-        for (int dx = std::max(-xr, -lt.x()); dx <= std::min(xr, nx - 1 - lt.x()); ++dx) {
-          const std::int32_t c = row[lt.x() + dx];
-          if (c < 0) continue;
-          const Index3 d(dx, dy, dz);
+        const auto row_end = row_cands.begin() + row_start[static_cast<std::size_t>(lt.y() + dy) + 1];
+        auto it = std::lower_bound(row_cands.begin() + row_start[static_cast<std::size_t>(lt.y() + dy)], row_end,
+                                   std::pair<int, std::int32_t>{lt.x() - xr, -1});
+        for (; it != row_end && it->first <= lt.x() + xr; ++it) {
+          const std::int32_t c = it->second;
+          const Index3 d(it->first - lt.x(), dy, dz);
           const std::int64_t q = d.cast<std::int64_t>().squaredNorm();
           if (!rule.in_range(q)) continue;
           if (end_blocked(tmask, d, 1) || end_blocked(cmask[static_cast<std::size_t>(c)], d, -1)) continue;
           const std::int64_t w = rule.weight_of(n, d, q);
           if (w < 0) continue;
           const Index3& b = cands[static_cast<std::size_t>(c)];
-          if (!detail::segment_clear<true>(v.states.data(), st.s, t, b, ot, static_cast<std::ptrdiff_t>(v.offset(b)))) continue;
+          if (!detail::segment_clear_skip(v.states.data(), room.data(), st.s, t, b, ot,
+                                          static_cast<std::ptrdiff_t>(v.offset(b))))
+            continue;
           ++l.count[static_cast<std::size_t>(c)];
           l.weighted[static_cast<std::size_t>(c)] += w;
         }

@@ -1,11 +1,11 @@
 #include "vantage/planning/plan_output.hpp"
 
-#include <nlohmann/json.hpp>
-
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <limits>
+
+#include <nlohmann/json.hpp>
 
 namespace vantage::planning {
 
@@ -52,9 +52,9 @@ struct Canvas {
 
 // A distinct colour per view, none of them red (red marks uncovered boundary).
 std::string view_colour(std::size_t i) {
-  static const char* const palette[] = {"#1f77b4", "#ff7f0e", "#2ca02c", "#9467bd", "#8c564b",
-                                        "#e377c2", "#bcbd22", "#17becf", "#393b79", "#637939",
-                                        "#d6a000", "#7b4173"};
+  static const char* const palette[] = {"#1f77b4", "#ff7f0e", "#2ca02c", "#9467bd",
+                                        "#8c564b", "#e377c2", "#bcbd22", "#17becf",
+                                        "#393b79", "#637939", "#d6a000", "#7b4173"};
   return palette[i % (sizeof palette / sizeof palette[0])];
 }
 
@@ -111,7 +111,8 @@ std::string plan_svg(const SiteMap& map, const InitialViewResult& result) {
     if (f.kind == FeatureKind::building || f.kind == FeatureKind::obstacle)
       polygon(f, "fill=\"#c8c8c8\" stroke=\"#8a8a8a\" stroke-width=\"0.5\"");
   pieces(c, result, result.uncovered, "stroke=\"red\" stroke-width=\"3\" stroke-linecap=\"round\"");
-  pieces(c, result, result.unreachable, "stroke=\"black\" stroke-width=\"3\" stroke-dasharray=\"1,3\"");
+  pieces(c, result, result.unreachable,
+         "stroke=\"black\" stroke-width=\"3\" stroke-dasharray=\"1,3\"");
   for (std::size_t i = 0; i < result.views.size(); ++i)
     pieces(c, result, result.views[i].covered,
            "stroke=\"" + view_colour(i) + "\" stroke-width=\"2.5\"");
@@ -129,11 +130,12 @@ std::string plan_svg(const SiteMap& map, const InitialViewResult& result) {
     c.out += buf;
   }
   char legend[256];
-  std::snprintf(legend, sizeof legend,
-                "<text x=\"%.0f\" y=\"%.0f\" font-family=\"sans-serif\" font-size=\"16\">%zu views, "
-                "coverage %.2f%% (reachable %.2f%%); red: uncovered, dotted: unreachable</text>\n",
-                c.margin, c.height - 10, result.views.size(), 100 * result.coverage,
-                100 * result.reachable_coverage);
+  std::snprintf(
+      legend, sizeof legend,
+      "<text x=\"%.0f\" y=\"%.0f\" font-family=\"sans-serif\" font-size=\"16\">%zu views, "
+      "coverage %.2f%% (reachable %.2f%%); red: uncovered, dotted: unreachable</text>\n",
+      c.margin, c.height - 10, result.views.size(), 100 * result.coverage,
+      100 * result.reachable_coverage);
   c.out += legend;
   c.out += "</svg>\n";
   return c.out;

@@ -100,13 +100,13 @@ std::vector<double> split_params(const BoundaryEdge& e, const std::vector<Bounda
 }  // namespace
 
 struct PlanningScene::Index {
-  Tree blocking;                 // BlockingSegment boxes
-  Tree clearance;                // obstacle, keep-out and site edges
+  Tree blocking;   // BlockingSegment boxes
+  Tree clearance;  // obstacle, keep-out and site edges
   std::vector<std::pair<Point2, Point2>> clearance_segments;
-  Tree regions;                  // obstacle and keep-out polygons
+  Tree regions;  // obstacle and keep-out polygons
   std::vector<const Polygon2*> region_polygons;
-  std::vector<Polygon2> sites;   // normalized site polygons (may be generated)
-  std::vector<Polygon2> owned;   // normalized obstacle and keep-out polygons
+  std::vector<Polygon2> sites;  // normalized site polygons (may be generated)
+  std::vector<Polygon2> owned;  // normalized obstacle and keep-out polygons
 };
 
 PlanningScene::PlanningScene(const SiteMap& map, double robot_radius, double site_margin)
@@ -217,14 +217,14 @@ PlanningScene::PlanningScene(const SiteMap& map, double robot_radius, double sit
   for (std::uint32_t i = 0; i < edges_.size(); ++i) {
     const BoundaryEdge& e = edges_[i];
     near.clear();
-    edge_tree.query(bgi::intersects(box_of(e.a, e.b)),
-                    boost::make_function_output_iterator(
-                        [&](const Value& v) { near.push_back(v.second); }));
+    edge_tree.query(
+        bgi::intersects(box_of(e.a, e.b)),
+        boost::make_function_output_iterator([&](const Value& v) { near.push_back(v.second); }));
     double prev = 0;
     for (double t : split_params(e, edges_, near, i)) {
       if ((t - prev) * e.length > 1e-9)
-        segments_.push_back({e.a + prev * (e.b - e.a), e.a + t * (e.b - e.a), i, prev * e.length,
-                             t * e.length});
+        segments_.push_back(
+            {e.a + prev * (e.b - e.a), e.a + t * (e.b - e.a), i, prev * e.length, t * e.length});
       prev = t;
     }
     segments_.push_back({e.a + prev * (e.b - e.a), e.b, i, prev * e.length, e.length});
@@ -255,19 +255,18 @@ bool PlanningScene::is_free(const Point2& p) const {
   for (const Polygon2& s : ix.sites) in_site = in_site || inside(s, p);
   if (!in_site) return false;
   bool blocked = false;
-  ix.regions.query(bgi::intersects(BPoint(p.x(), p.y())) &&
-                       bgi::satisfies([&](const Value& v) {
-                         return !blocked && inside(*ix.region_polygons[v.second], p);
-                       }),
+  ix.regions.query(bgi::intersects(BPoint(p.x(), p.y())) && bgi::satisfies([&](const Value& v) {
+                     return !blocked && inside(*ix.region_polygons[v.second], p);
+                   }),
                    boost::make_function_output_iterator([&](const Value&) { blocked = true; }));
   if (blocked || robot_radius_ <= 0) return !blocked;
   const double r2 = robot_radius_ * robot_radius_;
-  ix.clearance.query(bgi::intersects(box_around(p, robot_radius_)) &&
-                         bgi::satisfies([&](const Value& v) {
-                           const auto& s = ix.clearance_segments[v.second];
-                           return !blocked && point_segment_dist2(p, s.first, s.second) < r2;
-                         }),
-                     boost::make_function_output_iterator([&](const Value&) { blocked = true; }));
+  ix.clearance.query(
+      bgi::intersects(box_around(p, robot_radius_)) && bgi::satisfies([&](const Value& v) {
+        const auto& s = ix.clearance_segments[v.second];
+        return !blocked && point_segment_dist2(p, s.first, s.second) < r2;
+      }),
+      boost::make_function_output_iterator([&](const Value&) { blocked = true; }));
   return !blocked;
 }
 
@@ -281,9 +280,8 @@ bool PlanningScene::line_of_sight(const Point2& p, const Point2& q) const {
   };
   bool blocked = false;
   index_->blocking.query(
-      bgi::intersects(box_of(p, end)) && bgi::satisfies([&](const Value& v) {
-        return !blocked && crosses(segments_[v.second]);
-      }),
+      bgi::intersects(box_of(p, end)) &&
+          bgi::satisfies([&](const Value& v) { return !blocked && crosses(segments_[v.second]); }),
       boost::make_function_output_iterator([&](const Value&) { blocked = true; }));
   return !blocked;
 }
@@ -291,9 +289,9 @@ bool PlanningScene::line_of_sight(const Point2& p, const Point2& q) const {
 void PlanningScene::segments_near(const Point2& p, double radius,
                                   std::vector<std::uint32_t>& out) const {
   out.clear();
-  index_->blocking.query(bgi::intersects(box_around(p, radius)),
-                         boost::make_function_output_iterator(
-                             [&](const Value& v) { out.push_back(v.second); }));
+  index_->blocking.query(
+      bgi::intersects(box_around(p, radius)),
+      boost::make_function_output_iterator([&](const Value& v) { out.push_back(v.second); }));
 }
 
 }  // namespace vantage::planning

@@ -83,8 +83,7 @@ std::vector<CoverStep> greedy_cover(const std::vector<Candidate>& candidates,
 }
 
 std::vector<CoverStep> replay_cover(const std::vector<Candidate>& candidates,
-                                    const std::vector<std::size_t>& order,
-                                    std::size_t edge_count) {
+                                    const std::vector<std::size_t>& order, std::size_t edge_count) {
   std::vector<IntervalSet> covered(edge_count);
   std::vector<CoverStep> steps;
   steps.reserve(order.size());
@@ -92,8 +91,7 @@ std::vector<CoverStep> replay_cover(const std::vector<Candidate>& candidates,
   return steps;
 }
 
-std::vector<IntervalSet> covered_sets(const std::vector<CoverStep>& steps,
-                                      std::size_t edge_count) {
+std::vector<IntervalSet> covered_sets(const std::vector<CoverStep>& steps, std::size_t edge_count) {
   std::vector<IntervalSet> covered(edge_count);
   for (const CoverStep& s : steps)
     for (const EdgePiece& p : s.newly_covered) covered[p.edge].add(p.lo, p.hi);

@@ -1,13 +1,13 @@
 #include "vantage/planning/targeted_sampling.hpp"
 
+#include <tbb/parallel_for.h>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <numbers>
 #include <random>
 #include <string>
-
-#include <tbb/parallel_for.h>
 
 #include "vantage/engine/error.hpp"
 #include "vantage/planning/visibility.hpp"
@@ -74,7 +74,7 @@ bool inside_window(const ScanWindow& w, const EdgePiece& p) {
 
 PieceResult target_piece(const PlanningScene& scene, const ScannerModel& model,
                          const EdgePiece& piece, const TargetedOptions& opt, std::uint64_t seed,
-                         const PlanHooks& hooks) {
+                         const PlanHooks& hooks, SegmentSearch search) {
   PieceResult out;
   std::mt19937_64 rng(seed);
   const BoundaryEdge& edge = scene.edges()[piece.edge];
@@ -88,7 +88,7 @@ PieceResult target_piece(const PlanningScene& scene, const ScannerModel& model,
     if (seen.covered(mid - 1e-6, mid + 1e-6) > 0) continue;
     ++out.targets;
     const Point2 m = edge.a + mid * edge.dir;
-    const VisibilityFan fan = visibility_fan(scene, m, model.max_range);
+    const VisibilityFan fan = visibility_fan(scene, m, model.max_range, search);
     std::vector<Point2> found = sample_region(scene, model, edge, m, fan, opt.tries, opt.keep, rng);
     if (found.empty())
       found = sample_region(scene, model, edge, m, fan, opt.dense_tries, opt.keep, rng);
@@ -100,7 +100,7 @@ PieceResult target_piece(const PlanningScene& scene, const ScannerModel& model,
       Candidate cand;
       cand.position = pos;
       cand.targeted = true;
-      cand.pieces = scanned_boundary(scene, pos, model);
+      cand.pieces = scanned_boundary(scene, pos, model, search);
       cand.visible_length = total_length(cand.pieces);
       for (const EdgePiece& p : cand.pieces)
         if (p.edge == piece.edge) seen.add(p.lo, p.hi);
@@ -115,7 +115,7 @@ PieceResult target_piece(const PlanningScene& scene, const ScannerModel& model,
 
 std::optional<Candidate> sample_covering(const PlanningScene& scene, const ScannerModel& model,
                                          const std::vector<EdgePiece>& must_see, int tries,
-                                         std::uint64_t seed) {
+                                         std::uint64_t seed, SegmentSearch search) {
   if (must_see.empty()) return std::nullopt;
   Point2 lo = Point2::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
   for (const EdgePiece& p : must_see) {
@@ -131,7 +131,7 @@ std::optional<Candidate> sample_covering(const PlanningScene& scene, const Scann
       [](const EdgePiece& a, const EdgePiece& b) { return a.length() < b.length(); });
   const BoundaryEdge& edge = scene.edges()[longest.edge];
   const Point2 m = edge.a + 0.5 * (longest.lo + longest.hi) * edge.dir;
-  const VisibilityFan fan = visibility_fan(scene, m, model.max_range);
+  const VisibilityFan fan = visibility_fan(scene, m, model.max_range, search);
   std::mt19937_64 rng(splitmix64(seed));
   for (int t = 0; t < tries; ++t) {
     const std::optional<Point2> pos = draw_in_region(scene, model, edge, m, fan, rng);
@@ -151,7 +151,7 @@ std::optional<Candidate> sample_covering(const PlanningScene& scene, const Scann
     Candidate c;
     c.position = *pos;
     c.targeted = true;
-    c.pieces = scanned_boundary(scene, c.position, model);
+    c.pieces = scanned_boundary(scene, c.position, model, search);
     c.visible_length = total_length(c.pieces);
     if (std::all_of(must_see.begin(), must_see.end(),
                     [&](const EdgePiece& p) { return images(c, p); }))
@@ -174,12 +174,12 @@ void TargetedOptions::validate() const {
 TargetedBatch targeted_candidates(const PlanningScene& scene, const ScannerModel& model,
                                   const std::vector<EdgePiece>& uncovered,
                                   const TargetedOptions& options, std::uint64_t seed,
-                                  const PlanHooks& hooks) {
+                                  const PlanHooks& hooks, SegmentSearch search) {
   std::vector<PieceResult> results(uncovered.size());
   tbb::parallel_for(std::size_t{0}, uncovered.size(), [&](std::size_t i) {
     if (hooks.stop()) return;
-    results[i] = target_piece(scene, model, uncovered[i], options,
-                              splitmix64(seed ^ splitmix64(i)), hooks);
+    results[i] = target_piece(scene, model, uncovered[i], options, splitmix64(seed ^ splitmix64(i)),
+                              hooks, search);
   });
   hooks.throw_if_cancelled();
   TargetedBatch batch;

@@ -172,7 +172,7 @@ void LocalSearch::move_segment(int i, int len, int x, bool reversed) {
 // and no segment is reversed. Short segments keep the kick local, which Johnson and
 // McGeoch found works better than uniformly random cut points on larger instances.
 void LocalSearch::kick(std::uint64_t& rng) {
-  const int lmax = std::max(1, std::min(30, (n_ - 2) / 3));
+  const int lmax = std::max(1, std::min(50, (n_ - 2) / 2));
   for (int attempt = 0; attempt < 64; ++attempt) {
     const int s = static_cast<int>(next_random(rng) % static_cast<std::uint64_t>(n_));
     const int l1 = 1 + static_cast<int>(next_random(rng) % static_cast<std::uint64_t>(lmax));

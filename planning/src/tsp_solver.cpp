@@ -84,11 +84,8 @@ RestartResult run_restart(const DistanceMatrix& d, const DistanceMatrix& m, cons
   // Open: the tour starts at 0 next to the dummy; closed restarts start the nearest
   // neighbour at different nodes for diversity.
   const std::size_t start = (open || r == 0) ? 0 : detail::next_random(rng) % n;
-  std::vector<int> tour = nearest_neighbour_from(m, open ? 0 : start);
-  if (open) {
-    tour.pop_back();  // drop the dummy (reached last) and put it before 0
-    tour.insert(tour.begin(), static_cast<int>(n - 1));
-  }
+  std::vector<int> tour = nearest_neighbour_from(d, start);
+  if (open) tour.insert(tour.begin(), static_cast<int>(n - 1));  // the dummy, before 0
   detail::LocalSearch ls(m, config.neighbours, open ? static_cast<int>(n - 1) : -1, open ? 0 : -1);
   ls.set_tour(tour);
   ls.optimise();
@@ -140,7 +137,7 @@ void TspConfig::validate() const {
 }
 
 std::size_t TspConfig::kick_budget(std::size_t n) const noexcept {
-  return kicks != 0 ? kicks : 20 * n;
+  return kicks != 0 ? kicks : std::max<std::size_t>(1000, 20 * n);
 }
 
 std::string TspResult::brief_report() const {

@@ -1,13 +1,13 @@
 #include "vantage/planning/view_planner.hpp"
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <random>
 #include <string>
-
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
 
 #include "vantage/engine/error.hpp"
 
@@ -27,8 +27,7 @@ void require(bool ok, const char* field, const std::string& value, const char* r
 
 // Uniform in free space by rejection from the site's bounding box (seed section 4.1),
 // one generator in sequence: the same samples at any thread count.
-std::vector<Point2> uniform_samples(const PlanningScene& scene, std::size_t n,
-                                    std::uint64_t seed) {
+std::vector<Point2> uniform_samples(const PlanningScene& scene, std::size_t n, std::uint64_t seed) {
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> ux(scene.site_min().x(), scene.site_max().x());
   std::uniform_real_distribution<double> uy(scene.site_min().y(), scene.site_max().y());
@@ -48,8 +47,8 @@ void evaluate(const PlanningScene& scene, const InitialViewConfig& config,
                     [&](const tbb::blocked_range<std::size_t>& r) {
                       if (hooks.stop()) return;
                       for (std::size_t i = r.begin(); i != r.end(); ++i) {
-                        cands[i].pieces = scanned_boundary(scene, cands[i].position,
-                                                           config.scanner, config.search);
+                        cands[i].pieces = scanned_boundary(scene, cands[i].position, config.scanner,
+                                                           config.search);
                         cands[i].visible_length = total_length(cands[i].pieces);
                       }
                       hooks.done(r.size());
@@ -58,7 +57,8 @@ void evaluate(const PlanningScene& scene, const InitialViewConfig& config,
 }
 
 // Boundary not in `covered` nor in `excluded`, as pieces.
-std::vector<EdgePiece> remaining(const PlanningScene& scene, const std::vector<IntervalSet>& covered,
+std::vector<EdgePiece> remaining(const PlanningScene& scene,
+                                 const std::vector<IntervalSet>& covered,
                                  const std::vector<EdgePiece>& excluded) {
   std::vector<IntervalSet> sets = covered;
   for (const EdgePiece& p : excluded) sets[p.edge].add(p.lo, p.hi);
@@ -112,6 +112,10 @@ InitialViewResult plan_initial_views(const PlanningScene& scene, const InitialVi
                                      const PlanHooks& hooks) {
   const auto t_start = Clock::now();
   config.validate();
+  if (scene.robot_radius() != config.robot_radius)
+    throw bad_input("robot_radius = " + std::to_string(config.robot_radius) +
+                    " m differs from the planning scene's " +
+                    std::to_string(scene.robot_radius()) + " m");
   InitialViewResult res;
   res.boundary = scene.edges();
   res.boundary_length = scene.boundary_length();
@@ -122,8 +126,10 @@ InitialViewResult plan_initial_views(const PlanningScene& scene, const InitialVi
   for (const Point2& p : uniform_samples(scene, config.samples, config.seed))
     cands.push_back(Candidate{p, {}, 0, false});
   if (cands.empty())
-    throw bad_input("no free space: the site minus obstacles and keep-outs, shrunk by "
-                    "robot_radius = " + std::to_string(config.robot_radius) + " m, is empty");
+    throw bad_input(
+        "no free space: the site minus obstacles and keep-outs, shrunk by "
+        "robot_radius = " +
+        std::to_string(config.robot_radius) + " m, is empty");
   res.random_candidates = cands.size();
   hooks.total(cands.size());
   evaluate(scene, config, cands, 0, hooks);
@@ -144,9 +150,10 @@ InitialViewResult plan_initial_views(const PlanningScene& scene, const InitialVi
       if (p.length() > min_target) todo.push_back(p);
     if (todo.empty()) break;
     hooks.total(cands.size() + todo.size());
-    TargetedBatch batch = targeted_candidates(
-        scene, config.scanner, todo, config.targeted,
-        config.seed * 0x9E3779B97F4A7C15ull + static_cast<std::uint64_t>(round), hooks);
+    TargetedBatch batch =
+        targeted_candidates(scene, config.scanner, todo, config.targeted,
+                            config.seed * 0x9E3779B97F4A7C15ull + static_cast<std::uint64_t>(round),
+                            hooks, config.search);
     res.rounds = round;
     res.targets += batch.targets;
     unreachable.insert(unreachable.end(), batch.unreachable.begin(), batch.unreachable.end());
@@ -159,6 +166,7 @@ InitialViewResult plan_initial_views(const PlanningScene& scene, const InitialVi
     steps = greedy_cover(cands, n_edges, cover);
     res.cover_time_s += seconds_since(t);
   }
+  hooks.throw_if_cancelled();
   if (config.improve) {
     t = Clock::now();
     steps = prune_redundant(cands, steps, n_edges, cover);
@@ -166,7 +174,7 @@ InitialViewResult plan_initial_views(const PlanningScene& scene, const InitialVi
     if (config.targeted.exchange_tries > 0)
       sampler = [&](const std::vector<EdgePiece>& must_see, std::uint64_t key) {
         return sample_covering(scene, config.scanner, must_see, config.targeted.exchange_tries,
-                               config.seed ^ key);
+                               config.seed ^ key, config.search);
       };
     steps = exchange_pairs(cands, steps, n_edges, cover, sampler, config.targeted.exchange_pairs);
     steps = prune_redundant(cands, steps, n_edges, cover);

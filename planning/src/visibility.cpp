@@ -19,9 +19,7 @@ struct Oriented {
 };
 
 // Sign of v with a tolerance relative to scale2 (the squared magnitude of its factors).
-int sign_tol(double v, double scale2) {
-  return v * v <= 1e-22 * scale2 ? 0 : (v > 0 ? 1 : -1);
-}
+int sign_tol(double v, double scale2) { return v * v <= 1e-22 * scale2 ? 0 : (v > 0 ? 1 : -1); }
 
 // Whether s1 is nearer than s2 on the rays that cross both. Segments meet only at
 // endpoints, so one of them lies entirely on one side of the other's line; the one on

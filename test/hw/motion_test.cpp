@@ -25,9 +25,10 @@ TEST(Gps, NoFixInAnUrbanCanyonAFixInTheOpen) {
 }
 
 TEST(Gps, NextToATallBuildingFewerSatellitesThanInTheOpen) {
-  const auto scene = scene_with({building("tower", 0, 0, 30, 30, 60)});
+  const auto scene = scene_with({building("tower", 0, 0, 30, 30, 60)}, 300);
   const auto dirs = satellite_directions(GpsModel{}, 7);
-  EXPECT_EQ(visible_satellites(*scene, {-40, -40, 1.5}, dirs), static_cast<int>(dirs.size()));
+  // 350 m away the tower rises less than the 10 deg elevation mask.
+  EXPECT_EQ(visible_satellites(*scene, {-250, -250, 1.5}, dirs), static_cast<int>(dirs.size()));
   EXPECT_LT(visible_satellites(*scene, {-1, 15, 1.5}, dirs), static_cast<int>(dirs.size()));
 }
 
@@ -60,7 +61,7 @@ TEST(Odometry, ErrorStatisticsMatchTheModel) {
     cfg.seed = 1000 + i;
     Simulator sim(scene, cfg, -25, 0, 0);
     const auto res = sim.follow({{-25, 0}, {25, 0}}, {.speed = 2.0});
-    ASSERT_EQ(res.status, FollowStatus::arrived);
+    ASSERT_EQ(res.status, FollowStatus::arrived) << res.reason;
     const auto r = sim.odometry().read();
     const double ed = r.distance - L, eh = r.heading;
     sd += ed;
@@ -110,7 +111,7 @@ TEST(Follow, ArrivesAndRecordsTheTrajectoryDeterministically) {
   const std::vector<Point2> path{{0, 0}, {20, 0}, {20, 20}};
   const auto ra = a.follow(path, {.speed = 1.5});
   b.follow(path, {.speed = 1.5});
-  EXPECT_EQ(ra.status, FollowStatus::arrived);
+  EXPECT_EQ(ra.status, FollowStatus::arrived) << ra.reason;
   EXPECT_NEAR(ra.distance, 40, 1e-6);
   EXPECT_NEAR((a.true_pose().translation().head<2>() - Point2(20, 20)).norm(), 0, 1e-9);
   EXPECT_EQ(a.odometry().read().x, b.odometry().read().x);

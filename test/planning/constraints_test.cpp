@@ -1,11 +1,12 @@
 // Scanner constraints with hand-computed answers (seed section 4.1).
+#include "vantage/planning/constraints.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <numbers>
 
 #include "vantage/engine/error.hpp"
-#include "vantage/planning/constraints.hpp"
 
 namespace vantage::planning {
 namespace {

@@ -24,7 +24,8 @@ double perimeter(const Polygon2& p) {
 }
 
 TEST(PlanFixtures, HallwayFileIsTheSeedsTestRegion) {
-  const SiteMap file = read_site_map(std::string(VANTAGE_SOURCE_DIR) + "/examples/hallway/site.geojson");
+  const SiteMap file =
+      read_site_map(std::string(VANTAGE_SOURCE_DIR) + "/examples/hallway/site.geojson");
   const SiteMap code = test::hallway();
   ASSERT_EQ(file.features.size(), code.features.size());
   for (std::size_t i = 0; i < code.features.size(); ++i) {
@@ -42,7 +43,8 @@ TEST(PlanFixtures, HallwayFileIsTheSeedsTestRegion) {
 }
 
 TEST(PlanFixtures, CampusFileIsTheGeneratedCampus) {
-  const SiteMap file = read_site_map(std::string(VANTAGE_SOURCE_DIR) + "/examples/campus/site.geojson");
+  const SiteMap file =
+      read_site_map(std::string(VANTAGE_SOURCE_DIR) + "/examples/campus/site.geojson");
   const SiteMap code = fixtures::make_campus();
   std::map<std::string, const MapFeature*> by_id;
   for (const MapFeature& f : file.features) by_id[f.id] = &f;

@@ -1,10 +1,11 @@
 // `vantage plan-views`: the JSON summary, the output files, and bad input (exit 2).
 #include <gtest/gtest.h>
-#include <nlohmann/json.hpp>
 
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+
+#include <nlohmann/json.hpp>
 
 #include "test_support.hpp"
 
@@ -23,8 +24,9 @@ std::string slurp(const std::string& path) {
 TEST(PlanViewsCli, JsonSummaryAndOutputFilesForTheHallway) {
   TempDir dir;
   const std::string views = dir.file("views.geojson"), svg = dir.file("hallway.svg");
-  const CommandResult r = run_vantage("plan-views '" + kHallway + "' --samples 200 --seed 4 --json -o '" +
-                                      views + "' --svg '" + svg + "'");
+  const CommandResult r =
+      run_vantage("plan-views '" + kHallway + "' --samples 200 --seed 4 --json -o '" + views +
+                  "' --svg '" + svg + "'");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   ASSERT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1) << "one object on stdout: " << r.out;
   const nlohmann::json j = nlohmann::json::parse(r.out);
@@ -63,10 +65,12 @@ TEST(PlanViewsCli, JsonSummaryAndOutputFilesForTheHallway) {
 
 TEST(PlanViewsCli, SameViewsAtOneAndTwoThreads) {
   const std::string args = " plan-views '" + kHallway + "' --samples 150 --seed 9 --json";
-  const CommandResult one = run_vantage("--threads 1" + args), two = run_vantage("--threads 2" + args);
+  const CommandResult one = run_vantage("--threads 1" + args),
+                      two = run_vantage("--threads 2" + args);
   ASSERT_EQ(one.exit_code, 0) << one.err;
   ASSERT_EQ(two.exit_code, 0) << two.err;
-  EXPECT_EQ(nlohmann::json::parse(one.out)["positions"], nlohmann::json::parse(two.out)["positions"]);
+  EXPECT_EQ(nlohmann::json::parse(one.out)["positions"],
+            nlohmann::json::parse(two.out)["positions"]);
 }
 
 TEST(PlanViewsCli, LonLatMapGetsLonLatViews) {
@@ -77,15 +81,17 @@ TEST(PlanViewsCli, LonLatMapGetsLonLatViews) {
   std::ostringstream s;
   s.precision(12);
   s << R"({"type":"FeatureCollection","features":[{"type":"Feature","properties":{"kind":"site"},)"
-    << R"("geometry":{"type":"Polygon","coordinates":[[[)" << lon << "," << lat << "],[" << lon + dlon
-    << "," << lat << "],[" << lon + dlon << "," << lat + dlat << "],[" << lon << "," << lat + dlat
-    << "],[" << lon << "," << lat << R"(]]]}},{"type":"Feature","properties":{"kind":"building"},)"
-    << R"("geometry":{"type":"Polygon","coordinates":[[[)" << lon + dlon / 3 << "," << lat + dlat / 3
-    << "],[" << lon + dlon / 2 << "," << lat + dlat / 3 << "],[" << lon + dlon / 2 << ","
-    << lat + dlat / 2 << "],[" << lon + dlon / 3 << "," << lat + dlat / 2 << "],[" << lon + dlon / 3
-    << "," << lat + dlat / 3 << "]]]}}]}";
+    << R"("geometry":{"type":"Polygon","coordinates":[[[)" << lon << "," << lat << "],["
+    << lon + dlon << "," << lat << "],[" << lon + dlon << "," << lat + dlat << "],[" << lon << ","
+    << lat + dlat << "],[" << lon << "," << lat
+    << R"(]]]}},{"type":"Feature","properties":{"kind":"building"},)"
+    << R"("geometry":{"type":"Polygon","coordinates":[[[)" << lon + dlon / 3 << ","
+    << lat + dlat / 3 << "],[" << lon + dlon / 2 << "," << lat + dlat / 3 << "],[" << lon + dlon / 2
+    << "," << lat + dlat / 2 << "],[" << lon + dlon / 3 << "," << lat + dlat / 2 << "],["
+    << lon + dlon / 3 << "," << lat + dlat / 3 << "]]]}}]}";
   write_text(map, s.str());
-  const CommandResult r = run_vantage("plan-views '" + map + "' --samples 100 --json -o '" + views + "'");
+  const CommandResult r =
+      run_vantage("plan-views '" + map + "' --samples 100 --json -o '" + views + "'");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const nlohmann::json j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["crs"], "wgs84");

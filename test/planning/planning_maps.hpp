@@ -51,8 +51,9 @@ inline SiteMap hallway() {
 }
 
 inline Ring2 convex_hull(std::vector<Point2> pts) {
-  std::sort(pts.begin(), pts.end(),
-            [](const Point2& a, const Point2& b) { return a.x() != b.x() ? a.x() < b.x() : a.y() < b.y(); });
+  std::sort(pts.begin(), pts.end(), [](const Point2& a, const Point2& b) {
+    return a.x() != b.x() ? a.x() < b.x() : a.y() < b.y();
+  });
   auto turn = [](const Point2& o, const Point2& a, const Point2& b) {
     return (a - o).x() * (b - o).y() - (a - o).y() * (b - o).x();
   };
@@ -134,8 +135,8 @@ inline double brute_force_scanned(const planning::PlanningScene& scene, const Po
       if (r < m.min_range || r > m.max_range) continue;
       if (std::acos(std::min(1.0, -ray.dot(e.normal) / r)) > m.max_grazing) continue;
       if (m.fov < 2 * std::numbers::pi) {
-        const double off = std::remainder(std::atan2(ray.y(), ray.x()) - m.heading,
-                                          2 * std::numbers::pi);
+        const double off =
+            std::remainder(std::atan2(ray.y(), ray.x()) - m.heading, 2 * std::numbers::pi);
         if (std::abs(off) > m.fov / 2) continue;
       }
       const Point2 q_near = q - 1e-7 * ray / r;

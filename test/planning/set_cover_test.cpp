@@ -1,9 +1,9 @@
 // Greedy set cover over boundary length, lazy evaluation, overlap rule and pruning.
+#include "vantage/planning/set_cover.hpp"
+
 #include <gtest/gtest.h>
 
 #include <random>
-
-#include "vantage/planning/set_cover.hpp"
 
 namespace vantage::planning {
 namespace {
@@ -36,10 +36,10 @@ TEST(IntervalSet, MergesAndMeasures) {
 
 TEST(GreedyCover, PicksTheLargestGainFirstThenWhatIsLeft) {
   const std::vector<Candidate> cands = {
-      cand({{0, 0, 5}}),          // 5 m
-      cand({{0, 3, 10}}),         // 7 m: the largest
-      cand({{1, 0, 2}}),          // 2 m
-      cand({{0, 4, 6}}),          // inside the others
+      cand({{0, 0, 5}}),   // 5 m
+      cand({{0, 3, 10}}),  // 7 m: the largest
+      cand({{1, 0, 2}}),   // 2 m
+      cand({{0, 4, 6}}),   // inside the others
   };
   const auto steps = greedy_cover(cands, 2, CoverOptions{});
   ASSERT_EQ(steps.size(), 3u);
@@ -104,9 +104,9 @@ TEST(GreedyCover, LazyEvaluationMatchesNaiveGreedy) {
 
 TEST(GreedyCover, OverlapRuleMakesEveryLaterViewSeeCoveredBoundary) {
   const std::vector<Candidate> cands = {
-      cand({{0, 0, 5}}),                // A: no overlap with B
-      cand({{1, 0, 6}}),                // B: the largest
-      cand({{1, 4, 6}, {0, 0, 3}}),     // D: 2 m overlap with B
+      cand({{0, 0, 5}}),             // A: no overlap with B
+      cand({{1, 0, 6}}),             // B: the largest
+      cand({{1, 4, 6}, {0, 0, 3}}),  // D: 2 m overlap with B
   };
   CoverOptions plain;
   const auto free_steps = greedy_cover(cands, 2, plain);
@@ -136,8 +136,8 @@ TEST(PruneRedundant, DropsAViewTheOthersCover) {
   const auto steps = greedy_cover(cands, 2, CoverOptions{});
   EXPECT_EQ(prune_redundant(cands, steps, 2, CoverOptions{}).size(), steps.size());
   // A view entirely inside the union of two others is dropped.
-  const std::vector<Candidate> more = {cand({{0, 0, 4}}), cand({{0, 6, 10}}),
-                                       cand({{0, 3, 7}}), cand({{0, 3.5, 6.5}})};
+  const std::vector<Candidate> more = {cand({{0, 0, 4}}), cand({{0, 6, 10}}), cand({{0, 3, 7}}),
+                                       cand({{0, 3.5, 6.5}})};
   const std::vector<CoverStep> order = replay_cover(more, {3, 0, 1, 2}, 1);
   const auto pruned = prune_redundant(more, order, 1, CoverOptions{});
   ASSERT_EQ(pruned.size(), 3u);

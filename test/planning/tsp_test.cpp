@@ -192,7 +192,7 @@ std::string reader_error(const std::string& text) {
 
 TEST(TspTsplib, ReaderErrorsNameFileLineAndFault) {
   const std::string head = "NAME : t\nTYPE : TSP\nDIMENSION : 3\nEDGE_WEIGHT_TYPE : EUC_2D\n";
-  EXPECT_NE(reader_error(head + "NODE_COORD_SECTION\n1 0 0\n2 1 x\n3 2 2\nEOF\n").find(":6:"),
+  EXPECT_NE(reader_error(head + "NODE_COORD_SECTION\n1 0 0\n2 1 x\n3 2 2\nEOF\n").find(":7:"),
             std::string::npos);
   EXPECT_NE(reader_error("NAME : t\nTYPE : TSP\nDIMENSION : 3\nEDGE_WEIGHT_TYPE : GEO\n")
                 .find("EDGE_WEIGHT_TYPE GEO is not supported"),

@@ -1,16 +1,17 @@
 // The initial-view planner end to end: the seed's hallway, determinism, the overlap
 // rule, targeted resampling and unreachable boundary.
+#include "vantage/planning/view_planner.hpp"
+
 #include <gtest/gtest.h>
+
+#include <tbb/task_arena.h>
 
 #include <cstdio>
 #include <numbers>
 
-#include <tbb/task_arena.h>
-
 #include "../../bench/campus_generator.hpp"
 #include "planning_maps.hpp"
 #include "vantage/engine/error.hpp"
-#include "vantage/planning/view_planner.hpp"
 
 namespace vantage::planning {
 namespace {
@@ -27,10 +28,11 @@ TEST(InitialViews, HallwayIsFullyCoveredWithAtMostTenViewsForSeedsOneToTen) {
   for (std::uint64_t seed = 1; seed <= 10; ++seed) {
     config.seed = seed;
     const InitialViewResult r = plan_initial_views(map, config);
-    std::printf("hallway seed %2llu: %zu views, coverage %.4f%%, %zu candidates (%zu targeted), "
-                "%.3f s\n",
-                static_cast<unsigned long long>(seed), r.views.size(), 100 * r.coverage,
-                r.candidates, r.targeted_candidates, r.time_s);
+    std::printf(
+        "hallway seed %2llu: %zu views, coverage %.4f%%, %zu candidates (%zu targeted), "
+        "%.3f s\n",
+        static_cast<unsigned long long>(seed), r.views.size(), 100 * r.coverage, r.candidates,
+        r.targeted_candidates, r.time_s);
     ASSERT_TRUE(r.success);
     EXPECT_NEAR(r.boundary_length, 2 * (60 + 12) + 8 * 6.0, 1e-9);
     EXPECT_GE(r.coverage, 1 - 1e-9) << "seed " << seed;
@@ -88,9 +90,16 @@ TEST(InitialViews, OverlapRuleHoldsForEveryLaterView) {
 SiteMap pocket_map() {
   SiteMap map;
   map.features.push_back(polygon_feature(FeatureKind::site, rect(0, 0, 30, 22)));
-  map.features.push_back(polygon_feature(
-      FeatureKind::building, {{10, 8}, {14, 8}, {14, 11}, {18, 11}, {18, 9.4}, {15.6, 9.4},
-                              {15.6, 8}, {20, 8}, {20, 14}, {10, 14}}));
+  map.features.push_back(polygon_feature(FeatureKind::building, {{10, 8},
+                                                                 {14, 8},
+                                                                 {14, 11},
+                                                                 {18, 11},
+                                                                 {18, 9.4},
+                                                                 {15.6, 9.4},
+                                                                 {15.6, 8},
+                                                                 {20, 8},
+                                                                 {20, 14},
+                                                                 {10, 14}}));
   return map;
 }
 
@@ -99,7 +108,8 @@ TEST(InitialViews, TargetedResamplingReachesARecessRandomSamplingMisses) {
   const PlanningScene scene(map, 0.5, 100);
   std::uint32_t end_wall = 0;  // the pocket's far end, x = 18
   for (std::uint32_t i = 0; i < scene.edges().size(); ++i)
-    if (std::abs(scene.edges()[i].a.x() - 18) < 1e-9 && std::abs(scene.edges()[i].b.x() - 18) < 1e-9)
+    if (std::abs(scene.edges()[i].a.x() - 18) < 1e-9 &&
+        std::abs(scene.edges()[i].b.x() - 18) < 1e-9)
       end_wall = i;
   InitialViewConfig config;
   config.samples = 40;
@@ -135,7 +145,8 @@ TEST(InitialViews, WallsInAGapNarrowerThanTheRobotAreUnreachable) {
   for (const EdgePiece& p : r.unreachable) {
     const BoundaryEdge& e = r.boundary[p.edge];
     const double y = e.a.y();
-    EXPECT_TRUE(std::abs(e.a.y() - e.b.y()) < 1e-9 && (std::abs(y - 10) < 1e-9 || std::abs(y - 10.6) < 1e-9))
+    EXPECT_TRUE(std::abs(e.a.y() - e.b.y()) < 1e-9 &&
+                (std::abs(y - 10) < 1e-9 || std::abs(y - 10.6) < 1e-9))
         << "unreachable piece off the gap walls";
   }
   EXPECT_GE(r.reachable_coverage, 1 - 1e-9);
@@ -146,7 +157,8 @@ TEST(InitialViews, CourtyardInsideMinRangeIsUnreachable) {
   // A 2 m x 2 m courtyard: nowhere in it is 3 m from its walls, and nothing outside
   // sees in. No site feature: the site is the bounding box grown by the range.
   SiteMap map;
-  map.features.push_back(polygon_feature(FeatureKind::building, rect(5, 5, 15, 15), {rect(9, 9, 11, 11)}));
+  map.features.push_back(
+      polygon_feature(FeatureKind::building, rect(5, 5, 15, 15), {rect(9, 9, 11, 11)}));
   InitialViewConfig config;
   config.samples = 200;
   config.scanner.min_range = 3;
@@ -169,10 +181,11 @@ TEST(InitialViews, SmallCampusIsCoveredWhereReachable) {
   const InitialViewResult seed_method = plan_initial_views(map, config);
   config.targeted_rounds = 3;
   const InitialViewResult r = plan_initial_views(map, config);
-  std::printf("small campus: %zu vertices, seed method %.2f%%, Vantage %.2f%% (reachable %.2f%%), "
-              "%zu views\n",
-              fixtures::obstacle_vertices(map), 100 * seed_method.coverage, 100 * r.coverage,
-              100 * r.reachable_coverage, r.views.size());
+  std::printf(
+      "small campus: %zu vertices, seed method %.2f%%, Vantage %.2f%% (reachable %.2f%%), "
+      "%zu views\n",
+      fixtures::obstacle_vertices(map), 100 * seed_method.coverage, 100 * r.coverage,
+      100 * r.reachable_coverage, r.views.size());
   EXPECT_GT(r.coverage, seed_method.coverage);
   EXPECT_GE(r.reachable_coverage, 0.999);
 }

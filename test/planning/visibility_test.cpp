@@ -1,5 +1,7 @@
 // Rotational-sweep visibility against hand-computed shadows and against dense brute
 // force (boundary sampled every 5 cm, each sample ray cast with the same constraints).
+#include "vantage/planning/visibility.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -8,7 +10,6 @@
 
 #include "planning_maps.hpp"
 #include "vantage/engine/error.hpp"
-#include "vantage/planning/visibility.hpp"
 
 namespace vantage::planning {
 namespace {
@@ -95,7 +96,8 @@ TEST(Visibility, CrossingEdgesAreSplitSoTheSweepStaysExact) {
   const ScannerModel m = unconstrained();
   for (const Point2& p : {Point2(10, 3), Point2(2, 9), Point2(17, 7)}) {
     const double exact = total_length(scanned_boundary(scene, p, m));
-    EXPECT_NEAR(exact, test::brute_force_scanned(scene, p, m, 0.01), 0.002 * exact) << p.transpose();
+    EXPECT_NEAR(exact, test::brute_force_scanned(scene, p, m, 0.01), 0.002 * exact)
+        << p.transpose();
   }
 }
 

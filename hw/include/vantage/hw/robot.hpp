@@ -16,7 +16,7 @@ struct FollowOptions {
   double speed = 1.0;  ///< metres per second along the path
   /// Called at every control step with the distance driven so far along the path and
   /// the path's length (metres). Returning false stops the robot (like stop()).
-  std::function<bool(double done_m, double total_m)> on_progress;
+  std::function<bool(double done_m, double total_m)> on_progress{};
   void validate() const;  ///< BadInput naming the field
 };
 

@@ -82,4 +82,9 @@ class Simulator final : public Robot {
   std::atomic<bool> stop_requested_{false};
 };
 
+/// Writes the simulator's ground truth as JSON, atomically: {"trajectory": [{"time",
+/// "T_world_robot"}], "scans": [{"time", "T_world_scan"}]}, poses as row-major 4x4
+/// (world frame, metres). BadInput naming the path when it cannot be written.
+void write_ground_truth(const std::string& path, const Simulator& sim);
+
 }  // namespace vantage::hw

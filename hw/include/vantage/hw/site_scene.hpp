@@ -88,6 +88,9 @@ struct SiteInput {
 };
 SiteInput load_site(const std::string& path);
 
+/// The building or obstacle whose footprint contains p (outer ring, holes ignored), or null.
+const MapFeature* obstacle_at(const SiteMap& map, const Point2& p);
+
 /// Everything of the scene as triangles, deterministic for map + description.
 SceneMesh build_scene_mesh(const SiteMap& map, const SceneDescription& scene);
 

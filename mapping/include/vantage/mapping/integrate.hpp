@@ -8,10 +8,11 @@
 // Points farther than max_range are not marked occupied; their ray is cut at max_range
 // and marks empty space up to there (as OctoMap's insertPointCloud with maxrange).
 //
-// Parallel version: TBB over points, each worker into its own sparse grid, then the
-// grids are merged with max (occupied > empty > unseen), which is order-independent,
-// so the result equals integrate_scan_serial exactly at any thread count. It runs in
-// the caller's task arena (the engine's cpu arena inside a job).
+// Parallel version: TBB over points, each worker collecting the distinct voxels it
+// marks (bitmasks per 8^3 block, as OctoMap collects key sets), then the sets are OR-ed
+// and written into the grid once per voxel with max (occupied > empty > unseen), which
+// is order-independent, so the result equals integrate_scan_serial exactly at any
+// thread count. It runs in the caller's task arena (the engine's cpu arena in a job).
 //
 // Incremental: only the new scan's rays are walked; integrating scans one by one equals
 // integrating them together.

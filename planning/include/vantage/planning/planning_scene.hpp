@@ -39,7 +39,7 @@ struct BoundaryEdge {
 /// needs a fixed depth order between its events).
 struct BlockingSegment {
   Point2 a, b;
-  std::uint32_t edge = 0;  ///< the BoundaryEdge it is part of
+  std::uint32_t edge = 0;   ///< the BoundaryEdge it is part of
   double s_a = 0, s_b = 0;  ///< metres along that edge of a and b (s_a < s_b)
 };
 

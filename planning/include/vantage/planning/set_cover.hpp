@@ -45,19 +45,18 @@ std::vector<CoverStep> greedy_cover(const std::vector<Candidate>& candidates,
 
 /// Re-evaluates `order` as a sequence of views: each step's new and overlap length.
 std::vector<CoverStep> replay_cover(const std::vector<Candidate>& candidates,
-                                    const std::vector<std::size_t>& order,
-                                    std::size_t edge_count);
+                                    const std::vector<std::size_t>& order, std::size_t edge_count);
 
 /// Drops views whose boundary the others cover too, latest first, as long as the total
 /// cover is unchanged and every remaining view still meets the overlap rule.
 std::vector<CoverStep> prune_redundant(const std::vector<Candidate>& candidates,
-                                       const std::vector<CoverStep>& steps,
-                                       std::size_t edge_count, const CoverOptions& options);
+                                       const std::vector<CoverStep>& steps, std::size_t edge_count,
+                                       const CoverOptions& options);
 
 /// Proposes a new candidate that images every piece of `must_see` (or none); `key`
 /// seeds its random choices. Called from several threads at once.
-using ReplacementSampler =
-    std::function<std::optional<Candidate>(const std::vector<EdgePiece>& must_see, std::uint64_t key)>;
+using ReplacementSampler = std::function<std::optional<Candidate>(
+    const std::vector<EdgePiece>& must_see, std::uint64_t key)>;
 
 /// 2-for-1 exchange local search after the greedy: while some candidate images
 /// everything that only two of the chosen views image, it replaces both (as long as the
@@ -66,8 +65,8 @@ using ReplacementSampler =
 /// the least to replace. Pairs are views that image a common edge. Returns the views
 /// in greedy order.
 std::vector<CoverStep> exchange_pairs(std::vector<Candidate>& candidates,
-                                      const std::vector<CoverStep>& steps,
-                                      std::size_t edge_count, const CoverOptions& options,
+                                      const std::vector<CoverStep>& steps, std::size_t edge_count,
+                                      const CoverOptions& options,
                                       const ReplacementSampler& sample = {},
                                       std::size_t sampled_pairs = 256);
 
@@ -75,7 +74,6 @@ std::vector<CoverStep> exchange_pairs(std::vector<Candidate>& candidates,
 bool images(const Candidate& candidate, const EdgePiece& piece);
 
 /// The union of the steps' newly covered pieces, one IntervalSet per edge.
-std::vector<IntervalSet> covered_sets(const std::vector<CoverStep>& steps,
-                                      std::size_t edge_count);
+std::vector<IntervalSet> covered_sets(const std::vector<CoverStep>& steps, std::size_t edge_count);
 
 }  // namespace vantage::planning

@@ -24,15 +24,16 @@
 #include "vantage/planning/constraints.hpp"
 #include "vantage/planning/plan_hooks.hpp"
 #include "vantage/planning/set_cover.hpp"
+#include "vantage/planning/visibility.hpp"
 
 namespace vantage::planning {
 
 struct TargetedOptions {
-  double chunk = 0.5;     ///< metres: one target point per chunk of uncovered boundary
-  int tries = 64;         ///< samples of a target's region before trying densely
-  int dense_tries = 2048; ///< samples before the chunk is declared unreachable
-  int keep = 2;           ///< candidates kept per target
-  int exchange_tries = 4096;  ///< samples per pair of views in the exchange search
+  double chunk = 0.5;                ///< metres: one target point per chunk of uncovered boundary
+  int tries = 64;                    ///< samples of a target's region before trying densely
+  int dense_tries = 2048;            ///< samples before the chunk is declared unreachable
+  int keep = 2;                      ///< candidates kept per target
+  int exchange_tries = 4096;         ///< samples per pair of views in the exchange search
   std::size_t exchange_pairs = 256;  ///< pairs sampled per exchange pass
   /// Names the bad field ("targeted.chunk", ...) in a BadInput Error.
   void validate() const;
@@ -50,12 +51,14 @@ struct TargetedBatch {
 /// local search (set_cover.hpp). Thread-safe.
 std::optional<Candidate> sample_covering(const PlanningScene& scene, const ScannerModel& model,
                                          const std::vector<EdgePiece>& must_see, int tries,
-                                         std::uint64_t seed);
+                                         std::uint64_t seed,
+                                         SegmentSearch search = SegmentSearch::rtree);
 
 /// Runs in parallel over the pieces (tbb::parallel_for, in the caller's arena).
 TargetedBatch targeted_candidates(const PlanningScene& scene, const ScannerModel& model,
                                   const std::vector<EdgePiece>& uncovered,
                                   const TargetedOptions& options, std::uint64_t seed,
-                                  const PlanHooks& hooks = {});
+                                  const PlanHooks& hooks = {},
+                                  SegmentSearch search = SegmentSearch::rtree);
 
 }  // namespace vantage::planning

@@ -52,18 +52,20 @@ class DistanceMatrix {
 struct TspConfig {
   bool closed = true;          ///< false: an open tour from node 0, ending anywhere
   std::uint64_t seed = 1;      ///< of every random choice (restart r uses seed + r)
-  /// Double-bridge kicks per restart; 0: automatic, 20 per node (2,000 for 100).
+  /// Double-bridge kicks per restart; 0: automatic, max(1000, 20 per node).
   std::size_t kicks = 0;
   int restarts = 4;            ///< independent searches; the best one wins
   int neighbours = 10;         ///< candidate list length of the local search
   double time_limit_s = 0;     ///< wall-clock upper bound of the search, 0: none
-  std::size_t exact_max_nodes = 12;  ///< Held-Karp at or below this many nodes (<= 16)
+  /// Held-Karp at or below this many nodes (<= 16); instances of at most 7 nodes are
+  /// always solved exactly (the local search needs room for its moves).
+  std::size_t exact_max_nodes = 12;
   /// Polled between kicks; a cancelled run throws a Cancelled Error.
   CancellationToken cancel;
 
   /// Throws a BadInput Error naming the field that is out of range.
   void validate() const;
-  /// The kick budget of one restart for an n-node instance: kicks, or 20 n when 0.
+  /// The kick budget of one restart for an n-node instance: kicks, or max(1000, 20 n) when 0.
   std::size_t kick_budget(std::size_t n) const noexcept;
 };
 

@@ -30,18 +30,21 @@ struct InitialViewConfig {
   std::size_t samples = 1000;  ///< uniform candidates (the seed uses 200 and 1000)
   std::uint64_t seed = 1;      ///< of every random choice
   ScannerModel scanner;
-  double robot_radius = 0.5;   ///< metres; free space is shrunk by it
-  double overlap = 0;          ///< metres already covered each later view must image
+  double robot_radius = 0.5;  ///< metres; free space is shrunk by it
+  double overlap = 0;         ///< metres already covered each later view must image
   /// Weight of the overlap in the greedy score when overlap > 0 (set_cover.hpp); in
   /// [0, 1] so that scores only decrease and lazy greedy stays exact.
   double overlap_weight = 0.1;
-  double min_gain = 0.01;      ///< metres; the cover stops when no view adds more
-  int targeted_rounds = 3;     ///< rounds of targeted resampling (0: the seed's method)
+  double min_gain = 0.01;   ///< metres; the cover stops when no view adds more
+  int targeted_rounds = 3;  ///< rounds of targeted resampling (0: the seed's method)
   TargetedOptions targeted;
   /// After the cover: drop views the others make redundant and replace pairs of views
   /// by one candidate where possible (set_cover.hpp).
   bool improve = true;
-  SegmentSearch search = SegmentSearch::rtree;  ///< `all`: the brute-force baseline
+  /// `all`: every visibility sweep (uniform, targeted, exchange) takes every segment of
+  /// the map, the benchmark's brute-force baseline; free-space and line-of-sight tests
+  /// keep their R-trees. Same result either way.
+  SegmentSearch search = SegmentSearch::rtree;
 
   /// Throws a BadInput Error naming the field (e.g. "samples", "scanner.fov").
   void validate() const;
@@ -49,29 +52,29 @@ struct InitialViewConfig {
 
 struct PlannedView {
   Point2 position = Point2::Zero();
-  double new_length = 0;      ///< metres of boundary this view adds, in this order
-  double visible_length = 0;  ///< metres it images in all (constraints applied)
-  double overlap_length = 0;  ///< metres it images that earlier views cover
-  bool targeted = false;      ///< from targeted resampling
+  double new_length = 0;           ///< metres of boundary this view adds, in this order
+  double visible_length = 0;       ///< metres it images in all (constraints applied)
+  double overlap_length = 0;       ///< metres it images that earlier views cover
+  bool targeted = false;           ///< from targeted resampling
   std::vector<EdgePiece> covered;  ///< the pieces it adds (seed Fig. 5 colours)
 };
 
 struct InitialViewResult {
-  bool success = false;       ///< false until planning finished
-  std::vector<PlannedView> views;  ///< in order of selection
+  bool success = false;                ///< false until planning finished
+  std::vector<PlannedView> views;      ///< in order of selection
   std::vector<BoundaryEdge> boundary;  ///< the edges the pieces refer to
-  double boundary_length = 0;      ///< metres
-  double covered_length = 0;       ///< metres
-  double unreachable_length = 0;   ///< metres no free position images
-  double coverage = 0;             ///< covered / boundary
-  double reachable_coverage = 0;   ///< covered / (boundary - unreachable)
+  double boundary_length = 0;          ///< metres
+  double covered_length = 0;           ///< metres
+  double unreachable_length = 0;       ///< metres no free position images
+  double coverage = 0;                 ///< covered / boundary
+  double reachable_coverage = 0;       ///< covered / (boundary - unreachable)
   std::vector<EdgePiece> unreachable;  ///< pieces no free position images
   std::vector<EdgePiece> uncovered;    ///< reachable pieces left uncovered
-  std::size_t candidates = 0;      ///< evaluated in all
+  std::size_t candidates = 0;          ///< evaluated in all
   std::size_t random_candidates = 0;
   std::size_t targeted_candidates = 0;
-  std::size_t targets = 0;         ///< target points of targeted resampling
-  int rounds = 0;                  ///< targeted rounds run
+  std::size_t targets = 0;  ///< target points of targeted resampling
+  int rounds = 0;           ///< targeted rounds run
   double time_s = 0, visibility_time_s = 0, cover_time_s = 0, targeted_time_s = 0;
 
   /// One line: views, coverage, reachable coverage, candidates, time.

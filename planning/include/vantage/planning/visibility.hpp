@@ -21,8 +21,8 @@ namespace vantage::planning {
 /// and sees segment top[i] (an index into scene.segments(), or -1 for nothing in range).
 struct VisibilityFan {
   Point2 origin = Point2::Zero();
-  std::vector<double> keys;    ///< pseudo-angles of the interval bounds, 0 ... 4
-  std::vector<Point2> dirs;    ///< direction vectors of the interval bounds
+  std::vector<double> keys;  ///< pseudo-angles of the interval bounds, 0 ... 4
+  std::vector<Point2> dirs;  ///< direction vectors of the interval bounds
   std::vector<std::int32_t> top;
 };
 

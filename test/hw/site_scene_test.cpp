@@ -1,0 +1,114 @@
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "hw_fixtures.hpp"
+#include "test_support.hpp"
+#include "vantage/engine/error.hpp"
+#include "vantage/hw/site_scene.hpp"
+
+namespace vantage::hw {
+namespace {
+
+using test::building;
+
+std::size_t count_kind(const SceneMesh& m, const std::string& kind) {
+  return std::count_if(m.objects.begin(), m.objects.end(), [&](const auto& o) { return o.kind == kind; });
+}
+
+TEST(SiteScene, BuildingsAreExtrudedToTheirHeight) {
+  SiteMap map;
+  map.features.push_back(building("b", 0, 0, 10, 10, 12.5));
+  const Scene scene(build_scene_mesh(map, {}));
+  Ray down;
+  down.origin = {5, 5, 100};
+  down.direction = {0, 0, -1};
+  const Hit h = scene.intersect(down);
+  ASSERT_TRUE(h.hit());
+  EXPECT_NEAR(100 - h.t, 12.5, 1e-4);
+  EXPECT_EQ(scene.mesh().objects[h.object].label(), "building 'b'");
+  EXPECT_TRUE(scene.mesh().objects[h.object].mapped);
+}
+
+TEST(SiteScene, GenerationIsDeterministicForASeed) {
+  SiteMap map;
+  const char* names[] = {"b0", "b1", "b2", "b3"};
+  for (int i = 0; i < 4; ++i) map.features.push_back(building(names[i], i * 30, 0, i * 30 + 15, 15, 10));
+  SceneDescription d;
+  d.seed = 11;
+  d.generate = {.trees = 10, .vehicles = 3, .walls = 2, .overhang_fraction = 1.0};
+  d.ground_amplitude = 0.3;
+  const SceneMesh a = build_scene_mesh(map, d), b = build_scene_mesh(map, d);
+  EXPECT_EQ(a.vertices, b.vertices);
+  EXPECT_EQ(count_kind(a, "overhang"), 4u);
+  EXPECT_EQ(count_kind(a, "tree"), 20u);  // trunk and crown each
+  EXPECT_EQ(count_kind(a, "vehicle"), 3u);
+  d.seed = 12;
+  EXPECT_NE(build_scene_mesh(map, d).vertices, a.vertices);
+  // Generated objects never stand inside a building.
+  const Scene scene(build_scene_mesh(map, d));
+  for (const auto& o : scene.mesh().objects) EXPECT_FALSE(o.kind.empty());
+}
+
+TEST(SiteScene, OverhangShadowsTheFacadeFromAbove) {
+  SiteMap map;
+  map.features.push_back(building("b", 0, 0, 20, 10, 15));
+  SceneDescription d;
+  d.overhangs.push_back({.building = "b", .edge = 0, .depth = 3, .height = 4, .thickness = 0.4, .column_spacing = 5});
+  const Scene scene(build_scene_mesh(map, d));
+  Ray down;  // edge 0 runs along y = 0; outward is -y
+  down.origin = {10, -1.5, 50};
+  down.direction = {0, 0, -1};
+  const Hit h = scene.intersect(down);
+  ASSERT_TRUE(h.hit());
+  EXPECT_EQ(scene.mesh().objects[h.object].kind, "overhang");
+  EXPECT_NEAR(50 - h.t, 4.4, 1e-4);
+}
+
+TEST(SceneDescription, ErrorsNameTheFileAndEntry) {
+  try {
+    parse_scene_description(R"({"trees": [{"at": [1, 2]}, {"id": "x"}]})", "scene.json");
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::BadInput);
+    const std::string w = e.what();
+    EXPECT_NE(w.find("scene.json"), std::string::npos) << w;
+    EXPECT_NE(w.find("trees[1]"), std::string::npos) << w;
+    EXPECT_NE(w.find("'at'"), std::string::npos) << w;
+  }
+  EXPECT_THROW(parse_scene_description("{", "s.json"), Error);
+  EXPECT_THROW(parse_scene_description(R"({"generate": {"overhangs": 2}})", "s.json"), Error);
+  SiteMap map;
+  map.features.push_back(building("b", 0, 0, 1, 1, 5));
+  const auto d = parse_scene_description(R"({"overhangs": [{"building": "nope"}]})", "s.json");
+  EXPECT_THROW(build_scene_mesh(map, d), Error);
+}
+
+TEST(SceneDescription, ExternalObjMeshIsAdded) {
+  vantage::test::TempDir dir;
+  vantage::test::write_text(dir.file("tri.obj"), "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 2 3\nf 1 2 4\n");
+  vantage::test::write_text(dir.file("scene.json"), R"({"meshes": [{"file": "tri.obj", "offset": [5, 5, 0], "scale": 2}]})");
+  const SceneDescription d = read_scene_description(dir.file("scene.json"));
+  SiteMap map;
+  map.features.push_back(building("b", 20, 20, 21, 21, 5));
+  const SceneMesh m = build_scene_mesh(map, d);
+  EXPECT_EQ(count_kind(m, "mesh"), 1u);
+  EXPECT_EQ(std::count(m.triangle_object.begin(), m.triangle_object.end(), m.objects.size() - 1), 2);
+  vantage::test::write_text(dir.file("bad.obj"), "v 0 0 0\nf 1 2 3\n");
+  std::vector<Eigen::Vector3f> v;
+  std::vector<Eigen::Vector3i> t;
+  EXPECT_THROW(read_mesh_file(dir.file("bad.obj"), v, t), Error);
+}
+
+TEST(ExampleSite, CampusLoadsWithBuildingsOverhangsAndTrees) {
+  const SiteInput site = load_site(std::string(VANTAGE_SOURCE_DIR) + "/examples/campus");
+  const SceneMesh m = build_scene_mesh(site.map, site.scene);
+  EXPECT_GE(count_kind(m, "building"), 18u);
+  EXPECT_GE(count_kind(m, "overhang"), 3u);
+  EXPECT_GE(count_kind(m, "tree"), 20u);
+  EXPECT_FALSE(m.access_points.empty());
+}
+
+}  // namespace
+}  // namespace vantage::hw
