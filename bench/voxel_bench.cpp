@@ -56,8 +56,10 @@ void compare(const char* name, const std::vector<octomap::Pointcloud>& oct_cloud
       });
     });
   }
+  char range_text[32] = "none";
+  if (range > 0) std::snprintf(range_text, sizeof range_text, "%.1f", range);
   std::printf("%-9s %-8.2f %-9s %14.0f %14.0f %14.0f %9.2fx %9.2fx   (octomap %zu leaves, vantage %llu seen voxels)\n", name,
-              res, range > 0 ? std::to_string(range).substr(0, 4).c_str() : "none", points / t_oct, points / t_v[0],
+              res, range_text, points / t_oct, points / t_v[0],
               points / t_v[1], t_oct / t_v[0], t_oct / t_v[1], oct_leaves, static_cast<unsigned long long>(seen));
 }
 

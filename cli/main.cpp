@@ -12,6 +12,8 @@ int main(int argc, char** argv) {
   CLI::App app{"vantage: autonomous 3-D site modeling by a mobile robot"};
   app.set_version_flag("--version", std::string("vantage ") + VANTAGE_VERSION);
   app.require_subcommand(1);
+  // Global flags (--threads, --trace) are accepted after the command name too.
+  app.fallthrough();
   vantage::cli::GlobalOptions globals;
   vantage::cli::add_global_options(app, globals);
   vantage::cli::register_commands(app, globals);

@@ -102,6 +102,7 @@ int run_tour(const TourArgs& a, const GlobalOptions& globals) {
   }
   for (const std::string& w : res.map.warnings) warn(w);
   const planning::TourResult& t = res.tour;
+  for (const auto& [view, why] : t.skipped) warn("skipped " + why);
   std::fprintf(stderr, "tour: roadmap %zu vertices, %zu edges in %.3f s; %s\n",
                res.roadmap_vertices, res.roadmap_edges, res.roadmap_time_s, t.brief_report().c_str());
   for (const std::string& f : {a.output, a.svg, a.roadmap_svg})
@@ -109,8 +110,11 @@ int run_tour(const TourArgs& a, const GlobalOptions& globals) {
   if (a.json) {
     const MapProjection projection(res.map.frame);
     const Point2 s = projection.to_input(res.start);
+    nlohmann::json skipped = nlohmann::json::array();
+    for (const auto& [view, why] : t.skipped) skipped.push_back(view);
     const nlohmann::json j{{"views", t.order.size()},
                            {"order", t.order},
+                           {"skipped_views", skipped},
                            {"length_m", t.length_m},
                            {"nearest_neighbour_length_m", t.nearest_neighbour_length_m},
                            {"min_clearance_m", t.path.min_clearance_m},

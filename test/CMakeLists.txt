@@ -27,3 +27,9 @@ vantage_module_tests(mapping vantage::mapping TBB::tbb)
 vantage_module_tests(planning vantage::planning)
 vantage_module_tests(jobs vantage::jobs)
 vantage_module_tests(cli vantage::storage nlohmann_json::nlohmann_json)
+
+# find_package(Vantage) from another project, against an install of this build.
+add_test(NAME Install.FindPackageConsumerLinksPlanning
+  COMMAND ${CMAKE_COMMAND} -DBUILD=${CMAKE_BINARY_DIR} -DSRC=${CMAKE_SOURCE_DIR}
+          -DWORK=${CMAKE_BINARY_DIR}/install-test -P ${CMAKE_CURRENT_SOURCE_DIR}/install/run_consumer.cmake)
+set_tests_properties(Install.FindPackageConsumerLinksPlanning PROPERTIES TIMEOUT 600)

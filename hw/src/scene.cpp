@@ -153,6 +153,7 @@ bool Scene::occluded(const Ray& ray) const {
 }
 
 void Scene::intersect16(const Ray* rays, Hit* hits, int n) const {
+  if (n <= 0) return;
   alignas(64) RTCRayHit16 p;
   alignas(64) int valid[16];
   for (int i = 0; i < 16; ++i) {

@@ -3,6 +3,7 @@
 #include <tbb/parallel_for.h>
 
 #include <cmath>
+#include <memory>
 
 #include "sim_random.hpp"
 #include "vantage/engine/error.hpp"
@@ -61,9 +62,10 @@ ScanResult simulate_scan(const Scene& scene, const Pose& T_world_scan, const Sca
                          std::uint64_t seed) {
   s.validate();
   const std::size_t cols = s.columns(), rows = s.rows(), n = cols * rows;
-  std::vector<float> range(n);
-  std::vector<float> inten(s.intensity ? n : 0);
-  std::vector<std::uint8_t> status(n);
+  // Written for every ray before they are read, so left uninitialised (no 9 MB memset).
+  const std::unique_ptr<float[]> range(new float[n]);
+  const std::unique_ptr<float[]> inten(new float[s.intensity ? n : 0]);
+  const std::unique_ptr<std::uint8_t[]> status(new std::uint8_t[n]);
   const Eigen::Matrix3f R = T_world_scan.rotation().cast<float>();
   const Eigen::Vector3f origin = T_world_scan.translation().cast<float>();
   const float cos_graze = static_cast<float>(std::cos(s.max_grazing));
@@ -116,25 +118,49 @@ ScanResult simulate_scan(const Scene& scene, const Pose& T_world_scan, const Sca
       }
     }
   });
+  // Compaction in two parallel passes over columns: count, then write at the offsets.
+  std::vector<std::size_t> start(cols + 1, 0), none(cols), grazing(cols);
+  tbb::parallel_for(std::size_t{0}, cols, [&](std::size_t c) {
+    std::size_t p = 0, a = 0, b = 0;
+    for (std::size_t r = 0; r < rows; ++r) {
+      const std::uint8_t st = status[c * rows + r];
+      p += st == kPoint;
+      a += st == kNone;
+      b += st == kGrazing;
+    }
+    start[c + 1] = p;
+    none[c] = a;
+    grazing[c] = b;
+  });
   ScanResult out;
   out.rays = n;
-  std::size_t points = 0;
-  for (std::uint8_t st : status) points += st == kPoint;
-  out.cloud.reserve(points, s.intensity, false);
-  out.timestamp.reserve(points);
-  for (std::size_t i = 0; i < n; ++i) {
-    if (status[i] != kPoint) {
-      (status[i] == kNone ? out.no_return : out.grazing_dropped) += 1;
-      continue;
-    }
-    const std::size_t c = i / rows, r = i % rows;
-    const float rg = range[i];
-    out.cloud.x.push_back(rg * cos_el[r] * cos_az[c]);
-    out.cloud.y.push_back(rg * cos_el[r] * sin_az[c]);
-    out.cloud.z.push_back(rg * sin_el[r]);
-    if (s.intensity) out.cloud.intensity.push_back(inten[i]);
-    out.timestamp.push_back(s.duration * static_cast<double>(c) / static_cast<double>(cols));
+  for (std::size_t c = 0; c < cols; ++c) {
+    start[c + 1] += start[c];
+    out.no_return += none[c];
+    out.grazing_dropped += grazing[c];
   }
+  const std::size_t points = start[cols];
+  PointCloud& cloud = out.cloud;
+  cloud.x.resize(points);
+  cloud.y.resize(points);
+  cloud.z.resize(points);
+  if (s.intensity) cloud.intensity.resize(points);
+  out.timestamp.resize(points);
+  tbb::parallel_for(std::size_t{0}, cols, [&](std::size_t c) {
+    std::size_t o = start[c];
+    const double t = s.duration * static_cast<double>(c) / static_cast<double>(cols);
+    for (std::size_t r = 0; r < rows; ++r) {
+      const std::size_t i = c * rows + r;
+      if (status[i] != kPoint) continue;
+      const float rg = range[i];
+      cloud.x[o] = rg * cos_el[r] * cos_az[c];
+      cloud.y[o] = rg * cos_el[r] * sin_az[c];
+      cloud.z[o] = rg * sin_el[r];
+      if (s.intensity) cloud.intensity[o] = inten[i];
+      out.timestamp[o] = t;
+      ++o;
+    }
+  });
   return out;
 }
 

@@ -212,6 +212,9 @@ Simulator::~Simulator() = default;
 
 FollowResult Simulator::follow(const std::vector<Point2>& path, const FollowOptions& options) {
   if (path.size() < 2) throw bad_input("follow: a path needs at least 2 points");
+  for (std::size_t i = 0; i < path.size(); ++i) {
+    if (!path[i].allFinite()) throw bad_input("follow: path point " + std::to_string(i) + " is not finite");
+  }
   options.validate();
   stop_requested_ = false;
   Impl& s = *impl_;

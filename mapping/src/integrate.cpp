@@ -26,6 +26,13 @@ namespace {
 constexpr int kEmpty = static_cast<int>(VoxelState::empty);
 constexpr int kOccupied = static_cast<int>(VoxelState::occupied);
 
+// floor() to int, the same value as static_cast<int>(std::floor(x)) for every finite x
+// in int range, without the libm call (a few per ray, which matters for short rays).
+inline int floor_int(double x) {
+  const int i = static_cast<int>(x);
+  return i - (x < i);
+}
+
 // Amanatides-Woo traversal from voxel-unit point `a` to `b`, visiting every voxel from
 // floor(a) to floor(b) inclusive. Each axis takes exactly |floor(b) - floor(a)| steps
 // (an axis with none left never wins), so rounding can never overshoot the end voxel.
@@ -40,10 +47,10 @@ void walk(const Eigen::Vector3d& a, const Eigen::Vector3d& b, Visit&& visit) {
     int c, step, left;
     double t_max, t_delta;
     Axis(double from, double to) {
-      c = static_cast<int>(std::floor(from));
+      c = floor_int(from);
       const double d = to - from;
       step = d > 0 ? 1 : -1;
-      left = std::abs(static_cast<int>(std::floor(to)) - c);
+      left = std::abs(floor_int(to) - c);
       if (left == 0) {
         t_max = t_delta = inf;
         return;
@@ -51,27 +58,25 @@ void walk(const Eigen::Vector3d& a, const Eigen::Vector3d& b, Visit&& visit) {
       t_delta = 1.0 / std::abs(d);
       t_max = (d > 0 ? (c + 1 - from) : (from - c)) * t_delta;
     }
-    void advance() {
-      c += step;
-      if (--left == 0)
-        t_max = inf;
-      else
-        t_max += t_delta;
+    void advance_if(bool b) {
+      c += b ? step : 0;
+      left -= b;
+      const double next = left == 0 ? inf : t_max + t_delta;
+      t_max = b ? next : t_max;
     }
   };
   Axis x(a.x(), b.x()), y(a.y(), b.y()), z(a.z(), b.z());
   visit(x.c, y.c, z.c, -1);
+  // The axis choice is made without branches (selects instead): it is unpredictable,
+  // and a mispredicted branch per step would cost more than the step itself.
   for (int n = x.left + y.left + z.left; n > 0; --n) {
-    if (x.t_max < y.t_max && x.t_max < z.t_max) {
-      x.advance();
-      visit(x.c, y.c, z.c, 0);
-    } else if (!(x.t_max < y.t_max) && y.t_max < z.t_max) {
-      y.advance();
-      visit(x.c, y.c, z.c, 1);
-    } else {
-      z.advance();
-      visit(x.c, y.c, z.c, 2);
-    }
+    const bool sx = (x.t_max < y.t_max) & (x.t_max < z.t_max);
+    const bool sy = !sx & (y.t_max < z.t_max);
+    const bool sz = !sx & !sy;
+    x.advance_if(sx);
+    y.advance_if(sy);
+    z.advance_if(sz);
+    visit(x.c, y.c, z.c, sx ? 0 : sy ? 1 : 2);
   }
 }
 
@@ -88,7 +93,7 @@ void integrate_point(const Eigen::Vector3d& p, const Eigen::Vector3d& origin, do
   ++stats.points;
   Eigen::Vector3d end = p;
   bool hit = true;
-  const double r = (p - origin).norm();
+  const double r = max_range > 0 ? (p - origin).norm() : 0;  // no square root when unlimited
   if (max_range > 0 && r > max_range) {
     end = origin + (p - origin) * (max_range / r);
     hit = false;
@@ -97,8 +102,7 @@ void integrate_point(const Eigen::Vector3d& p, const Eigen::Vector3d& origin, do
   walk(end * inv_size, origin * inv_size, visit_empty);
   if (hit) {
     const Eigen::Vector3d s = p * inv_size;
-    mark_occupied(openvdb::Coord(static_cast<int>(std::floor(s.x())), static_cast<int>(std::floor(s.y())),
-                                 static_cast<int>(std::floor(s.z()))));
+    mark_occupied(openvdb::Coord(floor_int(s.x()), floor_int(s.y()), floor_int(s.z())));
   }
 }
 
@@ -106,9 +110,15 @@ void integrate_point(const Eigen::Vector3d& p, const Eigen::Vector3d& origin, do
 // block, keeping the block's words and the voxel's offset in it across steps and looking
 // the block up only when the walk leaves it (a ray crosses a block in several steps).
 struct BlockMarker {
+  explicit BlockMarker(VoxelBlocks& b) : blocks(b) {}
   VoxelBlocks& blocks;
   std::uint64_t* words = nullptr;
   int origin[3] = {0, 0, 0};
+  // The walk's first voxel (the point's, when it is a hit): block and bit, for the
+  // occupied mark without a second look-up.
+  openvdb::Coord first;
+  std::int32_t first_block = -1;
+  unsigned first_bit = 0;
   void operator()(int x, int y, int z, int axis) {
     const int c[3] = {x, y, z};
     if (axis < 0 || (c[axis] & ~7) != origin[axis]) {
@@ -118,6 +128,17 @@ struct BlockMarker {
     const unsigned n = (static_cast<unsigned>(x & 7) << 6) | (static_cast<unsigned>(y & 7) << 3) |
                        static_cast<unsigned>(z & 7);
     words[n >> 6] |= std::uint64_t{1} << (n & 63);
+    if (axis < 0) {
+      first = openvdb::Coord(x, y, z);
+      first_block = blocks.last_block();
+      first_bit = n;
+    }
+  }
+  void mark_occupied(const openvdb::Coord& c) {
+    if (c == first)
+      blocks.mark_occupied(first_block, first_bit);
+    else
+      blocks.mark(c, true);
   }
 };
 
@@ -172,10 +193,10 @@ IntegrateStats integrate_scan(VoxelGrid& grid, const PointCloud& points,
                         return;
                       }
                       Local& l = locals.local();
-                      BlockMarker marker{l.blocks};
+                      BlockMarker marker(l.blocks);
                       for (std::size_t i = r.begin(); i != r.end(); ++i)
                         integrate_point(point_of(points, i), origin, inv, config.max_range, l.stats, marker,
-                                        [&](const openvdb::Coord& c) { l.blocks.mark(c, true); });
+                                        [&](const openvdb::Coord& c) { marker.mark_occupied(c); });
                     });
   if (stop) throw Error(ErrorKind::Cancelled, "scan integration cancelled");
   IntegrateStats stats;

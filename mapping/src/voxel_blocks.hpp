@@ -25,7 +25,7 @@ class VoxelBlocks {
     std::uint64_t occupied[8] = {};
   };
 
-  VoxelBlocks() : slots_(kInitialSlots, -1) {}
+  VoxelBlocks() : slots_(kInitialSlots, -1) { blocks_.reserve(kInitialSlots / 2); }
 
   std::size_t size() const noexcept { return blocks_.size(); }
 
@@ -42,8 +42,13 @@ class VoxelBlocks {
   /// The "empty" words of the block with that origin (multiples of 8), added if new;
   /// valid until the next call that adds a block.
   std::uint64_t* empty_words(const openvdb::Coord& origin) {
-    last_ = -1;
-    return blocks_[static_cast<std::size_t>(find_or_add(origin))].empty;
+    return blocks_[static_cast<std::size_t>(last_ = find_or_add(origin))].empty;
+  }
+  /// The block that empty_words() last returned (block indices stay valid).
+  std::int32_t last_block() const noexcept { return last_; }
+  /// Marks bit n of block k seen-occupied.
+  void mark_occupied(std::int32_t k, unsigned n) {
+    blocks_[static_cast<std::size_t>(k)].occupied[n >> 6] |= std::uint64_t{1} << (n & 63);
   }
 
   /// this |= other, block by block.

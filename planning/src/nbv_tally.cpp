@@ -72,25 +72,41 @@ std::uint32_t blocked_neighbours(const DenseVolume& v, const Index3& c) {
   return m;
 }
 
-// The first voxels a segment touches after `a` step along the axes of largest |d| (and
-// the last before `b` by symmetry): every non-empty subset of those steps. True when one
-// of them, other than the far endpoint, is blocked in `mask` (a's or b's neighbours).
-bool end_blocked(std::uint32_t mask, const Index3& d, int sign) {
-  const Index3 ad = d.cwiseAbs();
-  const int m = ad.maxCoeff();
-  if (m == 0) return false;  // a zero-length ray (the target is the candidate)
-  int axes = 0;
-  for (int i = 0; i < 3; ++i)
-    if (ad[i] == m) axes |= 1 << i;
-  for (int sub = 1; sub < 8; ++sub) {
-    if ((sub & axes) != sub) continue;
-    Index3 o = Index3::Zero();
-    for (int i = 0; i < 3; ++i)
-      if (sub & (1 << i)) o[i] = d[i] > 0 ? sign : -sign;
-    if (sub == axes && m == 1) continue;  // that voxel is the other endpoint
-    if (mask & (1u << ((o.x() + 1) + 3 * (o.y() + 1) + 9 * (o.z() + 1)))) return true;
+// The first voxels a segment touches after its start step along the axes of largest
+// |d| (the last before its end, by symmetry): every non-empty subset of those steps.
+// Which of them are blocked depends only on the start's blocked 26-neighbours and on
+// the "dominant offset" F (sign of d on the axes of largest |d|, 0 elsewhere), so it is
+// tabled once per target and per candidate as bit F of `all` (any subset blocked) and
+// `proper` (any proper subset: a one-step ray, whose full step is the other endpoint).
+struct DirBlocked {
+  std::uint32_t all = 0, proper = 0;
+  explicit DirBlocked(std::uint32_t mask) {
+    for (int f = 0; f < 27; ++f) {
+      const int fo[3] = {f % 3 - 1, f / 3 % 3 - 1, f / 9 - 1};
+      int axes = 0;
+      for (int i = 0; i < 3; ++i)
+        if (fo[i] != 0) axes |= 1 << i;
+      for (int sub = 1; sub < 8; ++sub) {
+        if ((sub & axes) != sub) continue;
+        int bit = 13;
+        for (int i = 0; i < 3; ++i)
+          if (sub & (1 << i)) bit += fo[i] * (i == 0 ? 1 : i == 1 ? 3 : 9);
+        if (!(mask & (1u << bit))) continue;
+        all |= 1u << f;
+        if (sub != axes) proper |= 1u << f;
+      }
+    }
   }
-  return false;
+  /// The ray's first step from here along offset code f is blocked; m = max |d|.
+  bool blocked(int f, int m) const { return m != 0 && (((m == 1 ? proper : all) >> f) & 1u); }
+};
+
+// The dominant-offset code of d (see DirBlocked) and max |d|; 26 - f is that of -d.
+inline int dominant_code(const Index3& d, int& m) {
+  const int ax = std::abs(d.x()), ay = std::abs(d.y()), az = std::abs(d.z());
+  m = std::max({ax, ay, az});
+  auto sgn = [m](int v, int a) { return a == m ? (v > 0) - (v < 0) : 0; };
+  return 13 + sgn(d.x(), ax) + 3 * sgn(d.y(), ay) + 9 * sgn(d.z(), az);
 }
 
 void check_inputs(const DenseVolume& v, const std::vector<Index3>& targets, const std::vector<Index3>& cands) {
@@ -179,11 +195,22 @@ Tally tally_fast(const DenseVolume& v, const std::vector<Index3>& targets, const
                                                                                    static_cast<std::int32_t>(c)};
     for (int y = 0; y < ny; ++y) std::sort(row_cands.begin() + row_start[y], row_cands.begin() + row_start[y + 1]);
   }
-  std::vector<std::uint32_t> cmask(nc);
-  for (std::size_t c = 0; c < nc; ++c) cmask[c] = blocked_neighbours(v, cands[c]);
+  std::vector<DirBlocked> cblocked;
+  cblocked.reserve(nc);
+  for (std::size_t c = 0; c < nc; ++c) cblocked.emplace_back(blocked_neighbours(v, cands[c]));
   const double r2 = config.max_range * config.max_range / rule.vs2;
   const int reach = static_cast<int>(std::floor(std::sqrt(r2))) + 1;
   const bool walled_skip = rule.min2 > 3 * rule.vs2;
+  // Dominant-offset codes a ray from a target can take towards the layer: z component
+  // -1 or 0 (layer below), 0 (same layer), +1 or 0 (above); never the zero offset.
+  std::uint32_t reachable[3] = {0, 0, 0};
+  for (int f = 0; f < 27; ++f) {
+    if (f == 13) continue;
+    const int fz = f / 9 - 1;
+    if (fz <= 0) reachable[0] |= 1u << f;
+    if (fz == 0) reachable[1] |= 1u << f;
+    if (fz >= 0) reachable[2] |= 1u << f;
+  }
   const std::vector<std::uint8_t> room = detail::empty_room(v, layer);
   struct Local {
     std::vector<std::int64_t> count, weighted;
@@ -200,9 +227,12 @@ Tally tally_fast(const DenseVolume& v, const std::vector<Index3>& targets, const
       const Index3& t = targets[ti];
       const int dz = layer - t.z();
       if (static_cast<double>(dz) * dz > r2) continue;  // range pruning: no candidate reachable
-      const std::uint32_t tmask = blocked_neighbours(v, t);
-      // Walled in: every ray is blocked at its first step (unless it is one step long).
-      if (walled_skip && (tmask | (1u << 13)) == (1u << 27) - 1) continue;
+      const DirBlocked tblocked(blocked_neighbours(v, t));
+      // With one-step rays out of range, a target none of whose first steps towards the
+      // layer (dominant offsets with z towards it, or 0) is free sees no candidate (the
+      // walled-in target is the extreme case).
+      const std::uint32_t towards = reachable[dz < 0 ? 0 : dz > 0 ? 2 : 1];
+      if (walled_skip && (tblocked.all & towards) == towards) continue;
       const Eigen::Vector3d n = rule.grazing ? target_normal(v, t) : Eigen::Vector3d::Zero();
       const std::ptrdiff_t ot = static_cast<std::ptrdiff_t>(v.offset(t));
       const Index3 lt = t - v.origin;
@@ -218,7 +248,9 @@ Tally tally_fast(const DenseVolume& v, const std::vector<Index3>& targets, const
           const Index3 d(it->first - lt.x(), dy, dz);
           const std::int64_t q = d.cast<std::int64_t>().squaredNorm();
           if (!rule.in_range(q)) continue;
-          if (end_blocked(tmask, d, 1) || end_blocked(cmask[static_cast<std::size_t>(c)], d, -1)) continue;
+          int m = 0;
+          const int f = dominant_code(d, m);
+          if (tblocked.blocked(f, m) || cblocked[static_cast<std::size_t>(c)].blocked(26 - f, m)) continue;
           const std::int64_t w = rule.weight_of(n, d, q);
           if (w < 0) continue;
           const Index3& b = cands[static_cast<std::size_t>(c)];

@@ -57,41 +57,71 @@ Path Roadmap::shortest_path_dijkstra(const Point2& from, const Point2& to) const
   return search(from, to, false, false);
 }
 
-Path Roadmap::search(const Point2& from, const Point2& to, bool smooth, bool heuristic) const {
+Roadmap::Attachment Roadmap::attach(const char* end, const Point2& p) const {
   const Index& ix = *index_;
   const double r = config_.robot_radius;
   // The checks of one end, in the order a user would fix them.
-  auto attach = [&](const char* end, const Point2& p) -> std::uint32_t {
-    if (!p.allFinite()) throw bad_input(std::string(end) + " point is not a finite coordinate");
-    std::int64_t feature = -1;
-    switch (ix.classify(p, &feature)) {
-      case Region::outside_site: throw bad_input(where(end, p) + " is outside the site");
-      case Region::obstacle:
-      case Region::keepout: throw bad_input(where(end, p) + " is inside " + ix.feature_name(feature));
-      case Region::free: break;
+  if (!p.allFinite()) throw bad_input(std::string(end) + " point is not a finite coordinate");
+  std::int64_t feature = -1;
+  switch (ix.classify(p, &feature)) {
+    case Region::outside_site: throw bad_input(where(end, p) + " is outside the site");
+    case Region::obstacle:
+    case Region::keepout: throw bad_input(where(end, p) + " is inside " + ix.feature_name(feature));
+    case Region::free: break;
+  }
+  const double c = ix.clearance(p);
+  if (c < r) {
+    char buf[160];
+    std::snprintf(buf, sizeof buf,
+                  " is %.3f m from an obstacle or the site outline, closer than the robot "
+                  "radius %.3f m",
+                  c, r);
+    throw bad_input(where(end, p) + buf);
+  }
+  Attachment a;
+  ix.nearest_vertices(p, [&](std::uint32_t v) {
+    if (!ix.segment_clear(p, vertices_[v], r)) return false;
+    a.vertex = v;
+    a.length = (vertices_[v] - p).norm();
+    return true;
+  });
+  return a;
+}
+
+std::vector<double> Roadmap::distances_from(std::uint32_t vertex) const {
+  std::vector<double> dist(vertices_.size(), std::numeric_limits<double>::infinity());
+  using Item = std::pair<double, std::uint32_t>;
+  std::priority_queue<Item, std::vector<Item>, std::greater<>> open;
+  dist.at(vertex) = 0;
+  open.emplace(0.0, vertex);
+  while (!open.empty()) {
+    const auto [d, v] = open.top();
+    open.pop();
+    if (d > dist[v]) continue;  // stale entry
+    for (std::uint32_t ei : adjacency_[v]) {
+      const RoadmapEdge& e = edges_[ei];
+      const std::uint32_t w = e.a == v ? e.b : e.a;
+      if (d + e.length < dist[w]) {
+        dist[w] = d + e.length;
+        open.emplace(dist[w], w);
+      }
     }
-    const double c = ix.clearance(p);
-    if (c < r) {
-      char buf[160];
-      std::snprintf(buf, sizeof buf,
-                    " is %.3f m from an obstacle or the site outline, closer than the robot "
-                    "radius %.3f m",
-                    c, r);
-      throw bad_input(where(end, p) + buf);
-    }
-    std::int64_t found = -1;
-    ix.nearest_vertices(p, [&](std::uint32_t v) {
-      if (!ix.segment_clear(p, vertices_[v], r)) return false;
-      found = v;
-      return true;
-    });
-    if (found < 0)
+  }
+  return dist;
+}
+
+Path Roadmap::search(const Point2& from, const Point2& to, bool smooth, bool heuristic) const {
+  const Index& ix = *index_;
+  const double r = config_.robot_radius;
+  auto attach_vertex = [&](const char* end, const Point2& p) {
+    const Attachment a = attach(end, p);
+    if (a.vertex == kNoVertex)
       throw bad_input(where(end, p) +
                       " is in a part of free space the roadmap does not reach: no roadmap vertex "
                       "can be joined by a straight segment that keeps the robot radius");
-    return static_cast<std::uint32_t>(found);
+    return a.vertex;
   };
-  const std::uint32_t s = attach("from", from), g = attach("to", to);
+  const std::uint32_t s = attach_vertex("from", from), g = attach_vertex("to", to);
   if (component_[s] != component_[g]) {
     // Blame the end in the smaller part (e.g. an enclosed courtyard).
     const bool from_smaller = component_size_[component_[s]] < component_size_[component_[g]];

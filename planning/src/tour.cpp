@@ -6,6 +6,8 @@
 
 #include <algorithm>
 #include <chrono>
+#include <exception>
+#include <cmath>
 #include <cstdio>
 #include <limits>
 #include <optional>
@@ -54,37 +56,105 @@ std::string TourResult::brief_report() const {
 DistanceMatrix path_length_matrix(const Roadmap& roadmap, const Point2& start,
                                   const std::vector<Point2>& views, bool smooth, bool parallel) {
   const std::size_t n = views.size() + 1;
-  std::vector<std::pair<std::uint32_t, std::uint32_t>> pairs;
-  pairs.reserve(n * (n - 1) / 2);
-  for (std::size_t u = 0; u < n; ++u)
-    for (std::size_t v = u + 1; v < n; ++v)
-      pairs.emplace_back(static_cast<std::uint32_t>(u), static_cast<std::uint32_t>(v));
-  std::vector<double> length(pairs.size(), 0.0);
-  // Failures are recorded per pair and the first in pair order is reported, so the
-  // error does not depend on which thread met one first.
-  std::vector<std::optional<std::string>> failure(pairs.size());
-  auto solve_pair = [&](std::size_t k) {
+  auto node = [&](std::size_t k) -> const Point2& { return k == 0 ? start : views[k - 1]; };
+  // Failures are recorded per entry and the first in (row, column) order is reported,
+  // so the error does not depend on which thread met one first.
+  std::vector<std::optional<std::string>> failure(n);
+  std::vector<std::vector<double>> row(n);  // row[u][v - u - 1] = length u -> v, v > u
+  auto for_each_node = [&](auto&& fn) {
+    if (parallel)
+      tbb::parallel_for(std::size_t{0}, n, fn);
+    else
+      for (std::size_t k = 0; k < n; ++k) fn(k);
+  };
+  auto guarded = [&](std::size_t u, auto&& fn) {
     try {
-      length[k] = node_path(roadmap, start, views, pairs[k].first, pairs[k].second, smooth).length_m;
+      fn();
     } catch (const Error& e) {
       if (e.kind() != ErrorKind::BadInput) throw;
-      failure[k] = e.detail();
+      failure[u] = e.detail();
     }
   };
-  if (parallel)
-    tbb::parallel_for(std::size_t{0}, pairs.size(), solve_pair);
-  else
-    for (std::size_t k = 0; k < pairs.size(); ++k) solve_pair(k);
-  for (std::size_t k = 0; k < pairs.size(); ++k) {
-    if (!failure[k]) continue;
-    const auto [u, v] = pairs[k];
-    throw bad_input("no drivable path from " + where(u, start, views) + " to " +
-                    where(v, start, views) + ": " + *failure[k]);
+  if (smooth) {
+    // Smoothed lengths depend on the whole polyline: one query per pair.
+    for_each_node([&](std::size_t u) {
+      guarded(u, [&] {
+        for (std::size_t v = u + 1; v < n; ++v)
+          row[u].push_back(node_path(roadmap, start, views, u, v, true).length_m);
+      });
+    });
+  } else {
+    // One Dijkstra per node serves its whole row (Roadmap::distances_from).
+    std::vector<Roadmap::Attachment> att(n);
+    for_each_node([&](std::size_t k) { guarded(k, [&] { att[k] = roadmap.attach("view", node(k)); }); });
+    for (std::size_t k = 0; k < n; ++k)
+      if (!failure[k] && att[k].vertex == Roadmap::kNoVertex)
+        failure[k] = "no roadmap vertex can be joined by a straight segment that keeps the "
+                     "robot radius";
+    for_each_node([&](std::size_t u) {
+      if (failure[u]) return;
+      const std::vector<double> dist = roadmap.distances_from(att[u].vertex);
+      for (std::size_t v = u + 1; v < n; ++v) {
+        const double graph = failure[v] ? std::numeric_limits<double>::infinity()
+                                         : dist[att[v].vertex];
+        row[u].push_back(att[u].length + graph + att[v].length);
+      }
+    });
   }
   DistanceMatrix d(n);
-  for (std::size_t k = 0; k < pairs.size(); ++k) d.set(pairs[k].first, pairs[k].second, length[k]);
+  for (std::size_t u = 0; u < n; ++u) {
+    if (failure[u]) throw bad_input(where(u, start, views) + ": " + *failure[u]);
+    for (std::size_t v = u + 1; v < n; ++v) {
+      if (!std::isfinite(row[u][v - u - 1]))
+        throw bad_input("no drivable path from " + where(u, start, views) + " to " +
+                        where(v, start, views) + ": the roadmap does not connect them");
+      d.set(u, v, row[u][v - u - 1]);
+    }
+  }
   return d;
 }
+
+namespace {
+
+// The views the start can drive to; the others go to `skipped` with the reason.
+// Points inside obstacles or outside the site stay errors: they are bad input.
+std::vector<std::size_t> reachable_views(const Roadmap& roadmap, const Point2& start,
+                                         const std::vector<Point2>& views,
+                                         std::vector<std::pair<std::size_t, std::string>>& skipped) {
+  const Roadmap::Attachment s = roadmap.attach("the start", start);
+  if (s.vertex == Roadmap::kNoVertex)
+    throw bad_input(where(0, start, views) + ": no roadmap vertex can be joined by a straight "
+                    "segment that keeps the robot radius");
+  const std::uint32_t component = roadmap.components()[s.vertex];
+  std::vector<Roadmap::Attachment> att(views.size());
+  std::vector<std::exception_ptr> error(views.size());
+  tbb::parallel_for(std::size_t{0}, views.size(), [&](std::size_t k) {
+    try {
+      att[k] = roadmap.attach(("view " + std::to_string(k)).c_str(), views[k]);
+    } catch (...) {
+      error[k] = std::current_exception();
+    }
+  });
+  for (const auto& e : error)  // the first bad view in order, whatever the threads did
+    if (e) std::rethrow_exception(e);
+  std::vector<std::size_t> kept;
+  for (std::size_t k = 0; k < views.size(); ++k) {
+    if (att[k].vertex == Roadmap::kNoVertex)
+      skipped.emplace_back(k, where(k + 1, start, views) +
+                                  " cannot join the roadmap (no straight segment to it keeps the "
+                                  "robot radius)");
+    else if (roadmap.components()[att[k].vertex] != component)
+      skipped.emplace_back(k, where(k + 1, start, views) +
+                                  " is in a part of free space the roadmap does not connect to "
+                                  "the start (e.g. an enclosed courtyard)");
+    else
+      kept.push_back(k);
+  }
+  if (kept.empty()) throw bad_input("no view can be reached from " + where(0, start, views));
+  return kept;
+}
+
+}  // namespace
 
 TourResult plan_tour(const Roadmap& roadmap, const Point2& start, const std::vector<Point2>& views,
                      const TourConfig& config) {
@@ -92,7 +162,11 @@ TourResult plan_tour(const Roadmap& roadmap, const Point2& start, const std::vec
   if (views.empty()) throw bad_input("the tour needs at least one view");
   const auto t0 = Clock::now();
   TourResult result;
-  const DistanceMatrix d = path_length_matrix(roadmap, start, views, config.smooth, config.parallel);
+  const std::vector<std::size_t> kept = reachable_views(roadmap, start, views, result.skipped);
+  std::vector<Point2> stops_xy;
+  for (std::size_t k : kept) stops_xy.push_back(views[k]);
+  const DistanceMatrix d =
+      path_length_matrix(roadmap, start, stops_xy, config.smooth, config.parallel);
   const auto t1 = Clock::now();
   TspConfig tsp = config.tsp;
   tsp.closed = config.closed;
@@ -102,14 +176,14 @@ TourResult plan_tour(const Roadmap& roadmap, const Point2& start, const std::vec
 
   // Stops: 0 is the start, then the views in tour order (matrix node k = view k - 1).
   const std::vector<std::size_t>& nodes = result.tsp.order;
-  for (std::size_t k = 1; k < nodes.size(); ++k) result.order.push_back(nodes[k] - 1);
+  for (std::size_t k = 1; k < nodes.size(); ++k) result.order.push_back(kept[nodes[k] - 1]);
   std::vector<std::size_t> stops = nodes;
   if (config.closed) stops.push_back(0);
   result.path.min_clearance_m = std::numeric_limits<double>::infinity();
   for (std::size_t k = 0; k + 1 < stops.size(); ++k) {
     const std::size_t u = stops[k], v = stops[k + 1];
     // The same query (lower node first) as the matrix entry, so lengths agree exactly.
-    Path leg = node_path(roadmap, start, views, std::min(u, v), std::max(u, v), config.smooth);
+    Path leg = node_path(roadmap, start, stops_xy, std::min(u, v), std::max(u, v), config.smooth);
     if (u > v) std::reverse(leg.points.begin(), leg.points.end());
     result.length_m += leg.length_m;
     result.path.min_clearance_m = std::min(result.path.min_clearance_m, leg.min_clearance_m);

@@ -6,6 +6,7 @@
 #include "hw_fixtures.hpp"
 #include "test_support.hpp"
 #include "vantage/engine/error.hpp"
+#include "vantage/hw/simulator.hpp"
 #include "vantage/hw/site_scene.hpp"
 
 namespace vantage::hw {
@@ -108,6 +109,37 @@ TEST(ExampleSite, CampusLoadsWithBuildingsOverhangsAndTrees) {
   EXPECT_GE(count_kind(m, "overhang"), 3u);
   EXPECT_GE(count_kind(m, "tree"), 20u);
   EXPECT_FALSE(m.access_points.empty());
+}
+
+}  // namespace
+}  // namespace vantage::hw
+
+namespace vantage::hw {
+namespace {
+
+TEST(ExampleSite, RobotScanLandsOnTheCampusSurfaceWithinTheNoise) {
+  const SiteInput site = load_site(std::string(VANTAGE_SOURCE_DIR) + "/examples/campus");
+  const auto scene = std::make_shared<Scene>(build_scene_mesh(site.map, site.scene));
+  SimConfig cfg;
+  Simulator sim(scene, cfg, 42, 40, 0.3);
+  ScanSettings s;
+  s.h_resolution = s.v_resolution = 1.0 * M_PI / 180;
+  const ScanResult r = sim.scanner().scan(s);
+  ASSERT_GT(r.cloud.size(), 5000u);
+  const Pose T = sim.scan_truth().back().T_world_scan;
+  EXPECT_NEAR(T.translation().z(), scene->ground_height(42, 40) + cfg.scanner_height, 1e-9);
+  std::size_t off = 0;
+  for (std::size_t i = 0; i < r.cloud.size(); ++i) {
+    // Re-cast the point's ray in the world: the surface is within the range noise.
+    const Eigen::Vector3d w = T * r.cloud.point(i).cast<double>();
+    Ray ray;
+    ray.origin = T.translation().cast<float>();
+    ray.direction = (w - T.translation()).normalized().cast<float>();
+    const Hit h = scene->intersect(ray);
+    ASSERT_TRUE(h.hit());
+    off += std::abs(h.t - (w - T.translation()).norm()) > 5 * s.range_noise + 1e-3;
+  }
+  EXPECT_EQ(off, 0u);
 }
 
 }  // namespace

@@ -4,10 +4,12 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <fstream>
 #include <sstream>
 
 #include "planning_maps.hpp"
+#include "roadmap_maps.hpp"
 #include "test_support.hpp"
 #include "vantage/engine/engine.hpp"
 #include "vantage/engine/error.hpp"
@@ -111,6 +113,35 @@ TEST(TourOfViews, AViewInsideABuildingIsNamed) {
     EXPECT_EQ(e.kind(), ErrorKind::BadInput);
     EXPECT_NE(std::string(e.what()).find("view 3"), std::string::npos) << e.what();
   }
+}
+
+TEST(TourOfViews, AViewInAnEnclosedCourtyardIsSkippedAndNamed) {
+  const Roadmap roadmap = Roadmap::build(test::u_and_courtyard(), RoadmapConfig{});
+  const std::vector<Point2> views = {{5, 5}, {47, 22}, {55, 45}, {20, 34}};  // 1: courtyard
+  const TourResult t = plan_tour(roadmap, {3, 3}, views, TourConfig{});
+  ASSERT_EQ(t.skipped.size(), 1u);
+  EXPECT_EQ(t.skipped[0].first, 1u);
+  EXPECT_NE(t.skipped[0].second.find("view 1"), std::string::npos) << t.skipped[0].second;
+  EXPECT_NE(t.skipped[0].second.find("courtyard"), std::string::npos) << t.skipped[0].second;
+  std::vector<std::size_t> order = t.order;
+  std::sort(order.begin(), order.end());
+  EXPECT_EQ(order, (std::vector<std::size_t>{0, 2, 3}));
+  double legs = 0;
+  for (const Path& leg : t.legs) legs += leg.length_m;
+  EXPECT_DOUBLE_EQ(legs, t.length_m);
+  // Only unreachable views: nothing to tour.
+  EXPECT_THROW(plan_tour(roadmap, {3, 3}, {{47, 22}}, TourConfig{}), Error);
+}
+
+TEST(TourOfViews, MatrixRowsFromOneSearchEqualPairwiseShortestPaths) {
+  const Roadmap roadmap = Roadmap::build(small_campus(), RoadmapConfig{});
+  const Point2 start(50, 2);
+  const DistanceMatrix d = path_length_matrix(roadmap, start, kViews);
+  for (std::size_t u = 0; u <= kViews.size(); ++u)
+    for (std::size_t v = u + 1; v <= kViews.size(); ++v) {
+      const Point2 a = u == 0 ? start : kViews[u - 1];
+      EXPECT_NEAR(d(u, v), roadmap.shortest_path(a, kViews[v - 1]).length_m, 1e-9) << u << "," << v;
+    }
 }
 
 // --- the CLI ---------------------------------------------------------------------

@@ -150,7 +150,9 @@ TEST(TspTsplib, WithinOnePercentUnderOneSecond) {
 }
 
 // The "within 0.5 % on average given 5 s" with a deterministic budget instead
-// of the clock: 8 restarts of 4,000 kicks per instance.
+// of the clock, so the suite stays fast and the result does not depend on the machine's
+// load: 8 restarts of 4,000 kicks per instance (about 0.4 s for all three on 2 cores;
+// the default budget already reaches all three optima, bench/README.md "Tour").
 TEST(TspTsplib, WithinHalfPercentOnAverageWithALargerBudget) {
   double gap_sum = 0;
   for (const TsplibCase& c : kTsplib) {

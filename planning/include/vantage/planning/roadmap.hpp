@@ -101,6 +101,23 @@ class Roadmap {
   /// the baseline of the benchmark. Same result length as shortest_path.
   Path shortest_path_dijkstra(const Point2& from, const Point2& to) const;
 
+  /// How a point joins the roadmap (section 4.2.3): the first roadmap vertex, in
+  /// ascending distance, reachable by a straight segment that keeps the robot's
+  /// clearance. `vertex` is kNoVertex when none is.
+  static constexpr std::uint32_t kNoVertex = ~std::uint32_t{0};
+  struct Attachment {
+    std::uint32_t vertex = kNoVertex;
+    double length = 0;  ///< metres from the point to the vertex
+  };
+  /// Throws BadInput naming `end` when p is outside the site, inside an obstacle or
+  /// keep-out, or closer to the boundary than the robot radius.
+  Attachment attach(const char* end, const Point2& p) const;
+  /// Graph distances (metres) from a vertex to every vertex (Dijkstra; +inf when not
+  /// connected). With attach(), the path length of shortest_path(a, b) without smoothing
+  /// is attach(a).length + distances_from(attach(a).vertex)[attach(b).vertex] +
+  /// attach(b).length: one search per source serves a whole row of a distance matrix.
+  std::vector<double> distances_from(std::uint32_t vertex) const;
+
   struct Index;  ///< R-trees and region tests (private)
 
  private:

@@ -41,6 +41,9 @@ DistanceMatrix path_length_matrix(const Roadmap& roadmap, const Point2& start,
 struct TourResult {
   bool success = false;             ///< false until planned
   std::vector<std::size_t> order;   ///< view indices in visiting order
+  /// Views left out because no drivable path joins them to the start (an enclosed
+  /// courtyard, a pocket narrower than the robot): index into the views and why.
+  std::vector<std::pair<std::size_t, std::string>> skipped;
   /// legs[k] drives from stop k to stop k + 1, where stop 0 is the start and stop
   /// k >= 1 is views[order[k - 1]]; closed tours add the leg back to the start.
   std::vector<Path> legs;
@@ -54,7 +57,10 @@ struct TourResult {
   std::string brief_report() const;
 };
 
-/// Orders `views` into a tour from `start` and builds its drivable path.
+/// Orders `views` into a tour from `start` and builds its drivable path. Views the
+/// roadmap does not connect to the start are skipped (TourResult::skipped); a view or
+/// start inside an obstacle, outside the site or too close to the boundary is BadInput
+/// naming it, as is a tour with no reachable view.
 TourResult plan_tour(const Roadmap& roadmap, const Point2& start, const std::vector<Point2>& views,
                      const TourConfig& config);
 

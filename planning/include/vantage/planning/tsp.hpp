@@ -18,8 +18,9 @@
 // the matrix and the config (seed included), never on the thread count or the clock.
 // `restarts` independent searches, each with its own seed, run in parallel
 // (tbb::parallel_for in the caller's arena) and the shortest wins, ties to the lower
-// restart index. `time_limit_s` is only an upper bound that may cut the kicks short; a
-// run that hit it (TspResult::time_limited) may differ between runs.
+// restart index. `time_limit_s` is only an upper bound that may cut the kicks short (a
+// restart that starts after the limit keeps its first local optimum); a run that hit it
+// (TspResult::time_limited) may differ between runs and thread counts.
 //
 // Thread-safety: every function here may run concurrently on different inputs.
 #include <cstddef>
@@ -74,7 +75,7 @@ struct TspResult {
   std::vector<std::size_t> order;  ///< every node once; order[0] == 0
   double length = 0;             ///< open: sum of order's edges; closed: plus the return
   double construction_length = 0;  ///< of the nearest-neighbour tour it started from
-  double local_search_length = 0;  ///< after the first local search, before kicks
+  double local_search_length = 0;  ///< restart 0 after its first local search, before kicks
   bool exact = false;            ///< solved by Held-Karp
   bool time_limited = false;     ///< the time limit cut the kicks short
   std::size_t kicks = 0;         ///< kicks run, all restarts together
