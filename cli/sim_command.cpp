@@ -167,8 +167,8 @@ void register_sim_command(CLI::App& app, const GlobalOptions& globals) {
   scan->add_option("--noise", sa->noise, "Gaussian range noise sigma (metres)")->capture_default_str();
   scan->add_option("--grazing", sa->grazing, "Maximum grazing angle from the normal (degrees)")
       ->capture_default_str();
-  scan->add_option("--inject", sa->inject, "Faults: scanner-fail=P (probability), gps-off=A:B[;C:D]|all "
-                                           "(robot-time seconds); default none");
+  scan->add_option("--inject", sa->inject, "Faults: scanner-fail=P, scanner-timeout=P (probabilities), "
+                                           "gps-off=A:B[;C:D]|all (robot-time seconds); default none");
   add_command(scan, [sa, scan, &globals] { return run_scan(*sa, scan, globals); });
 
   auto sc = std::make_shared<std::pair<Common, std::string>>();

@@ -2,6 +2,7 @@
 // 4.2.3, issue 4 "Tour"), or, with --tsplib, solve a TSPLIB EUC_2D instance so the
 // heuristic can be checked against published optima. --json prints one summary object
 // on stdout; the human summary goes to stderr.
+#include <algorithm>
 #include <nlohmann/json.hpp>
 
 #include <cmath>
@@ -102,7 +103,11 @@ int run_tour(const TourArgs& a, const GlobalOptions& globals) {
   }
   for (const std::string& w : res.map.warnings) warn(w);
   const planning::TourResult& t = res.tour;
-  for (const auto& [view, why] : t.skipped) warn("skipped " + why);
+  const std::size_t shown = std::min<std::size_t>(t.skipped.size(), 5);
+  for (std::size_t k = 0; k < shown; ++k) warn("skipped " + t.skipped[k].second);
+  if (t.skipped.size() > shown)
+    warn("skipped " + std::to_string(t.skipped.size() - shown) +
+         " more views the start cannot reach (listed in --json as skipped_views)");
   std::fprintf(stderr, "tour: roadmap %zu vertices, %zu edges in %.3f s; %s\n",
                res.roadmap_vertices, res.roadmap_edges, res.roadmap_time_s, t.brief_report().c_str());
   for (const std::string& f : {a.output, a.svg, a.roadmap_svg})

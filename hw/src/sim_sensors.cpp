@@ -74,6 +74,8 @@ void CameraModel::validate() const {
 void FaultModel::validate() const {
   require(scanner_fail_probability >= 0 && scanner_fail_probability <= 1, "scanner-fail",
           "must be a probability in [0, 1]");
+  require(scanner_timeout_probability >= 0 && scanner_timeout_probability <= 1, "scanner-timeout",
+          "must be a probability in [0, 1]");
   for (const auto& [a, b] : gps_off) require(a <= b, "gps-off", "windows must be START:END with START <= END");
 }
 bool FaultModel::gps_off_at(double t) const {
@@ -101,6 +103,8 @@ FaultModel parse_faults(const std::string& spec) {
     const std::string key = item.substr(0, eq), value = eq == std::string::npos ? "" : item.substr(eq + 1);
     if (key == "scanner-fail") {
       f.scanner_fail_probability = number(value, key);
+    } else if (key == "scanner-timeout") {
+      f.scanner_timeout_probability = number(value, key);
     } else if (key == "gps-off") {
       if (value == "all") {
         f.gps_off.emplace_back(-1e300, 1e300);
@@ -114,7 +118,7 @@ FaultModel parse_faults(const std::string& spec) {
         f.gps_off.emplace_back(number(w.substr(0, colon), key), number(w.substr(colon + 1), key));
       }
     } else {
-      throw bad_input("--inject: unknown fault '" + key + "' (known: scanner-fail=P, gps-off=START:END[;...]|all)");
+      throw bad_input("--inject: unknown fault '" + key + "' (known: scanner-fail=P, scanner-timeout=P, gps-off=START:END[;...]|all)");
     }
   }
   f.validate();

@@ -100,6 +100,12 @@ class SimScanner final : public Scanner {
                         " failed (injected fault, probability " +
                         std::to_string(s_.cfg.faults.scanner_fail_probability) + ")");
     }
+    if (uniform(s_.cfg.seed, detail::scan_fail, k | (1ull << 63)) <= s_.cfg.faults.scanner_timeout_probability) {
+      s_.time += settings.duration;  // the robot waited a whole sweep for nothing
+      throw DeviceError("scanner", DeviceFault::timeout, "scan " + std::to_string(k) +
+                        " timed out (injected fault, probability " +
+                        std::to_string(s_.cfg.faults.scanner_timeout_probability) + ")");
+    }
     ScanResult r = simulate_scan(*s_.scene, s_.scanner_pose(), settings,
                                  detail::hash(s_.cfg.seed, detail::scan_noise, k));
     r.start_time = s_.time;

@@ -58,25 +58,27 @@ void walk(const Eigen::Vector3d& a, const Eigen::Vector3d& b, Visit&& visit) {
       t_delta = 1.0 / std::abs(d);
       t_max = (d > 0 ? (c + 1 - from) : (from - c)) * t_delta;
     }
-    void advance_if(bool b) {
-      c += b ? step : 0;
-      left -= b;
-      const double next = left == 0 ? inf : t_max + t_delta;
-      t_max = b ? next : t_max;
+    void advance() {
+      c += step;
+      if (--left == 0)
+        t_max = inf;
+      else
+        t_max += t_delta;
     }
   };
   Axis x(a.x(), b.x()), y(a.y(), b.y()), z(a.z(), b.z());
   visit(x.c, y.c, z.c, -1);
-  // The axis choice is made without branches (selects instead): it is unpredictable,
-  // and a mispredicted branch per step would cost more than the step itself.
   for (int n = x.left + y.left + z.left; n > 0; --n) {
-    const bool sx = (x.t_max < y.t_max) & (x.t_max < z.t_max);
-    const bool sy = !sx & (y.t_max < z.t_max);
-    const bool sz = !sx & !sy;
-    x.advance_if(sx);
-    y.advance_if(sy);
-    z.advance_if(sz);
-    visit(x.c, y.c, z.c, sx ? 0 : sy ? 1 : 2);
+    if (x.t_max < y.t_max && x.t_max < z.t_max) {
+      x.advance();
+      visit(x.c, y.c, z.c, 0);
+    } else if (!(x.t_max < y.t_max) && y.t_max < z.t_max) {
+      y.advance();
+      visit(x.c, y.c, z.c, 1);
+    } else {
+      z.advance();
+      visit(x.c, y.c, z.c, 2);
+    }
   }
 }
 

@@ -145,6 +145,14 @@ TEST(Faults, ScannerFailureAndGpsOff) {
   sim.set_faults(parse_faults(""));
   EXPECT_EQ(sim.scanner().scan(s).rays, s.columns() * s.rows());
   EXPECT_TRUE(sim.gps().read());
+  sim.set_faults(parse_faults("scanner-timeout=1"));
+  try {
+    sim.scanner().scan(s);
+    FAIL();
+  } catch (const DeviceError& e) {
+    EXPECT_EQ(e.fault(), DeviceFault::timeout);
+    EXPECT_NE(std::string(e.what()).find("scanner: timeout"), std::string::npos);
+  }
   EXPECT_THROW(parse_faults("scanner-fail=2"), Error);
   EXPECT_THROW(parse_faults("laser=1"), Error);
 }

@@ -66,10 +66,11 @@ struct CameraModel {
 };
 
 /// Fault injection: `scanner-fail=P` fails each scan with probability P (DeviceError
-/// hardware), `gps-off=A:B[;C:D]` gives no fix in those robot-time windows (seconds),
-/// `gps-off=all` never a fix.
+/// hardware), `scanner-timeout=P` likewise with a timeout, `gps-off=A:B[;C:D]` gives no
+/// fix in those robot-time windows (seconds), `gps-off=all` never a fix.
 struct FaultModel {
   double scanner_fail_probability = 0;
+  double scanner_timeout_probability = 0;
   std::vector<std::pair<double, double>> gps_off;
   void validate() const;
   bool gps_off_at(double t) const;

@@ -82,8 +82,11 @@ Tally tally_brute_force(const DenseVolume& volume, const std::vector<Index3>& ta
                         bool grazing = true);
 
 /// The same tallies, fast: candidates within range only (a disk on the candidate
-/// layer), rays stopped at their first blocking voxel, endpoint neighbourhoods shared
-/// by all rays of a target or candidate, parallel over targets in the caller's arena.
+/// layer, visited through per-row candidate lists), rays stopped at their first blocking
+/// voxel, endpoint neighbourhoods tabled once per target and candidate (first steps),
+/// targets with no free first step towards the layer skipped, empty space skipped in
+/// jumps (a coarse level of all-empty 4^3 blocks), parallel over targets in the
+/// caller's arena.
 /// `cancelled` is polled between tasks (a Cancelled Error when it returns true).
 Tally tally_fast(const DenseVolume& volume, const std::vector<Index3>& targets,
                  const std::vector<Index3>& candidates, const NbvConfig& config, bool grazing = true,
