@@ -8,6 +8,7 @@
 #include <tbb/task_arena.h>
 
 #include <chrono>
+#include <ctime>
 #include <cstdio>
 #include <cstdlib>
 #include <random>
@@ -132,14 +133,19 @@ void campus_decision(int threads, int step, double range) {
   tbb::task_arena(threads).execute([&] { cands = planning::nbv_candidates(scene, vol, 1, step); });
   const double t_prep = since(t0);
   t0 = Clock::now();
+  // Process CPU time too: on the shared VM other jobs take cores, and wall time alone
+  // then says more about them than about the decision (CPU time / threads is the wall
+  // time with the cores to itself, when both are kept busy).
+  const std::clock_t c0 = std::clock();
   planning::NbvResult r;
   tbb::task_arena(threads).execute([&] { r = planning::next_best_view(vol, cands, cfg); });
   const double t_nbv = since(t0);
+  const double cpu_nbv = static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
   std::printf("campus 1 km x 1 km x 60 m at 1 m: 64 scans (%zu points, simulated + integrated in %.1f s), %llu seen voxels; "
               "dense volume + %zu candidates (every %d m) in %.2f s; decision (frontier %zu, tally to %.0f m, score) "
-              "%.2f s on %d threads -> best (%.1f, %.1f) gain %lld\n",
+              "%.2f s on %d threads (%.2f s of CPU) -> best (%.1f, %.1f) gain %lld\n",
               points, t_scan, static_cast<unsigned long long>(grid.seen_count()), cands.size(), step, t_prep, r.frontier,
-              range, t_nbv, threads, r.best_position.x(), r.best_position.y(), static_cast<long long>(r.gain));
+              range, t_nbv, threads, cpu_nbv, r.best_position.x(), r.best_position.y(), static_cast<long long>(r.gain));
 }
 
 }  // namespace

@@ -79,22 +79,33 @@ std::uint32_t blocked_neighbours(const DenseVolume& v, const Index3& c) {
 // tabled once per target and per candidate as bit F of `all` (any subset blocked) and
 // `proper` (any proper subset: a one-step ray, whose full step is the other endpoint).
 struct DirBlocked {
+  // For each code f, the neighbour bits of all / of the proper non-empty subsets of its
+  // steps; built once, so that tabling a target costs 27 AND-and-tests.
+  struct Subsets {
+    std::uint32_t all[27] = {}, proper[27] = {};
+    Subsets() {
+      for (int f = 0; f < 27; ++f) {
+        const int fo[3] = {f % 3 - 1, f / 3 % 3 - 1, f / 9 - 1};
+        int axes = 0;
+        for (int i = 0; i < 3; ++i)
+          if (fo[i] != 0) axes |= 1 << i;
+        for (int sub = 1; sub < 8; ++sub) {
+          if ((sub & axes) != sub) continue;
+          int bit = 13;
+          for (int i = 0; i < 3; ++i)
+            if (sub & (1 << i)) bit += fo[i] * (i == 0 ? 1 : i == 1 ? 3 : 9);
+          all[f] |= 1u << bit;
+          if (sub != axes) proper[f] |= 1u << bit;
+        }
+      }
+    }
+  };
   std::uint32_t all = 0, proper = 0;
   explicit DirBlocked(std::uint32_t mask) {
+    static const Subsets sets;
     for (int f = 0; f < 27; ++f) {
-      const int fo[3] = {f % 3 - 1, f / 3 % 3 - 1, f / 9 - 1};
-      int axes = 0;
-      for (int i = 0; i < 3; ++i)
-        if (fo[i] != 0) axes |= 1 << i;
-      for (int sub = 1; sub < 8; ++sub) {
-        if ((sub & axes) != sub) continue;
-        int bit = 13;
-        for (int i = 0; i < 3; ++i)
-          if (sub & (1 << i)) bit += fo[i] * (i == 0 ? 1 : i == 1 ? 3 : 9);
-        if (!(mask & (1u << bit))) continue;
-        all |= 1u << f;
-        if (sub != axes) proper |= 1u << f;
-      }
+      all |= static_cast<std::uint32_t>((mask & sets.all[f]) != 0) << f;
+      proper |= static_cast<std::uint32_t>((mask & sets.proper[f]) != 0) << f;
     }
   }
   /// The ray's first step from here along offset code f is blocked; m = max |d|.
