@@ -93,15 +93,21 @@ inline bool segment_clear_skip(const VoxelState* s, const std::uint8_t* room, co
     const std::int64_t D = room[cur];
     if (D >= 2) {
       // The axis whose D-th crossing comes first: smallest (num + 2(D - 1)) / len.
-      int j = -1;
+      // (The chosen axis' values are kept in scalars, never indexed by a run-time axis,
+      // so that the unrolled loops keep the whole state in registers.)
+      bool found = false;
+      std::int64_t n = 0, lj = 1;
       for (int i = 0; i < 3; ++i)
-        if (left[i] >= D && (j < 0 || (num[i] + 2 * (D - 1)) * len[j] < (num[j] + 2 * (D - 1)) * len[i])) j = i;
-      if (j < 0) return true;  // the rest of the segment stays in the cube; b is excluded
-      const std::int64_t n = num[j] + 2 * (D - 1);
+        if (left[i] >= D && (!found || (num[i] + 2 * (D - 1)) * lj < n * len[i])) {
+          found = true;
+          n = num[i] + 2 * (D - 1);
+          lj = len[i];
+        }
+      if (!found) return true;  // the rest of the segment stays in the cube; b is excluded
       for (int i = 0; i < 3; ++i) {
         if (left[i] == 0) continue;
-        // Odd x >= num[i] with x / len[i] < n / len[j]: crossings strictly before.
-        const std::int64_t q = (n * len[i] - 1) / len[j];
+        // Odd x >= num[i] with x / len[i] < n / lj: crossings strictly before.
+        const std::int64_t q = (n * len[i] - 1) / lj;
         std::int64_t m = q < num[i] ? 0 : (q - num[i]) / 2 + 1;
         if (m > left[i]) m = left[i];
         cur += m * st[i];
@@ -110,12 +116,17 @@ inline bool segment_clear_skip(const VoxelState* s, const std::uint8_t* room, co
       }
       continue;
     }
-    int best = -1;
+    bool any = false;
+    std::int64_t bn = 0, bl = 1;  // num and len of the earliest axis
     for (int i = 0; i < 3; ++i)
-      if (left[i] > 0 && (best < 0 || num[i] * len[best] < num[best] * len[i])) best = i;
+      if (left[i] > 0 && (!any || num[i] * bl < bn * len[i])) {
+        any = true;
+        bn = num[i];
+        bl = len[i];
+      }
     int mask = 0;
     for (int i = 0; i < 3; ++i)
-      if (left[i] > 0 && num[i] * len[best] == num[best] * len[i]) mask |= 1 << i;
+      if (left[i] > 0 && num[i] * bl == bn * len[i]) mask |= 1 << i;
     if ((mask & (mask - 1)) != 0) {
       for (int sub = 1; sub < mask; ++sub) {
         if ((sub & mask) != sub) continue;
