@@ -86,30 +86,30 @@ double RunState::seconds_since_start() const {
 }
 
 void RunState::start(const JobGraph& graph) {
-  Todo todo;
+  Worklist worklist;
   Launches launches;
   {
     std::lock_guard lock(mu_);
-    for (JobId id = 0; id < graph.size(); ++id) add_locked(graph.spec(id), todo, launches);
-    drain_locked(todo, launches);
+    for (JobId id = 0; id < graph.size(); ++id) add_locked(graph.spec(id), worklist, launches);
+    drain_locked(worklist, launches);
   }
   launch(launches);
 }
 
 JobId RunState::submit(JobSpec spec) {
-  Todo todo;
+  Worklist worklist;
   Launches launches;
   JobId id = 0;
   {
     std::lock_guard lock(mu_);
-    id = add_locked(std::move(spec), todo, launches).id;
-    drain_locked(todo, launches);
+    id = add_locked(std::move(spec), worklist, launches).id;
+    drain_locked(worklist, launches);
   }
   launch(launches);
   return id;
 }
 
-JobState& RunState::add_locked(JobSpec spec, Todo& todo, Launches& launches) {
+JobState& RunState::add_locked(JobSpec spec, Worklist& worklist, Launches& launches) {
   check_deps(spec, jobs_.size());
   JobState& job = jobs_.emplace_back();
   job.id = jobs_.size() - 1;
@@ -125,17 +125,17 @@ JobState& RunState::add_locked(JobSpec spec, Todo& todo, Launches& launches) {
       ++job.waiting;
     }
   }
-  if (job.waiting == 0) resolve_locked(job, todo, launches);
+  if (job.waiting == 0) resolve_locked(job, worklist, launches);
   return job;
 }
 
 // Called once all of `job`'s deps have finished: it ends without running, waits for
 // the device, or is launched.
-void RunState::resolve_locked(JobState& job, Todo& todo, Launches& launches) {
+void RunState::resolve_locked(JobState& job, Worklist& worklist, Launches& launches) {
   JobOutcome outcome = job.blocked;
   if (outcome == JobOutcome::pending && cancelled()) outcome = JobOutcome::cancelled;
   if (outcome != JobOutcome::pending) {
-    todo.emplace_back(&job, outcome);
+    worklist.emplace_back(&job, outcome);
     return;
   }
   if (job.resource == ResourceClass::device) {
@@ -150,12 +150,12 @@ void RunState::resolve_locked(JobState& job, Todo& todo, Launches& launches) {
   launches.push_back(&job);
 }
 
-// Finishes the jobs in `todo` and, through an explicit work list rather than
+// Finishes the jobs in `worklist` and, through an explicit work list rather than
 // recursion (a skipped chain may be 10,000 jobs long), every dependent they resolve.
-void RunState::drain_locked(Todo& todo, Launches& launches) {
-  while (!todo.empty()) {
-    auto [job, outcome] = todo.back();
-    todo.pop_back();
+void RunState::drain_locked(Worklist& worklist, Launches& launches) {
+  while (!worklist.empty()) {
+    auto [job, outcome] = worklist.back();
+    worklist.pop_back();
     job->outcome = outcome;
     ++finished_;
     if (outcome == JobOutcome::failed && !first_error_) {
@@ -163,24 +163,24 @@ void RunState::drain_locked(Todo& todo, Launches& launches) {
       first_failed_job_ = job->name;
     }
     if (job->resource == ResourceClass::device && job->launched) {
-      release_device_locked(todo, launches);
+      release_device_locked(worklist, launches);
     }
     for (JobId id : job->dependents) {
       JobState& dependent = jobs_[id];
       fold(dependent.blocked, outcome);
-      if (--dependent.waiting == 0) resolve_locked(dependent, todo, launches);
+      if (--dependent.waiting == 0) resolve_locked(dependent, worklist, launches);
     }
     job->dependents = {};
   }
   if (idle_locked()) done_cv_.notify_all();
 }
 
-void RunState::release_device_locked(Todo& todo, Launches& launches) {
+void RunState::release_device_locked(Worklist& worklist, Launches& launches) {
   while (!device_queue_.empty()) {
     JobState* next = device_queue_.front();
     device_queue_.pop_front();
     if (cancelled()) {
-      todo.emplace_back(next, JobOutcome::cancelled);
+      worklist.emplace_back(next, JobOutcome::cancelled);
       continue;
     }
     next->launched = true;  // the device stays busy, now with `next`
@@ -248,11 +248,11 @@ void RunState::execute(JobState& job) {
     job.running.store(false, std::memory_order_relaxed);
   }
   job.fn = nullptr;  // the job's captures die now, not when the run state does
-  Todo todo{{&job, outcome}};
+  Worklist worklist{{&job, outcome}};
   Launches launches;
   {
     std::lock_guard lock(mu_);
-    drain_locked(todo, launches);
+    drain_locked(worklist, launches);
     --in_flight_;  // after this, only `launches` may keep this task using the state
     if (idle_locked()) done_cv_.notify_all();
   }

@@ -81,12 +81,12 @@ class RunState {
 
  private:
   using Launches = std::vector<JobState*>;                      // to enqueue, unlocked
-  using Todo = std::vector<std::pair<JobState*, JobOutcome>>;  // to finish, locked
+  using Worklist = std::vector<std::pair<JobState*, JobOutcome>>;  // to finish, locked
 
-  JobState& add_locked(JobSpec spec, Todo& todo, Launches& launches);
-  void resolve_locked(JobState& job, Todo& todo, Launches& launches);
-  void drain_locked(Todo& todo, Launches& launches);
-  void release_device_locked(Todo& todo, Launches& launches);
+  JobState& add_locked(JobSpec spec, Worklist& worklist, Launches& launches);
+  void resolve_locked(JobState& job, Worklist& worklist, Launches& launches);
+  void drain_locked(Worklist& worklist, Launches& launches);
+  void release_device_locked(Worklist& worklist, Launches& launches);
   void launch(const Launches& launches);
   void execute(JobState& job);
   ProgressSnapshot snapshot_locked() const;

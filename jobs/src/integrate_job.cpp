@@ -42,16 +42,16 @@ std::vector<std::int64_t> integrate_store(mapping::VoxelGrid& grid, const std::s
                                           std::uint64_t* points) {
   const ScanStore store(store_path, {.read_only = true});
   std::set<std::int64_t> done = parse_ids(grid.meta("integrated_scans"));
-  std::vector<ScanInfo> todo;
+  std::vector<ScanInfo> pending;
   std::uint64_t total = 0;
   for (const ScanInfo& s : store.scans())
     if (!done.count(s.id)) {
-      todo.push_back(s);
+      pending.push_back(s);
       total += s.point_count;
     }
   if (ctx) ctx->set_total(total);
   std::vector<std::int64_t> ids;
-  for (const ScanInfo& s : todo) {
+  for (const ScanInfo& s : pending) {
     const Eigen::Isometry3f T = pose_of(s).cast<float>();
     const Eigen::Vector3d origin = pose_of(s).translation();
     // Each chunk's rays are independent of the others', so the scan streams.

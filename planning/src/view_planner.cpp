@@ -145,13 +145,13 @@ InitialViewResult plan_initial_views(const PlanningScene& scene, const InitialVi
   const double min_target = std::max(1e-3, 0.5 * config.min_gain);
   for (int round = 1; round <= config.targeted_rounds; ++round) {
     t = Clock::now();
-    std::vector<EdgePiece> todo;
+    std::vector<EdgePiece> uncovered;
     for (const EdgePiece& p : remaining(scene, covered_sets(steps, n_edges), unreachable))
-      if (p.length() > min_target) todo.push_back(p);
-    if (todo.empty()) break;
-    hooks.total(cands.size() + todo.size());
+      if (p.length() > min_target) uncovered.push_back(p);
+    if (uncovered.empty()) break;
+    hooks.total(cands.size() + uncovered.size());
     TargetedBatch batch =
-        targeted_candidates(scene, config.scanner, todo, config.targeted,
+        targeted_candidates(scene, config.scanner, uncovered, config.targeted,
                             config.seed * 0x9E3779B97F4A7C15ull + static_cast<std::uint64_t>(round),
                             hooks, config.search);
     res.rounds = round;
