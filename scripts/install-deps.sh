@@ -9,7 +9,7 @@ PACKAGES=(
   libsqlite3-dev libzstd-dev
   libpcl-dev libnanoflann-dev
   libceres-dev
-  libopenvdb-dev libpng-dev
+  libopenvdb-dev libopenvdb-tools libpng-dev
   libembree-dev
   libproj-dev libpugixml-dev
   libcli11-dev nlohmann-json3-dev libspdlog-dev

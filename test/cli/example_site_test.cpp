@@ -3,6 +3,9 @@
 // and the simulator builds and scans its scene.
 #include <nlohmann/json.hpp>
 
+#include <fstream>
+#include <iterator>
+
 #include "test_support.hpp"
 
 namespace vantage {
@@ -39,6 +42,29 @@ TEST(ExampleSite, QuadSceneBuildsAndScans) {
   r = test::run_vantage("sim scan '" + kQuad + "' --at 40,8 --json");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_GT(nlohmann::json::parse(r.out)["points"], 100000);
+}
+
+TEST(ExampleSite, ScanStoredAndIntegratedGivesAVdbThatOpenVdbToolsRead) {
+  if (std::system("command -v vdb_print >/dev/null 2>&1") != 0)
+    GTEST_SKIP() << "vdb_print missing (Debian package libopenvdb-tools, in scripts/install-deps.sh)";
+  test::TempDir dir;
+  const std::string scan = dir.file("scan.ply"), store = dir.file("site.vantage");
+  const std::string grid = dir.file("voxels.vdb");
+  ASSERT_EQ(test::run_vantage("sim scan '" + kQuad + "' --at 40,8 -o '" + scan + "'").exit_code, 0);
+  ASSERT_EQ(test::run_vantage("store import '" + store + "' '" + scan + "' --pose 40,8,1,0,0,0,1")
+                .exit_code,
+            0);
+  auto r = test::run_vantage("integrate '" + store + "' -o '" + grid + "' --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_GT(j["occupied"], 500);
+  EXPECT_GT(j["empty"], j["occupied"]);
+  const std::string listing = dir.file("listing.txt");
+  ASSERT_EQ(std::system(("vdb_print -l '" + grid + "' > '" + listing + "' 2>&1").c_str()), 0);
+  std::ifstream in(listing);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("vantage_states"), std::string::npos) << text;
+  EXPECT_NE(text.find("Max value: 2"), std::string::npos) << text;
 }
 
 }  // namespace
