@@ -22,7 +22,10 @@ std::set<std::int64_t> parse_ids(const std::string& text) {
 
 std::string format_ids(const std::set<std::int64_t>& ids) {
   std::string out;
-  for (std::int64_t id : ids) out += (out.empty() ? "" : ",") + std::to_string(id);
+  for (std::int64_t id : ids) {
+    if (!out.empty()) out += ',';
+    out += std::to_string(id);
+  }
   return out;
 }
 

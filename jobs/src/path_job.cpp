@@ -133,7 +133,10 @@ std::string path_svg(const SiteMap& map, const planning::Roadmap& roadmap,
                         : f.kind == FeatureKind::keepout ? "fill=\"#cfe8cf\" stroke=\"#6a6\""
                                                          : "fill=\"#bbb\" stroke=\"black\"";
     std::string d = ring_path(f.polygon.outer);
-    for (const Ring2& hole : f.polygon.holes) d += " " + ring_path(hole);
+    for (const Ring2& hole : f.polygon.holes) {
+      d += ' ';
+      d += ring_path(hole);
+    }
     s << "<path d=\"" << d << "\" fill-rule=\"evenodd\" " << style << " stroke-width=\"1\"/>\n";
   }
   s << "<g fill=\"none\" stroke=\"#3a6fd8\" stroke-width=\"0.7\">\n";

@@ -42,8 +42,8 @@ struct StoreOptions {
 
 /// What the caller knows about a new scan.
 struct ScanMetadata {
-  std::string name;
-  std::string sensor;           ///< free-form sensor description
+  std::string name{};
+  std::string sensor{};         ///< free-form sensor description
   double acquired_at = 0;       ///< seconds since the Unix epoch (UTC)
   Pose T_world_scan = Pose::Identity();  ///< initial pose estimate
 };
