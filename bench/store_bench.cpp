@@ -191,7 +191,7 @@ class RatioReporter : public benchmark::ConsoleReporter {
     ConsoleReporter::Finalize();
     std::printf("\nratios (Vantage at its default zstd 3 / PCL binary PCD, points per second):\n");
     for (std::size_t i = 0; i < datasets().size(); ++i) {
-      const std::string s = "/" + std::to_string(i);
+      const std::string s = std::string("/").append(std::to_string(i));
       std::printf("  %-10s ingest %.2fx   read %.2fx\n", datasets()[i].name.c_str(),
                   rate_["VantageIngest" + s + "/3"] / rate_["PclPcdWrite" + s],
                   rate_["VantageRead" + s] / rate_["PclPcdRead" + s]);
