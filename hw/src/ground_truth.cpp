@@ -1,13 +1,8 @@
 // write_ground_truth: the simulator's true poses for evaluation (simulator.hpp).
-#include <unistd.h>
-
 #include <nlohmann/json.hpp>
 
-#include <cstdio>
-#include <filesystem>
-#include <fstream>
-
 #include "vantage/hw/simulator.hpp"
+#include "vantage/storage/atomic_file.hpp"
 
 namespace vantage::hw {
 
@@ -23,24 +18,11 @@ void write_ground_truth(const std::string& path, const Simulator& sim) {
   for (const ScanTruth& s : sim.scan_truth()) {
     scans.push_back({{"time", s.time}, {"T_world_scan", pose(s.T_world_scan)}});
   }
-  const std::string tmp = path + ".tmp." + std::to_string(::getpid());
-  {
-    std::ofstream out(tmp);
-    if (!out) throw bad_input("cannot create the output file", {.file = path});
-    out << nlohmann::json{{"frame", "world"}, {"trajectory", trajectory}, {"scans", scans}}.dump() << "\n";
-    out.flush();
-    if (!out) {
-      out.close();
-      std::remove(tmp.c_str());
-      throw bad_input("writing the ground truth failed", {.file = path});
-    }
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) {
-    std::remove(tmp.c_str());
-    throw bad_input("cannot rename into place: " + ec.message(), {.file = path});
-  }
+  write_file_atomically(path, nlohmann::json{{"frame", "world"},
+                                             {"trajectory", trajectory},
+                                             {"scans", scans}}
+                                  .dump() +
+                              "\n");
 }
 
 }  // namespace vantage::hw

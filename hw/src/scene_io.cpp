@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "vantage/engine/error.hpp"
+#include "vantage/storage/atomic_file.hpp"
 #include "vantage/hw/site_scene.hpp"
 
 namespace vantage::hw {
@@ -127,10 +128,7 @@ void read_mesh_file(const std::string& path, std::vector<Eigen::Vector3f>& verti
 }
 
 void write_scene_ply(const std::string& path, const SceneMesh& mesh) {
-  const std::string tmp = path + ".tmp." + std::to_string(::getpid());
-  {
-    std::ofstream out(tmp, std::ios::binary);
-    if (!out) throw bad_input("cannot create the output file", {.file = path});
+  write_file_atomically(path, [&](std::ostream& out) {
     out << "ply\nformat binary_little_endian 1.0\ncomment vantage simulated scene, world frame, metres\n"
         << "element vertex " << mesh.vertices.size() << "\nproperty float x\nproperty float y\n"
         << "property float z\nelement face " << mesh.triangles.size()
@@ -143,19 +141,7 @@ void write_scene_ply(const std::string& path, const SceneMesh& mesh) {
       out.write(reinterpret_cast<const char*>(mesh.triangles[i].data()), 12);
       out.write(reinterpret_cast<const char*>(&obj), 4);
     }
-    out.flush();
-    if (!out) {
-      out.close();
-      std::remove(tmp.c_str());
-      throw runtime_failure("writing the scene failed", {.file = path});
-    }
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) {
-    std::remove(tmp.c_str());
-    throw bad_input("cannot rename into place: " + ec.message(), {.file = path});
-  }
+  });
 }
 
 }  // namespace vantage::hw

@@ -11,34 +11,12 @@
 #include <utility>
 
 #include "vantage/engine/error.hpp"
+#include "vantage/storage/atomic_file.hpp"
 #include "vantage/storage/site_projection.hpp"
 
 namespace vantage::jobs {
 
 namespace {
-
-// Text to `path` through a temporary beside it and a rename: never a partial file.
-void write_file_atomically(const std::string& path, const std::string& text) {
-  static std::atomic<int> counter{0};
-  const std::string tmp = path + ".tmp-" + std::to_string(counter++);
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw bad_input("cannot create output file", ErrorLocation{path});
-    out << text;
-    out.close();
-    if (!out) {
-      std::error_code ec;
-      std::filesystem::remove(tmp, ec);
-      throw runtime_failure("cannot write output file", ErrorLocation{path});
-    }
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) {
-    std::filesystem::remove(tmp, ec);
-    throw runtime_failure("cannot rename the temporary output into place", ErrorLocation{path});
-  }
-}
 
 double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -7,37 +7,11 @@
 #include <fstream>
 
 #include "vantage/engine/error.hpp"
+#include "vantage/storage/atomic_file.hpp"
 #include "vantage/planning/plan_output.hpp"
 #include "vantage/storage/site_projection.hpp"
 
 namespace vantage::jobs {
-
-namespace {
-
-// Text to `path` through a temporary beside it and a rename: never a partial file.
-void write_atomically(const std::string& path, const std::string& text) {
-  static std::atomic<int> counter{0};
-  const std::string tmp =
-      path + ".tmp." + std::to_string(::getpid()) + "." + std::to_string(counter++);
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    out << text;
-    out.flush();
-    if (!out) {
-      std::error_code ec;
-      std::filesystem::remove(tmp, ec);
-      throw runtime_failure("cannot write " + path, ErrorLocation{path});
-    }
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) {
-    std::filesystem::remove(tmp, ec);
-    throw runtime_failure("cannot write " + path + ": " + ec.message(), ErrorLocation{path});
-  }
-}
-
-}  // namespace
 
 PlanViewsResult plan_views(Engine& engine, const PlanViewsRequest& request,
                            const RunOptions& options) {
@@ -65,11 +39,11 @@ PlanViewsResult plan_views(Engine& engine, const PlanViewsRequest& request,
       ctx.throw_if_cancelled();
       if (!request.views_path.empty()) {
         const MapProjection projection(result.map.frame);
-        write_atomically(request.views_path, planning::views_geojson(result.plan, projection));
+        write_file_atomically(request.views_path, planning::views_geojson(result.plan, projection));
       }
       if (!request.svg_path.empty()) {
         try {
-          write_atomically(request.svg_path, planning::plan_svg(result.map, result.plan));
+          write_file_atomically(request.svg_path, planning::plan_svg(result.map, result.plan));
         } catch (...) {  // all outputs or none
           std::error_code ec;
           if (!request.views_path.empty()) std::filesystem::remove(request.views_path, ec);

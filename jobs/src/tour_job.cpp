@@ -8,36 +8,10 @@
 #include <fstream>
 
 #include "vantage/engine/error.hpp"
+#include "vantage/storage/atomic_file.hpp"
 #include "vantage/storage/site_projection.hpp"
 
 namespace vantage::jobs {
-
-namespace {
-
-// Text to `path` through a temporary beside it and a rename: never a partial file.
-void write_file_atomically(const std::string& path, const std::string& text) {
-  static std::atomic<int> counter{0};
-  const std::string tmp =
-      path + ".tmp." + std::to_string(::getpid()) + "." + std::to_string(counter++);
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    out << text;
-    out.flush();
-    if (!out) {
-      std::error_code ec;
-      std::filesystem::remove(tmp, ec);
-      throw runtime_failure("cannot write " + path, ErrorLocation{path});
-    }
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) {
-    std::filesystem::remove(tmp, ec);
-    throw runtime_failure("cannot write " + path + ": " + ec.message(), ErrorLocation{path});
-  }
-}
-
-}  // namespace
 
 TourJobResult plan_tour_job(Engine& engine, const TourRequest& request, const RunOptions& options) {
   request.roadmap.validate();
