@@ -5,6 +5,9 @@ set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build="${VANTAGE_BUILD_DIR:-$root/build}"
 "$root/scripts/install-deps.sh"
+# ccache (used by CMakeLists.txt when present) keys on paths relative to the checkout, so
+# that a fresh clone elsewhere, as CI makes, still hits the cache.
+export CCACHE_BASEDIR="$root" CCACHE_NOHASHDIR=true
 generator=()
 if command -v ninja >/dev/null && [[ ! -f "$build/CMakeCache.txt" ]]; then generator=(-G Ninja); fi
 cmake -S "$root" -B "$build" "${generator[@]}" -DCMAKE_BUILD_TYPE=Release "$@" >/dev/null
