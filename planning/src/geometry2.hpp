@@ -25,4 +25,21 @@ inline double pseudo_angle(const Point2& d) noexcept {
   return x < 0 ? 2 - y / (-x - y) : 3 + x / (x - y);
 }
 
+/// Whether p is inside the polygon: the even-odd rule over all its rings (outer and holes).
+inline bool inside(const Polygon2& poly, const Point2& p) noexcept {
+  bool in = false;
+  auto scan = [&](const Ring2& ring) {
+    for (std::size_t i = 0, n = ring.size(), j = n - 1; i < n; j = i++) {
+      const Point2& u = ring[i];
+      const Point2& v = ring[j];
+      if ((u.y() > p.y()) != (v.y() > p.y()) &&
+          p.x() < (v.x() - u.x()) * (p.y() - u.y()) / (v.y() - u.y()) + u.x())
+        in = !in;
+    }
+  };
+  scan(poly.outer);
+  for (const Ring2& h : poly.holes) scan(h);
+  return in;
+}
+
 }  // namespace vantage::planning

@@ -1,5 +1,5 @@
 // Building the planning scene: boundary extraction, edge splitting and the R-trees
-// (Boost.Geometry stays in this file and visibility's callers see plain indices).
+// (Boost.Geometry stays in the .cpp files and visibility's callers see plain indices).
 #include "vantage/planning/planning_scene.hpp"
 
 #include <algorithm>
@@ -7,29 +7,15 @@
 #include <limits>
 #include <utility>
 
-#include <boost/geometry.hpp>
-#include <boost/geometry/index/rtree.hpp>
 #include <boost/iterator/function_output_iterator.hpp>
 
 #include "geometry2.hpp"
+#include "rtree2.hpp"
 #include "vantage/engine/error.hpp"
-
-namespace bg = boost::geometry;
-namespace bgi = boost::geometry::index;
 
 namespace vantage::planning {
 
 namespace {
-
-using BPoint = bg::model::point<double, 2, bg::cs::cartesian>;
-using BBox = bg::model::box<BPoint>;
-using Value = std::pair<BBox, std::uint32_t>;
-using Tree = bgi::rtree<Value, bgi::quadratic<16>>;
-
-BBox box_of(const Point2& a, const Point2& b) {
-  return BBox(BPoint(std::min(a.x(), b.x()), std::min(a.y(), b.y())),
-              BPoint(std::max(a.x(), b.x()), std::max(a.y(), b.y())));
-}
 
 BBox box_around(const Point2& p, double r) {
   return BBox(BPoint(p.x() - r, p.y() - r), BPoint(p.x() + r, p.y() + r));
@@ -39,23 +25,6 @@ double signed_area(const Ring2& ring) {
   double a = 0;
   for (std::size_t i = 0, n = ring.size(); i < n; ++i) a += cross(ring[i], ring[(i + 1) % n]);
   return 0.5 * a;
-}
-
-// Even-odd rule over all rings of a polygon (outer and holes).
-bool inside(const Polygon2& poly, const Point2& p) {
-  bool in = false;
-  auto scan = [&](const Ring2& ring) {
-    for (std::size_t i = 0, n = ring.size(), j = n - 1; i < n; j = i++) {
-      const Point2& u = ring[i];
-      const Point2& v = ring[j];
-      if ((u.y() > p.y()) != (v.y() > p.y()) &&
-          p.x() < (v.x() - u.x()) * (p.y() - u.y()) / (v.y() - u.y()) + u.x())
-        in = !in;
-    }
-  };
-  scan(poly.outer);
-  for (const Ring2& h : poly.holes) scan(h);
-  return in;
 }
 
 struct PolygonRef {

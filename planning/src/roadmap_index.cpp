@@ -7,48 +7,19 @@
 #include <iterator>
 #include <limits>
 
-#include <boost/geometry.hpp>
-#include <boost/geometry/index/rtree.hpp>
 #include <boost/iterator/function_output_iterator.hpp>
 
 #include "geometry2.hpp"
+#include "rtree2.hpp"
 #include "vantage/engine/error.hpp"
-
-namespace bg = boost::geometry;
-namespace bgi = boost::geometry::index;
 
 namespace vantage::planning {
 
 namespace {
 
-using BPoint = bg::model::point<double, 2, bg::cs::cartesian>;
-using BBox = bg::model::box<BPoint>;
-using Value = std::pair<BBox, std::uint32_t>;
-using Tree = bgi::rtree<Value, bgi::quadratic<16>>;
 using PointValue = std::pair<BPoint, std::uint32_t>;
 using PointTree = bgi::rtree<PointValue, bgi::quadratic<16>>;
 
-BBox box_of(const Point2& a, const Point2& b, double grow = 0) {
-  return BBox(BPoint(std::min(a.x(), b.x()) - grow, std::min(a.y(), b.y()) - grow),
-              BPoint(std::max(a.x(), b.x()) + grow, std::max(a.y(), b.y()) + grow));
-}
-
-// Even-odd rule over all rings of a polygon.
-bool inside(const Polygon2& poly, const Point2& p) {
-  bool in = false;
-  auto scan = [&](const Ring2& ring) {
-    for (std::size_t i = 0, n = ring.size(), j = n - 1; i < n; j = i++) {
-      const Point2& u = ring[i];
-      const Point2& v = ring[j];
-      if ((u.y() > p.y()) != (v.y() > p.y()) &&
-          p.x() < (v.x() - u.x()) * (p.y() - u.y()) / (v.y() - u.y()) + u.x())
-        in = !in;
-    }
-  };
-  scan(poly.outer);
-  for (const Ring2& h : poly.holes) scan(h);
-  return in;
-}
 
 bool segments_cross(const Point2& a, const Point2& b, const Point2& c, const Point2& d) {
   const double d1 = cross(b - a, c - a), d2 = cross(b - a, d - a);
