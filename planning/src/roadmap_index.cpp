@@ -20,7 +20,6 @@ namespace {
 using PointValue = std::pair<BPoint, std::uint32_t>;
 using PointTree = bgi::rtree<PointValue, bgi::quadratic<16>>;
 
-
 bool segments_cross(const Point2& a, const Point2& b, const Point2& c, const Point2& d) {
   const double d1 = cross(b - a, c - a), d2 = cross(b - a, d - a);
   const double d3 = cross(d - c, a - c), d4 = cross(d - c, b - c);

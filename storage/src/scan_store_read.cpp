@@ -42,9 +42,15 @@ std::uint32_t fields_of(const ScanInfo& s) {
 
 void ScanStore::for_each_chunk(
     std::int64_t id, const std::function<void(std::uint32_t, const PointCloud&)>& fn) const {
-  const ScanInfo info = scan(id);
+  stream_chunks(scan(id), fn);
+}
+
+void ScanStore::stream_chunks(
+    const ScanInfo& info, const std::function<void(std::uint32_t, const PointCloud&)>& fn) const {
+  const Impl& impl = *impl_;
+  const std::int64_t id = info.id;
   const std::uint32_t fields = fields_of(info);
-  sqlite::Stmt q(*impl_->db,
+  sqlite::Stmt q(*impl.db,
                  "SELECT idx, point_count, crc32c, data FROM chunks WHERE scan_id = ? "
                  "ORDER BY idx");
   q.bind(1, id);
@@ -72,7 +78,7 @@ void ScanStore::for_each_chunk(
     });
     for (std::size_t i = 0; i < raws.size(); ++i) {
       if (!errors[i].empty()) {
-        throw bad_input("damaged chunk: " + errors[i], impl_->at_chunk(id, next));
+        throw bad_input("damaged chunk: " + errors[i], impl.at_chunk(id, next));
       }
       points += clouds[i].size();
       fn(next++, clouds[i]);
@@ -82,7 +88,7 @@ void ScanStore::for_each_chunk(
     throw bad_input("scan is incomplete: " + std::to_string(next) + " of " +
                         std::to_string(info.chunk_count) + " chunks, " + std::to_string(points) +
                         " of " + std::to_string(info.point_count) + " points",
-                    impl_->at_scan(id));
+                    impl.at_scan(id));
   }
 }
 
@@ -90,7 +96,7 @@ PointCloud ScanStore::read_scan(std::int64_t id) const {
   const ScanInfo info = scan(id);
   PointCloud out;
   out.reserve(info.point_count, info.has_intensity, info.has_normals);
-  for_each_chunk(id, [&](std::uint32_t, const PointCloud& chunk) { out.append(chunk); });
+  stream_chunks(info, [&](std::uint32_t, const PointCloud& chunk) { out.append(chunk); });
   return out;
 }
 
@@ -110,7 +116,7 @@ StoreCheckReport ScanStore::check(
   for (const auto& s : all) {
     ++report.scans;
     try {
-      for_each_chunk(s.id, [&](std::uint32_t, const PointCloud& chunk) {
+      stream_chunks(s, [&](std::uint32_t, const PointCloud& chunk) {
         ++report.chunks;
         report.points += chunk.size();
         done += chunk.size();

@@ -145,6 +145,9 @@ class ScanStore {
 
  private:
   friend class ScanWriter;
+  /// for_each_chunk for a scan whose record the caller already has.
+  void stream_chunks(const ScanInfo& info,
+                     const std::function<void(std::uint32_t, const PointCloud&)>& fn) const;
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };
