@@ -30,6 +30,17 @@ nlohmann::json scan_json(const ScanInfo& s) {
                    {"T_world_scan_initial", pose_json(s.meta.T_world_scan)},
                    {"T_world_scan_registered", nullptr}};
   if (s.T_world_scan_registered) j["T_world_scan_registered"] = pose_json(*s.T_world_scan_registered);
+  j["covariance_initial"] = nullptr;
+  if (s.meta.covariance) {
+    std::vector<double> c;  // row-major 6x6, order x y z rx ry rz (scan_store.hpp)
+    for (int r = 0; r < 6; ++r)
+      for (int k = 0; k < 6; ++k) c.push_back((*s.meta.covariance)(r, k));
+    j["covariance_initial"] = c;
+  }
+  const auto& reg = s.registration;
+  j["registration"] = {{"status", to_string(reg.status)}, {"rmse", reg.rmse},
+                       {"inlier_fraction", reg.inlier_fraction}, {"iterations", reg.iterations},
+                       {"reference", reg.reference}, {"note", reg.note}};
   if (!s.bbox.empty()) {
     j["bbox_min"] = {s.bbox.min.x(), s.bbox.min.y(), s.bbox.min.z()};
     j["bbox_max"] = {s.bbox.max.x(), s.bbox.max.y(), s.bbox.max.z()};
@@ -91,11 +102,11 @@ int run_ls(const std::string& store_path, bool json) {
               << "\n";
     return 0;
   }
-  std::printf("%6s  %12s  %7s  %-10s  %s\n", "id", "points", "chunks", "registered", "name");
+  std::printf("%6s  %12s  %7s  %-12s  %s\n", "id", "points", "chunks", "registration", "name");
   for (const auto& s : scans) {
-    std::printf("%6lld  %12llu  %7u  %-10s  %s\n", static_cast<long long>(s.id),
+    std::printf("%6lld  %12llu  %7u  %-12s  %s\n", static_cast<long long>(s.id),
                 static_cast<unsigned long long>(s.point_count), s.chunk_count,
-                s.T_world_scan_registered ? "yes" : "no", s.meta.name.c_str());
+                to_string(s.registration.status), s.meta.name.c_str());
   }
   return 0;
 }

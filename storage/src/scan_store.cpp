@@ -1,10 +1,12 @@
-// Opening, creating and querying the scan store. Schema version 1:
+// Opening, creating and querying the scan store. Schema version 2 (version 1 lacked the
+// initial covariance and the registration record, kSchema2Columns):
 //   meta(key, value)            format name, schema version, writer version
 //   scans(...)                  one row per committed scan (kScanColumns)
 //   chunks(scan_id, idx, ...)   compressed point chunks with CRC-32C
 //   checkpoints(key, value)     mission state (issue 9)
 // PRAGMA application_id marks the file as a Vantage store, user_version holds the
 // schema version so that other tools (sqlite3, file(1)) can tell what it is.
+#include <cstring>
 #include <filesystem>
 
 #include "chunk_codec.hpp"
@@ -31,7 +33,11 @@ CREATE TABLE scans(
   chunk_count INTEGER NOT NULL,
   chunk_size INTEGER NOT NULL,
   fields INTEGER NOT NULL,
-  min_x REAL, min_y REAL, min_z REAL, max_x REAL, max_y REAL, max_z REAL);
+  min_x REAL, min_y REAL, min_z REAL, max_x REAL, max_y REAL, max_z REAL,
+  init_cov BLOB,
+  reg_status INTEGER NOT NULL DEFAULT 0,
+  reg_rmse REAL, reg_inlier_fraction REAL, reg_iterations INTEGER, reg_reference INTEGER,
+  reg_note TEXT);
 CREATE TABLE chunks(
   scan_id INTEGER NOT NULL REFERENCES scans(id) ON DELETE CASCADE,
   idx INTEGER NOT NULL,
@@ -76,7 +82,27 @@ void verify_schema(sqlite::Db& db) {
   }
 }
 
+/// Brings a version-1 store to version 2 in one transaction (new columns are NULL).
+void upgrade_schema(sqlite::Db& db) {
+  sqlite::Savepoint sp(db);
+  for (const char* column : kSchema2Columns) {
+    db.exec((std::string("ALTER TABLE scans ADD COLUMN ") + column).c_str());
+  }
+  db.exec("UPDATE meta SET value = '2' WHERE key = 'schema_version'");
+  db.exec("PRAGMA user_version = 2");
+  sp.release();
+}
+
 }  // namespace
+
+const char* to_string(RegistrationStatus status) noexcept {
+  switch (status) {
+    case RegistrationStatus::unregistered: return "unregistered";
+    case RegistrationStatus::registered: return "registered";
+    case RegistrationStatus::failed: return "failed";
+  }
+  return "unregistered";
+}
 
 void StoreOptions::validate() const {
   if (chunk_size < 1 || chunk_size > (1u << 24)) {
@@ -117,6 +143,15 @@ ScanStore::ScanStore(const std::string& path, const StoreOptions& options)
     create_schema(db);
   } else {
     verify_schema(db);
+  }
+  impl_->scan_columns = kScanColumns;
+  if (db.query_int("PRAGMA user_version") == 1) {
+    if (options.read_only) {
+      const std::string full = kScanColumns;
+      impl_->scan_columns = full.substr(0, full.find(", init_cov")) + ", " + kSchema2Defaults;
+    } else {
+      upgrade_schema(db);
+    }
   }
   if (!options.read_only) db.exec("PRAGMA synchronous = NORMAL");
   db.exec("PRAGMA foreign_keys = ON");
@@ -168,12 +203,31 @@ ScanInfo scan_from_row(const sqlite::Stmt& row) {
     s.bbox.min = Eigen::Vector3d(row.real(22), row.real(23), row.real(24));
     s.bbox.max = Eigen::Vector3d(row.real(25), row.real(26), row.real(27));
   }
+  if (!row.is_null(28) && row.blob_size(28) == sizeof(double) * 36) {
+    PoseCovariance c;
+    std::memcpy(c.data(), row.blob(28), sizeof(double) * 36);  // column-major, little endian
+    s.meta.covariance = c;
+  }
+  auto& reg = s.registration;
+  const std::int64_t status = row.int64(29);
+  reg.status = status == 1   ? RegistrationStatus::registered
+               : status == 2 ? RegistrationStatus::failed
+                             : RegistrationStatus::unregistered;
+  if (!row.is_null(30)) reg.rmse = row.real(30);
+  if (!row.is_null(31)) reg.inlier_fraction = row.real(31);
+  if (!row.is_null(32)) reg.iterations = static_cast<int>(row.int64(32));
+  if (!row.is_null(33)) reg.reference = row.int64(33);
+  if (!row.is_null(34)) reg.note = row.text(34);
+  // Stores written before the registration record: a registered pose means registered.
+  if (reg.status == RegistrationStatus::unregistered && s.T_world_scan_registered) {
+    reg.status = RegistrationStatus::registered;
+  }
   return s;
 }
 
 std::vector<ScanInfo> ScanStore::scans() const {
-  sqlite::Stmt q(*impl_->db, (std::string("SELECT ") + kScanColumns + " FROM scans ORDER BY id")
-                                 .c_str());
+  sqlite::Stmt q(*impl_->db,
+                 ("SELECT " + impl_->scan_columns + " FROM scans ORDER BY id").c_str());
   std::vector<ScanInfo> out;
   while (q.step()) out.push_back(scan_from_row(q));
   return out;
@@ -181,22 +235,38 @@ std::vector<ScanInfo> ScanStore::scans() const {
 
 ScanInfo ScanStore::scan(std::int64_t id) const {
   sqlite::Stmt q(*impl_->db,
-                 (std::string("SELECT ") + kScanColumns + " FROM scans WHERE id = ?").c_str());
+                 ("SELECT " + impl_->scan_columns + " FROM scans WHERE id = ?").c_str());
   q.bind(1, id);
   if (!q.step()) throw bad_input("no such scan in the store", impl_->at_scan(id));
   return scan_from_row(q);
 }
 
 void ScanStore::set_registered_pose(std::int64_t id, const Pose& T_world_scan) {
-  sqlite::Stmt u(*impl_->db,
-                 "UPDATE scans SET reg_tx=?, reg_ty=?, reg_tz=?, reg_qx=?, reg_qy=?, reg_qz=?, "
-                 "reg_qw=? WHERE id=?");
-  bind_pose(u, 1, T_world_scan);
-  u.bind(8, id);
-  u.run();
+  set_registration(id, T_world_scan, {.status = RegistrationStatus::registered});
+}
+
+void ScanStore::set_registration(std::int64_t id, const std::optional<Pose>& T_world_scan,
+                                 const RegistrationQuality& quality) {
+  sqlite::Savepoint sp(*impl_->db);
+  if (T_world_scan) {
+    sqlite::Stmt u(*impl_->db,
+                   "UPDATE scans SET reg_tx=?, reg_ty=?, reg_tz=?, reg_qx=?, reg_qy=?, reg_qz=?, "
+                   "reg_qw=? WHERE id=?");
+    bind_pose(u, 1, *T_world_scan);
+    u.bind(8, id);
+    u.run();
+  }
+  sqlite::Stmt q(*impl_->db,
+                 "UPDATE scans SET reg_status=?, reg_rmse=?, reg_inlier_fraction=?, "
+                 "reg_iterations=?, reg_reference=?, reg_note=? WHERE id=?");
+  q.bind(1, static_cast<std::int64_t>(quality.status)).bind(2, quality.rmse);
+  q.bind(3, quality.inlier_fraction).bind(4, static_cast<std::int64_t>(quality.iterations));
+  q.bind(5, quality.reference).bind(6, std::string_view(quality.note)).bind(7, id);
+  q.run();
   if (sqlite3_changes(impl_->db->handle()) == 0) {
     throw bad_input("no such scan in the store", impl_->at_scan(id));
   }
+  sp.release();
 }
 
 void ScanStore::put_checkpoint(const std::string& key, const std::string& value) {

@@ -25,15 +25,27 @@ struct ScanWriter::Impl {
 
   Impl(ScanStore::Impl& s, ScanMetadata m)
       : store(s), meta(std::move(m)), savepoint(*s.db), chunk_size(s.options.chunk_size) {
+    if (meta.covariance) {
+      const PoseCovariance& c = *meta.covariance;
+      if (!c.allFinite() || (c - c.transpose()).cwiseAbs().maxCoeff() > 1e-9 * (1 + c.cwiseAbs().maxCoeff()) ||
+          (c.diagonal().array() < 0).any()) {
+        throw bad_input("scan '" + meta.name +
+                            "': pose covariance must be finite and symmetric with a non-negative "
+                            "diagonal",
+                        store.at());
+      }
+    }
     // The row is inserted first to get the id; commit() fills in the counts.
     sqlite::Stmt ins(*store.db,
                      "INSERT INTO scans(name, sensor, acquired_at, init_tx, init_ty, init_tz, "
                      "init_qx, init_qy, init_qz, init_qw, point_count, chunk_count, chunk_size, "
-                     "fields) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, 0, 0, ?, 0)");
+                     "fields, init_cov) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, 0, 0, ?, 0, ?)");
     ins.bind(1, std::string_view(meta.name)).bind(2, std::string_view(meta.sensor));
     ins.bind(3, meta.acquired_at);
     bind_pose(ins, 4, meta.T_world_scan);
     ins.bind(11, static_cast<std::int64_t>(chunk_size));
+    // 36 doubles, column-major as Eigen stores them (little endian on every target).
+    if (meta.covariance) ins.bind_blob(12, meta.covariance->data(), sizeof(double) * 36);
     ins.run();
     id = sqlite3_last_insert_rowid(store.db->handle());
   }

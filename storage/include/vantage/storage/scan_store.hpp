@@ -27,7 +27,29 @@
 
 namespace vantage {
 
-inline constexpr int kStoreSchemaVersion = 1;
+/// Covariance of a pose estimate, 6x6, order (x, y, z, rx, ry, rz): the true pose is
+/// R = Exp([rx, ry, rz]) * R_est, t = t_est + [x, y, z], i.e. the translation error in the
+/// world frame (metres) and the rotation error as a small rotation vector about world
+/// axes (radians). A planar filter's (x, y, heading) maps to entries 0, 1 and 5.
+using PoseCovariance = Eigen::Matrix<double, 6, 6>;
+
+enum class RegistrationStatus { unregistered, registered, failed };
+/// "unregistered", "registered" or "failed".
+const char* to_string(RegistrationStatus status) noexcept;
+
+/// How a scan's registered pose was obtained (registration issue; shown by `store ls`).
+struct RegistrationQuality {
+  RegistrationStatus status = RegistrationStatus::unregistered;
+  double rmse = 0;             ///< metres, over the inliers
+  double inlier_fraction = 0;  ///< 0..1
+  int iterations = 0;
+  std::int64_t reference = 0;  ///< scan registered against; 0 = the model or a pose graph
+  std::string note{};          ///< e.g. "too little overlap (0.08)"
+};
+
+/// Version 2 added the initial pose's covariance and the registration record; a version 1
+/// store is upgraded in place when opened for writing (read-only opens read it as is).
+inline constexpr int kStoreSchemaVersion = 2;
 inline constexpr const char* kDefaultStoreName = "site.vantage";
 
 struct StoreOptions {
@@ -46,6 +68,7 @@ struct ScanMetadata {
   std::string sensor{};         ///< free-form sensor description
   double acquired_at = 0;       ///< seconds since the Unix epoch (UTC)
   Pose T_world_scan = Pose::Identity();  ///< initial pose estimate
+  std::optional<PoseCovariance> covariance{};  ///< of T_world_scan, when the robot knows it
 };
 
 /// A stored scan's record.
@@ -53,6 +76,7 @@ struct ScanInfo {
   std::int64_t id = 0;
   ScanMetadata meta;
   std::optional<Pose> T_world_scan_registered;
+  RegistrationQuality registration{};
   std::uint64_t point_count = 0;
   std::uint32_t chunk_count = 0;
   std::uint32_t chunk_size = 0;
@@ -119,7 +143,12 @@ class ScanStore {
                       const std::function<void(std::uint32_t, const PointCloud&)>& fn) const;
   PointCloud read_scan(std::int64_t id) const;
 
+  /// Sets the registered pose (status registered, no statistics); the initial pose stays.
   void set_registered_pose(std::int64_t id, const Pose& T_world_scan);
+  /// Records a registration outcome; with a pose, sets the registered pose too. A failed
+  /// registration passes std::nullopt and keeps whatever registered pose there was.
+  void set_registration(std::int64_t id, const std::optional<Pose>& T_world_scan,
+                        const RegistrationQuality& quality);
 
   void put_checkpoint(const std::string& key, const std::string& value);
   std::optional<std::string> checkpoint(const std::string& key) const;
