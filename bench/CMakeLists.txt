@@ -52,3 +52,31 @@ if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/sim_bench.cpp")
   vantage_bench(sim vantage::hw TBB::tbb)
   target_compile_definitions(sim_bench PRIVATE VANTAGE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 endif()
+if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/facade_coverage_bench.cpp")
+  vantage_bench(facade_coverage vantage::hw vantage::planning TBB::tbb)
+  target_compile_definitions(facade_coverage_bench PRIVATE VANTAGE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+endif()
+if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/tsdf_bench.cpp")
+  vantage_bench(tsdf vantage::mapping vantage::hw TBB::tbb)
+  target_compile_definitions(tsdf_bench PRIVATE VANTAGE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+endif()
+# Pairwise ICP against pcl::IterativeClosestPoint(WithNormals); PCL's libraries found
+# directly (its CMake config needs VTK/MPI), FLANN's headers come with libflann-dev.
+find_library(PCL_REGISTRATION_LIBRARY pcl_registration)
+find_library(PCL_FEATURES_LIBRARY pcl_features)
+find_library(PCL_SEARCH_LIBRARY pcl_search)
+find_library(PCL_KDTREE_LIBRARY pcl_kdtree)
+if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/icp_bench.cpp" AND PCL_INCLUDE_DIR AND PCL_REGISTRATION_LIBRARY
+   AND PCL_FEATURES_LIBRARY AND PCL_SEARCH_LIBRARY AND PCL_KDTREE_LIBRARY AND PCL_COMMON_LIBRARY)
+  vantage_bench(icp vantage::registration vantage::hw TBB::tbb)
+  target_compile_definitions(icp_bench PRIVATE VANTAGE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  target_include_directories(icp_bench SYSTEM PRIVATE ${PCL_INCLUDE_DIR})
+  # GCC 12 -Warray-bounds false positive in Eigen's SSE code as pcl::NormalEstimation instantiates it.
+  target_compile_options(icp_bench PRIVATE -Wno-array-bounds)
+  target_link_libraries(icp_bench PRIVATE ${PCL_REGISTRATION_LIBRARY} ${PCL_FEATURES_LIBRARY}
+    ${PCL_SEARCH_LIBRARY} ${PCL_KDTREE_LIBRARY} ${PCL_COMMON_LIBRARY})
+endif()
+# WiFi fingerprint search: inverted index against brute force on UJIIndoorLoc.
+if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/wifi_bench.cpp")
+  vantage_bench(wifi vantage::localization TBB::tbb)
+endif()

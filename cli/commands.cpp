@@ -33,6 +33,11 @@ void register_commands(CLI::App& app, GlobalOptions& globals) {
   register_plan_views_command(app, globals);
   register_tour_command(app, globals);
   register_sim_command(app, globals);
+  register_align_command(app, globals);
+  register_register_command(app, globals);
+  register_model_command(app, globals);
+  register_mission_command(app, globals);
+  register_localize_command(app, globals);
 }
 
 int run_selected(CLI::App& app, const GlobalOptions& globals) {

@@ -35,5 +35,12 @@ void register_path_command(CLI::App& app, const GlobalOptions& globals);
 void register_plan_views_command(CLI::App& app, const GlobalOptions& globals);
 void register_tour_command(CLI::App& app, const GlobalOptions& globals);
 void register_sim_command(CLI::App& app, const GlobalOptions& globals);
+void register_align_command(CLI::App& app, const GlobalOptions& globals);
+void register_register_command(CLI::App& app, const GlobalOptions& globals);
+void register_model_command(CLI::App& app, const GlobalOptions& globals);
+void register_mission_command(CLI::App& app, const GlobalOptions& globals);
+void register_localize_command(CLI::App& app, const GlobalOptions& globals);
+/// `localize wifi-eval` (cli/localize_wifi_eval.cpp), added to the `localize` group.
+void add_localize_wifi_eval_command(CLI::App& localize, const GlobalOptions& globals);
 
 }  // namespace vantage::cli

@@ -24,8 +24,11 @@ vantage_module_tests(engine vantage::engine nlohmann_json::nlohmann_json)
 vantage_module_tests(storage vantage::storage PkgConfig::SQLITE3)
 vantage_module_tests(hw vantage::hw TBB::tbb nlohmann_json::nlohmann_json)
 vantage_module_tests(mapping vantage::mapping TBB::tbb)
+target_link_libraries(mapping_tests PRIVATE vantage::hw)  # TSDF tests: simulator scans, surface truth
 vantage_module_tests(planning vantage::planning)
-vantage_module_tests(jobs vantage::jobs)
+vantage_module_tests(registration vantage::registration vantage::hw vantage::jobs TBB::tbb nlohmann_json::nlohmann_json)
+vantage_module_tests(localization vantage::localization vantage::hw vantage::jobs)
+vantage_module_tests(jobs vantage::jobs nlohmann_json::nlohmann_json)
 vantage_module_tests(cli vantage::storage nlohmann_json::nlohmann_json)
 
 # find_package(Vantage) from another project, against an install of this build.

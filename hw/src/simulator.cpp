@@ -309,6 +309,28 @@ void Simulator::teleport(double x, double y, double heading) {
   impl_->record();
 }
 
+SimState Simulator::state() const {
+  const Impl& s = *impl_;
+  return {s.x, s.y, s.heading, s.time, s.odo, s.odo_steps, s.scans, s.gps_reads,
+          s.compass_reads, s.wifi_reads, s.scan_truth};
+}
+
+void Simulator::restore(const SimState& st) {
+  Impl& s = *impl_;
+  s.x = st.x;
+  s.y = st.y;
+  s.heading = st.heading;
+  s.time = st.time;
+  s.odo = st.odometry;
+  s.odo_steps = st.odo_steps;
+  s.scans = st.scans;
+  s.gps_reads = st.gps_reads;
+  s.compass_reads = st.compass_reads;
+  s.wifi_reads = st.wifi_reads;
+  s.scan_truth = st.scan_truth;
+  s.record();
+}
+
 void Simulator::set_faults(const FaultModel& faults) {
   faults.validate();
   impl_->cfg.faults = faults;

@@ -1,14 +1,19 @@
 // Scan integration (seed section 5) with the voxel traversal of Amanatides & Woo (1987).
 #include "vantage/mapping/integrate.hpp"
 
+#include <openvdb/tools/Prune.h>
 #include <tbb/blocked_range.h>
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
+#include <tbb/parallel_invoke.h>
 
 #include <atomic>
 #include <cmath>
 #include <limits>
+#include <optional>
 
+#include "covered_window.hpp"
+#include "ray_cones.hpp"
 #include "vantage/engine/error.hpp"
 #include "vdb_impl.hpp"
 #include "voxel_blocks.hpp"
@@ -33,24 +38,35 @@ inline int floor_int(double x) {
   return i - (x < i);
 }
 
-// Amanatides-Woo traversal from voxel-unit point `a` to `b`, visiting every voxel from
-// floor(a) to floor(b) inclusive. Each axis takes exactly |floor(b) - floor(a)| steps
-// (an axis with none left never wins), so rounding can never overshoot the end voxel.
+// The scanner's end of every ray of a scan, in voxel units, and its voxel: computed once
+// per scan rather than once per ray.
+struct RayTarget {
+  Eigen::Vector3d b;
+  int cb[3];
+  RayTarget(const Eigen::Vector3d& origin, double inv_size)
+      : b(origin * inv_size), cb{floor_int(b.x()), floor_int(b.y()), floor_int(b.z())} {}
+};
+
+// Amanatides-Woo traversal from voxel-unit point `a` (in voxel ca = floor(a)) to
+// `to.b`, visiting every voxel from floor(a) to floor(b) inclusive. Each axis takes
+// exactly |floor(b) - floor(a)| steps (an axis with none left never wins), so rounding
+// can never overshoot the end voxel, and every voxel visited lies in the box between the
+// two (each axis moves monotonically: covered_window.hpp relies on it).
 // visit(x, y, z, axis): the voxel, and the axis just stepped along (-1 for the first);
 // the serial and the parallel integration share this walk, so they visit the same
 // voxels. The state is kept per axis in scalars (not arrays indexed by the axis), which
 // keeps it in registers: this loop is most of an integration's time.
 template <class Visit>
-void walk(const Eigen::Vector3d& a, const Eigen::Vector3d& b, Visit&& visit) {
+[[gnu::always_inline]] inline void walk(const Eigen::Vector3d& a, const int ca[3], const RayTarget& to, Visit&& visit) {
   constexpr double inf = std::numeric_limits<double>::infinity();
   struct Axis {
     int c, step, left;
     double t_max, t_delta;
-    Axis(double from, double to) {
-      c = floor_int(from);
+    Axis(double from, int c_from, double to, int c_to) {
+      c = c_from;
       const double d = to - from;
       step = d > 0 ? 1 : -1;
-      left = std::abs(floor_int(to) - c);
+      left = std::abs(c_to - c);
       if (left == 0) {
         t_max = t_delta = inf;
         return;
@@ -66,8 +82,8 @@ void walk(const Eigen::Vector3d& a, const Eigen::Vector3d& b, Visit&& visit) {
         t_max += t_delta;
     }
   };
-  Axis x(a.x(), b.x()), y(a.y(), b.y()), z(a.z(), b.z());
-  visit(x.c, y.c, z.c, -1);
+  visit(ca[0], ca[1], ca[2], -1);
+  Axis x(a.x(), ca[0], to.b.x(), to.cb[0]), y(a.y(), ca[1], to.b.y(), to.cb[1]), z(a.z(), ca[2], to.b.z(), to.cb[2]);
   for (int n = x.left + y.left + z.left; n > 0; --n) {
     if (x.t_max < y.t_max && x.t_max < z.t_max) {
       x.advance();
@@ -83,11 +99,13 @@ void walk(const Eigen::Vector3d& a, const Eigen::Vector3d& b, Visit&& visit) {
 }
 
 // One point: the ray back to the scanner (possibly cut at max_range) marks empty
-// (visit_empty, a walk visitor), the point's voxel occupied (mark_occupied).
-template <class VisitEmpty, class MarkOccupied>
-void integrate_point(const Eigen::Vector3d& p, const Eigen::Vector3d& origin, double inv_size,
-                     double max_range, IntegrateStats& stats, VisitEmpty&& visit_empty,
-                     MarkOccupied&& mark_occupied) {
+// (visit_empty, a walk visitor) unless skip(a, ca) says its marks are already made, the
+// point's voxel occupied (mark_occupied).
+template <class Skip, class VisitEmpty, class MarkOccupied>
+[[gnu::always_inline]] inline void integrate_point(const Eigen::Vector3d& p, const Eigen::Vector3d& origin,
+                                                   const RayTarget& target, double inv_size, double max_range,
+                                                   IntegrateStats& stats, Skip&& skip, VisitEmpty&& visit_empty,
+                                                   MarkOccupied&& mark_occupied) {
   if (!p.allFinite()) {
     ++stats.skipped;
     return;
@@ -101,11 +119,11 @@ void integrate_point(const Eigen::Vector3d& p, const Eigen::Vector3d& origin, do
     hit = false;
     ++stats.truncated;
   }
-  walk(end * inv_size, origin * inv_size, visit_empty);
-  if (hit) {
-    const Eigen::Vector3d s = p * inv_size;
-    mark_occupied(openvdb::Coord(floor_int(s.x()), floor_int(s.y()), floor_int(s.z())));
-  }
+  const Eigen::Vector3d a = end * inv_size;
+  const int ca[3] = {floor_int(a.x()), floor_int(a.y()), floor_int(a.z())};
+  if (!skip(a, ca)) walk(a, ca, target, visit_empty);
+  // A hit's voxel is the walk's first (end == p, so a == p * inv_size).
+  if (hit) mark_occupied(openvdb::Coord(ca[0], ca[1], ca[2]));
 }
 
 // Walk visitor for the parallel integration: sets the voxel's "empty" bit in its 8^3
@@ -114,33 +132,48 @@ void integrate_point(const Eigen::Vector3d& p, const Eigen::Vector3d& origin, do
 struct BlockMarker {
   explicit BlockMarker(VoxelBlocks& b) : blocks(b) {}
   VoxelBlocks& blocks;
-  std::uint64_t* words = nullptr;
+  std::int32_t block = -1;  // the block of the last voxel marked (kept across rays)
+  std::uint64_t* words = nullptr;  // its empty words
   int origin[3] = {0, 0, 0};
-  // The walk's first voxel (the point's, when it is a hit): block and bit, for the
-  // occupied mark without a second look-up.
+  // The walk's first voxel (the point's, when it is a hit) and its bit, for the occupied
+  // mark without a second look-up; first_block < 0 when the point's ray was not walked.
   openvdb::Coord first;
   std::int32_t first_block = -1;
   unsigned first_bit = 0;
-  void operator()(int x, int y, int z, int axis) {
-    const int c[3] = {x, y, z};
-    if (axis < 0 || (c[axis] & ~7) != origin[axis]) {
-      for (int i = 0; i < 3; ++i) origin[i] = c[i] & ~7;
-      words = blocks.empty_words(openvdb::Coord(origin[0], origin[1], origin[2]));
-    }
-    const unsigned n = (static_cast<unsigned>(x & 7) << 6) | (static_cast<unsigned>(y & 7) << 3) |
-                       static_cast<unsigned>(z & 7);
-    words[n >> 6] |= std::uint64_t{1} << (n & 63);
+  [[gnu::always_inline]] void operator()(int x, int y, int z, int axis) {
     if (axis < 0) {
+      // Rays come in scan order, so neighbours mostly start in the same block. The
+      // words are fetched again per ray: adding a block may have moved them.
+      if ((x & ~7) != origin[0] || (y & ~7) != origin[1] || (z & ~7) != origin[2] || block < 0) {
+        origin[0] = x & ~7, origin[1] = y & ~7, origin[2] = z & ~7;
+        block = blocks.find_or_add(openvdb::Coord(origin[0], origin[1], origin[2]));
+      }
+      words = blocks.empty_words(block);
       first = openvdb::Coord(x, y, z);
-      first_block = blocks.last_block();
-      first_bit = n;
+      first_block = block;
+      first_bit = VoxelBlocks::offset(x, y, z);
+      words[first_bit >> 6] |= std::uint64_t{1} << (first_bit & 63);
+      return;
     }
+    const int c[3] = {x, y, z};
+    if ((c[axis] & ~7) != origin[axis]) {  // the step left the block
+      origin[axis] = c[axis] & ~7;
+      block = blocks.find_or_add(openvdb::Coord(origin[0], origin[1], origin[2]));
+      words = blocks.empty_words(block);
+    }
+    const unsigned n = VoxelBlocks::offset(x, y, z);
+    words[n >> 6] |= std::uint64_t{1} << (n & 63);
   }
   void mark_occupied(const openvdb::Coord& c) {
-    if (c == first)
+    if (first_block >= 0 && c == first) {
       blocks.mark_occupied(first_block, first_bit);
-    else
-      blocks.mark(c, true);
+    } else {  // not walked (or cut at max range): the block of the last ray, mostly
+      if ((c.x() & ~7) != origin[0] || (c.y() & ~7) != origin[1] || (c.z() & ~7) != origin[2] || block < 0) {
+        origin[0] = c.x() & ~7, origin[1] = c.y() & ~7, origin[2] = c.z() & ~7;
+        block = blocks.find_or_add(openvdb::Coord(origin[0], origin[1], origin[2]));
+      }
+      blocks.mark_occupied(block, VoxelBlocks::offset(c.x(), c.y(), c.z()));
+    }
   }
 };
 
@@ -162,9 +195,11 @@ IntegrateStats integrate_scan_serial(VoxelGrid& grid, const PointCloud& points,
   IntegrateStats stats;
   Accessor acc(grid.impl().grid->tree());
   const double inv = 1.0 / grid.voxel_size();
+  const RayTarget target(origin, inv);
   for (std::size_t i = 0; i < points.size(); ++i)
     integrate_point(
-        point_of(points, i), origin, inv, config.max_range, stats,
+        point_of(points, i), origin, target, inv, config.max_range, stats,
+        [](const Eigen::Vector3d&, const int*) { return false; },
         [&](int x, int y, int z, int) { mark_max(acc, openvdb::Coord(x, y, z), kEmpty); },
         [&](const openvdb::Coord& c) { mark_max(acc, c, kOccupied); });
   return stats;
@@ -184,23 +219,77 @@ IntegrateStats integrate_scan(VoxelGrid& grid, const PointCloud& points,
     VoxelBlocks blocks;
     IntegrateStats stats;
   };
-  tbb::enumerable_thread_specific<Local> locals;
-  std::atomic<bool> stop{false};
   const double inv = 1.0 / grid.voxel_size();
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, points.size(), config.grain),
-                    [&](const tbb::blocked_range<std::size_t>& r) {
-                      if (stop.load(std::memory_order_relaxed)) return;
-                      if (cancelled && cancelled()) {
-                        stop = true;
-                        return;
-                      }
-                      Local& l = locals.local();
-                      BlockMarker marker(l.blocks);
-                      for (std::size_t i = r.begin(); i != r.end(); ++i)
-                        integrate_point(point_of(points, i), origin, inv, config.max_range, l.stats, marker,
-                                        [&](const openvdb::Coord& c) { marker.mark_occupied(c); });
-                    });
-  if (stop) throw Error(ErrorKind::Cancelled, "scan integration cancelled");
+  const RayTarget target(origin, inv);
+  const openvdb::Coord scanner_voxel(target.cb[0], target.cb[1], target.cb[2]);
+  tbb::enumerable_thread_specific<Local> locals([&] { return Local{VoxelBlocks(scanner_voxel), {}}; });
+  std::atomic<bool> stop{false};
+  // Two passes over the points. The first walks every kPilot-th ray in full; its marks
+  // around the scanner, where all rays converge, make a CoveredWindow. The second skips
+  // the rays whose every voxel is already marked: those whose box towards the scanner is
+  // (covered_window.hpp), and those starting in a cell of points whose cone is
+  // (ray_cones.hpp). Both are exact: a skipped ray's marks would change nothing.
+  constexpr std::size_t kPilot = 16;
+  auto pass = [&](std::size_t n, auto&& point_index, auto&& skip) {
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, config.grain), [&](const tbb::blocked_range<std::size_t>& r) {
+      if (stop.load(std::memory_order_relaxed)) return;
+      if (cancelled && cancelled()) {
+        stop = true;
+        return;
+      }
+      Local& l = locals.local();
+      BlockMarker marker(l.blocks);
+      auto&& skip_here = skip();
+      for (std::size_t k = r.begin(); k != r.end(); ++k) {
+        marker.first_block = -1;
+        integrate_point(point_of(points, point_index(k)), origin, target, inv, config.max_range, l.stats, skip_here,
+                        marker, [&](const openvdb::Coord& c) { marker.mark_occupied(c); });
+      }
+    });
+  };
+  const std::size_t n = points.size(), pilots = (n + kPilot - 1) / kPilot;
+  pass(pilots, [](std::size_t k) { return k * kPilot; },
+       [] { return [](const Eigen::Vector3d&, const int*) { return false; }; });
+  if (!stop) {
+    CoveredWindow window(VoxelBlocks::core_origin_for(scanner_voxel), scanner_voxel);
+    for (const Local& l : locals) window.add(l.blocks);
+    window.close();
+    // Cells per voxel and axis for the cones: rays per cell should be a few (surfaces
+    // are 2-D, so cells hold about rays per occupied voxel / S^2), or the cones cost
+    // more than the walks they save.
+    const double per_voxel = window.occupied_voxels() ? double(kPilot) * double(pilots) / double(window.occupied_voxels()) : 0;
+    int cells = 0;
+    for (int s = 8; s >= 1 && cells == 0; s /= 2)
+      if (per_voxel >= 3.0 * s * s) cells = s;
+    tbb::enumerable_thread_specific<std::optional<RayCones>> cones;
+    // Meanwhile, the grid's nodes for the blocks marked so far (every one of them ends
+    // up in the grid) are made on another worker: on a fresh grid, OpenVDB's internal
+    // nodes (32^3 and 16^3 children each, all initialised) are a fixed cost as large as
+    // the rays of a small scan. Leaves are made inactive: states do not change yet.
+    std::vector<openvdb::Coord> leaves;
+    for (const Local& l : locals) l.blocks.marked_origins(leaves);
+    tbb::parallel_invoke(
+        [&] {
+          pass(
+              // Point k of this pass: the k-th index that is not a multiple of kPilot.
+              n - pilots, [](std::size_t k) { return k + k / (kPilot - 1) + 1; },
+              [&] {
+                std::optional<RayCones>& c = cones.local();
+                if (!c && cells > 0) c.emplace(window, target.b, cells);
+                return [&window, cone = c ? &*c : nullptr](const Eigen::Vector3d& a, const int* ca) {
+                  return window.ok(ca[0], ca[1], ca[2]) || (cone && cone->covered(a, ca));
+                };
+              });
+        },
+        [&] {
+          Accessor acc(grid.impl().grid->tree());
+          for (const openvdb::Coord& o : leaves) acc.touchLeaf(o);
+        });
+  }
+  if (stop) {
+    openvdb::tools::pruneInactive(grid.impl().grid->tree());  // drop the inactive leaves made above
+    throw Error(ErrorKind::Cancelled, "scan integration cancelled");
+  }
   IntegrateStats stats;
   Local* base = nullptr;
   for (Local& l : locals)

@@ -1,13 +1,20 @@
 #pragma once
 // A set of marked voxels for one scan integration (integrate.cpp): bitmasks of "seen
 // empty" and "seen occupied" per 8^3 block, the blocks laid out exactly as OpenVDB's
-// Int32 leaf nodes (bit n = the leaf's linear offset), in an open-addressing hash table.
+// Int32 leaf nodes (bit n = the leaf's linear offset).
 //
 // Why: a scan's rays cross the same voxels many times over (they all converge on the
-// scanner); marking a bit costs a few instructions (the last block is cached, since a
-// ray's consecutive voxels mostly share one), where an OpenVDB accessor write costs a
-// tree descent. The grid is then written once per distinct voxel, leaf by leaf.
+// scanner); marking a bit costs a few instructions, where an OpenVDB accessor write
+// costs a tree descent. The grid is then written once per distinct voxel, leaf by leaf.
+//
+// Layout: a dense core of kCore^3 blocks centred on the scanner's block, found by
+// subtraction (every ray ends there, crossing many blocks on the way: a hash look-up per
+// crossing was a seventh of an integration at coarse voxels), and an open-addressing
+// hash table for the blocks outside it. Blocks are addressed by index (stable; a pointer
+// into the storage is not, once a block is added).
 #include <openvdb/openvdb.h>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
 
 #include <cstdint>
 #include <vector>
@@ -18,6 +25,8 @@ class VoxelBlocks {
  public:
   static constexpr int kLog2 = 3;  // matches openvdb::Int32Tree::LeafNodeType::LOG2DIM
   static_assert(openvdb::Int32Tree::LeafNodeType::LOG2DIM == kLog2);
+  static constexpr int kCore = 8;  ///< core blocks per axis (64 voxels)
+  static constexpr int kCoreBlocks = kCore * kCore * kCore;
 
   struct Block {
     openvdb::Coord origin;        // the leaf's origin (multiples of 8)
@@ -25,58 +34,98 @@ class VoxelBlocks {
     std::uint64_t occupied[8] = {};
   };
 
-  VoxelBlocks() : slots_(kInitialSlots, -1) { blocks_.reserve(kInitialSlots / 2); }
+  /// The core is centred on the block of `centre` (a voxel, e.g. the scanner's).
+  explicit VoxelBlocks(const openvdb::Coord& centre) : core_lo_(core_origin_for(centre)), slots_(kInitialSlots, -1) {
+    blocks_.reserve(kCoreBlocks + kInitialSlots / 2);
+    for (int i = 0; i < kCore; ++i)
+      for (int j = 0; j < kCore; ++j)
+        for (int k = 0; k < kCore; ++k) blocks_.push_back(Block{core_lo_.offsetBy(8 * i, 8 * j, 8 * k)});
+  }
 
   std::size_t size() const noexcept { return blocks_.size(); }
+  const std::vector<Block>& blocks() const noexcept { return blocks_; }
+  /// The first voxel of the core; core block (i, j, k) has index (i * kCore + j) * kCore + k.
+  const openvdb::Coord& core_origin() const noexcept { return core_lo_; }
+  static openvdb::Coord core_origin_for(const openvdb::Coord& centre) noexcept {
+    constexpr int half = 8 * (kCore / 2);
+    return {(centre.x() & ~7) - half, (centre.y() & ~7) - half, (centre.z() & ~7) - half};
+  }
+
+  /// The index of the block with that origin (multiples of 8), added if new.
+  std::int32_t find_or_add(const openvdb::Coord& o) {
+    const auto i = static_cast<unsigned>(o.x() - core_lo_.x()) >> kLog2,
+               j = static_cast<unsigned>(o.y() - core_lo_.y()) >> kLog2,
+               k = static_cast<unsigned>(o.z() - core_lo_.z()) >> kLog2;
+    if ((i | j | k) < static_cast<unsigned>(kCore)) return static_cast<std::int32_t>((i * kCore + j) * kCore + k);
+    return find_or_add_hashed(o);
+  }
+  std::uint64_t* empty_words(std::int32_t k) noexcept { return blocks_[static_cast<std::size_t>(k)].empty; }
 
   /// Marks voxel c seen-empty, or seen-occupied when `occupied`.
   void mark(const openvdb::Coord& c, bool occupied) {
     const openvdb::Coord o(c.x() & ~7, c.y() & ~7, c.z() & ~7);
-    if (last_ < 0 || blocks_[static_cast<std::size_t>(last_)].origin != o) last_ = find_or_add(o);
-    Block& b = blocks_[static_cast<std::size_t>(last_)];
-    const unsigned n = (static_cast<unsigned>(c.x() & 7) << 6) | (static_cast<unsigned>(c.y() & 7) << 3) |
-                       static_cast<unsigned>(c.z() & 7);
+    Block& b = blocks_[static_cast<std::size_t>(find_or_add(o))];
+    const unsigned n = offset(c.x(), c.y(), c.z());
     (occupied ? b.occupied : b.empty)[n >> 6] |= std::uint64_t{1} << (n & 63);
   }
-
-  /// The "empty" words of the block with that origin (multiples of 8), added if new;
-  /// valid until the next call that adds a block.
-  std::uint64_t* empty_words(const openvdb::Coord& origin) {
-    return blocks_[static_cast<std::size_t>(last_ = find_or_add(origin))].empty;
-  }
-  /// The block that empty_words() last returned (block indices stay valid).
-  std::int32_t last_block() const noexcept { return last_; }
   /// Marks bit n of block k seen-occupied.
   void mark_occupied(std::int32_t k, unsigned n) {
     blocks_[static_cast<std::size_t>(k)].occupied[n >> 6] |= std::uint64_t{1} << (n & 63);
   }
+  /// The bit of voxel (x, y, z) in its block: OpenVDB's leaf offset.
+  static unsigned offset(int x, int y, int z) noexcept {
+    return (static_cast<unsigned>(x & 7) << 6) | (static_cast<unsigned>(y & 7) << 3) | static_cast<unsigned>(z & 7);
+  }
 
-  /// this |= other, block by block.
+  /// Appends the origins of the blocks holding any mark.
+  void marked_origins(std::vector<openvdb::Coord>& out) const {
+    for (const Block& b : blocks_)
+      if (any(b)) out.push_back(b.origin);
+  }
+
+  /// this |= other, block by block (the cores must match: same centre block).
   void merge(const VoxelBlocks& other) {
-    for (const Block& ob : other.blocks_) {
-      Block& b = blocks_[static_cast<std::size_t>(find_or_add(ob.origin))];
+    for (std::size_t k = 0; k < other.blocks_.size(); ++k) {
+      const Block& ob = other.blocks_[k];
+      Block& b = blocks_[k < kCoreBlocks ? k : static_cast<std::size_t>(find_or_add(ob.origin))];
       for (int w = 0; w < 8; ++w) {
         b.empty[w] |= ob.empty[w];
         b.occupied[w] |= ob.occupied[w];
       }
     }
-    last_ = -1;
   }
 
   /// tree = max(tree, marks): occupied wins over empty wins over unseen (inactive).
+  /// Leaves are found (or made) serially, then written in parallel: distinct blocks are
+  /// distinct leaves, so no two tasks write the same node.
   void write_max(openvdb::Int32Tree& tree) const {
-    openvdb::tree::ValueAccessor<openvdb::Int32Tree> acc(tree);
-    for (const Block& b : blocks_) {
-      auto* leaf = acc.touchLeaf(b.origin);
-      for (int w = 0; w < 8; ++w) {
-        apply(*leaf, w, b.occupied[w], 2);
-        apply(*leaf, w, b.empty[w] & ~b.occupied[w], 1);
-      }
+    using Leaf = openvdb::Int32Tree::LeafNodeType;
+    std::vector<Leaf*> leaves(blocks_.size(), nullptr);
+    {
+      openvdb::tree::ValueAccessor<openvdb::Int32Tree> acc(tree);
+      for (std::size_t k = 0; k < blocks_.size(); ++k)
+        if (any(blocks_[k])) leaves[k] = acc.touchLeaf(blocks_[k].origin);  // untouched core blocks stay out
     }
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, blocks_.size(), 256), [&](const tbb::blocked_range<std::size_t>& r) {
+      for (std::size_t k = r.begin(); k != r.end(); ++k) {
+        if (!leaves[k]) continue;
+        const Block& b = blocks_[k];
+        for (int w = 0; w < 8; ++w) {
+          apply(*leaves[k], w, b.occupied[w], 2);
+          apply(*leaves[k], w, b.empty[w] & ~b.occupied[w], 1);
+        }
+      }
+    });
   }
 
  private:
   static constexpr std::size_t kInitialSlots = 1024;
+
+  static bool any(const Block& b) noexcept {
+    std::uint64_t bits = 0;
+    for (int w = 0; w < 8; ++w) bits |= b.empty[w] | b.occupied[w];
+    return bits != 0;
+  }
 
   template <class Leaf>
   static void apply(Leaf& leaf, int w, std::uint64_t bits, int state) {
@@ -94,7 +143,8 @@ class VoxelBlocks {
     return static_cast<std::size_t>(h ^ (h >> 29));
   }
 
-  std::int32_t find_or_add(const openvdb::Coord& o) {
+  // Blocks outside the core; the table holds their indices (>= kCoreBlocks).
+  std::int32_t find_or_add_hashed(const openvdb::Coord& o) {
     const std::size_t mask = slots_.size() - 1;
     for (std::size_t i = hash(o) & mask;; i = (i + 1) & mask) {
       const std::int32_t k = slots_[i];
@@ -102,7 +152,7 @@ class VoxelBlocks {
       if (blocks_[static_cast<std::size_t>(k)].origin == o) return k;
     }
     // Not there: add it, keeping the table at most half full.
-    if (2 * (blocks_.size() + 1) > slots_.size()) rehash(2 * slots_.size());
+    if (2 * (blocks_.size() - kCoreBlocks + 1) > slots_.size()) rehash(2 * slots_.size());
     const auto k = static_cast<std::int32_t>(blocks_.size());
     blocks_.push_back(Block{o});
     insert_slot(o, k);
@@ -118,12 +168,13 @@ class VoxelBlocks {
 
   void rehash(std::size_t n) {
     slots_.assign(n, -1);
-    for (std::size_t k = 0; k < blocks_.size(); ++k) insert_slot(blocks_[k].origin, static_cast<std::int32_t>(k));
+    for (std::size_t k = kCoreBlocks; k < blocks_.size(); ++k)
+      insert_slot(blocks_[k].origin, static_cast<std::int32_t>(k));
   }
 
+  openvdb::Coord core_lo_;
   std::vector<Block> blocks_;
   std::vector<std::int32_t> slots_;
-  std::int32_t last_ = -1;
 };
 
 }  // namespace vantage::mapping

@@ -298,6 +298,19 @@ std::vector<Polygon2> free_space(const SiteMap& map) {
   return out;
 }
 
+void add_obstacle(SiteMap& map, MapFeature feature) {
+  if (feature.kind != FeatureKind::building && feature.kind != FeatureKind::obstacle) {
+    throw bad_input("add_obstacle: feature '" + feature.id + "' is a " + to_string(feature.kind) +
+                    ", not a building or obstacle");
+  }
+  if (auto fault = site_map_detail::check_and_orient(feature.polygon)) {
+    throw bad_input("add_obstacle: feature '" + feature.id + "' " + fault->what);
+  }
+  feature.source_index = static_cast<std::int64_t>(map.features.size());
+  map.features.push_back(std::move(feature));
+  site_map_detail::merge_overlaps(map.features, map.source_path, map.warnings);
+}
+
 double free_area(const SiteMap& map) {
   double total = 0;
   for (const Polygon2& p : free_space(map)) total += area(p);

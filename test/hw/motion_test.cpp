@@ -118,6 +118,31 @@ TEST(Follow, ArrivesAndRecordsTheTrajectoryDeterministically) {
   EXPECT_EQ(a.trajectory().size(), b.trajectory().size());
 }
 
+TEST(SimState, ARestoredSimulatorContinuesExactlyAsTheOriginal) {
+  const auto scene = scene_with({building("a", 5, 5, 15, 15, 10)});
+  SimConfig cfg;
+  cfg.seed = 11;
+  Simulator a(scene, cfg, 0, 0, 0);
+  a.follow({{0, 0}, {20, 0}}, {});
+  (void)a.gps().read();
+  const SimState saved = a.state();
+  // A second simulator, as after a restart, continues from the saved state.
+  Simulator b(scene, cfg, -30, 7, 1);
+  b.restore(saved);
+  const std::vector<Point2> leg{{20, 0}, {20, 20}};
+  a.follow(leg, {});
+  b.follow(leg, {});
+  EXPECT_EQ(a.odometry().read().x, b.odometry().read().x);
+  EXPECT_EQ(a.odometry().read().heading, b.odometry().read().heading);
+  EXPECT_EQ(a.true_pose().translation(), b.true_pose().translation());
+  EXPECT_EQ(a.gps().read()->x, b.gps().read()->x);
+  const ScanSettings coarse{.h_resolution = 0.05, .v_resolution = 0.05};
+  const auto sa = a.scanner().scan(coarse), sb = b.scanner().scan(coarse);
+  EXPECT_EQ(sa.cloud.x, sb.cloud.x);
+  EXPECT_EQ(a.scan_truth().size(), b.scan_truth().size());
+  EXPECT_EQ(a.time(), b.time());
+}
+
 TEST(Follow, StopsWhenProgressSaysSo) {
   const auto scene = scene_with({});
   Simulator sim(scene, {}, 0, 0, 0);

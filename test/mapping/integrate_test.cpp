@@ -6,6 +6,7 @@
 #include <random>
 
 #include "mapping/box_world.hpp"
+#include "vantage/engine/error.hpp"
 #include "vantage/mapping/integrate.hpp"
 
 namespace vantage::mapping {
@@ -41,6 +42,55 @@ TEST(Integrate, ParallelEqualsSerialAt1_2_4Threads) {
       EXPECT_TRUE(par == serial) << "trial " << trial << ", " << threads << " threads";
     }
   }
+}
+
+// The parallel integration stops a ray where the rest of it lies in a box of voxels
+// already marked (integrate.cpp, covered_window.hpp). A closed room seen densely from
+// inside, at coarse and at fine voxels (rays short and long against the 64^3 window),
+// with the scanner on block and sign boundaries, must still give the serial result.
+TEST(Integrate, ParallelEqualsSerialWhenRaysStopEarly) {
+  test::BoxWorld room;
+  room.ground_z = -2.6;
+  const double lo[3] = {-9.3, -7.6, -2.6}, hi[3] = {11.2, 8.4, 3.9};
+  for (int axis = 0; axis < 3; ++axis)
+    for (int side = 0; side < 2; ++side) {
+      Eigen::Vector3d a(lo[0] - 1, lo[1] - 1, lo[2] - 1), b(hi[0] + 1, hi[1] + 1, hi[2] + 1);
+      (side ? a : b)[axis] = side ? hi[axis] : lo[axis];
+      room.boxes.push_back({a, b});
+    }
+  room.boxes.push_back({{2.1, -1.3, -2.6}, {3.7, 1.9, 0.4}});  // a pillar casting a shadow
+  for (const Eigen::Vector3d& origin : {Eigen::Vector3d(-0.04, 0.03, -0.02), Eigen::Vector3d(7.99, -4.01, 1.5)}) {
+    const PointCloud pc = room.scan(origin, 1.0, -85, 85);
+    ASSERT_GT(pc.size(), 50000u);
+    for (double size : {2.0, 1.0, 0.3, 0.1}) {
+      for (double range : {0.0, 6.0}) {
+        VoxelGrid serial(size);
+        integrate_scan_serial(serial, pc, origin, {.max_range = range});
+        for (int threads : {1, 2, 3}) {
+          VoxelGrid par(size);
+          tbb::task_arena(threads).execute([&] { integrate_scan(par, pc, origin, {.max_range = range, .grain = 1000}); });
+          EXPECT_TRUE(par == serial) << "voxel " << size << ", range " << range << ", " << threads << " threads";
+        }
+      }
+    }
+  }
+}
+
+TEST(Integrate, CancelledIntegrationLeavesTheGridUnchanged) {
+  std::mt19937_64 rng(5);
+  const Eigen::Vector3d origin(0.3, 0.2, 1.1);
+  VoxelGrid grid(0.5), before(0.5);
+  integrate_scan(grid, random_scan(rng, 2000, origin), origin);
+  before = grid;
+  const PointCloud pc = random_scan(rng, 50000, origin);
+  int polls = 0;
+  try {
+    integrate_scan(grid, pc, origin, {.grain = 256}, [&] { return ++polls > 20; });
+    FAIL() << "no Cancelled error";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::Cancelled);
+  }
+  EXPECT_TRUE(grid == before);
 }
 
 TEST(Integrate, IncrementalEqualsBatch) {

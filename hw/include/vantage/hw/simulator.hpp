@@ -47,6 +47,16 @@ struct ScanTruth {
   Pose T_world_scan = Pose::Identity();
 };
 
+/// Everything that moves during a simulation: with it a checkpointed mission continues
+/// exactly as an uninterrupted one would (noise comes from hash(seed, counter), so the
+/// counters are the random state). The trajectory log is not part of it.
+struct SimState {
+  double x = 0, y = 0, heading = 0, time = 0;
+  OdometryReading odometry;
+  std::uint64_t odo_steps = 0, scans = 0, gps_reads = 0, compass_reads = 0, wifi_reads = 0;
+  std::vector<ScanTruth> scan_truth;
+};
+
 class Simulator final : public Robot {
  public:
   /// Places the robot at (x, y) with `heading` (world frame) on the scene's ground.
@@ -74,6 +84,10 @@ class Simulator final : public Robot {
   const Scene& scene() const;
   const SimConfig& config() const;
   void set_faults(const FaultModel& faults);
+  SimState state() const;
+  /// Continues from a state taken with state() of a simulator of the same scene and
+  /// config (the scene and seed are not part of the state).
+  void restore(const SimState& state);
 
   struct Impl;
 

@@ -72,6 +72,11 @@ double area(const Polygon2& polygon) noexcept;
 /// Free space: the union of the site features less every building, obstacle and
 /// keep-out (outer rings counter-clockwise, holes clockwise, like the map's).
 std::vector<Polygon2> free_space(const SiteMap& map);
+/// Adds an obstacle found on site (e.g. by a robot whose path it blocked): the polygon
+/// is checked and oriented like the reader's, and merged with the buildings and
+/// obstacles it overlaps (a warning in map.warnings). BadInput for an invalid polygon or
+/// a feature that is not a building or obstacle.
+void add_obstacle(SiteMap& map, MapFeature feature);
 /// Total area (m²) of free_space(map).
 double free_area(const SiteMap& map);
 

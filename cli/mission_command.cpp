@@ -1,0 +1,98 @@
+// vantage mission: autonomous modeling of a site end to end (issue 9; the main job).
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+
+#include "commands.hpp"
+#include "run_support.hpp"
+#include "vantage/jobs/mission.hpp"
+
+namespace vantage::cli {
+
+namespace {
+
+struct MissionArgs {
+  jobs::MissionRequest req;
+  bool json = false;
+};
+
+/// The progress display on stderr: one line redrawn on a terminal, a line per view
+/// otherwise (logs stay short).
+std::function<void(const jobs::MissionProgress&)> progress_display() {
+  const bool tty = ::isatty(STDERR_FILENO);
+  auto last = std::make_shared<std::pair<int, int>>(-1, -1);
+  return [tty, last](const jobs::MissionProgress& p) {
+    std::string where = p.stage == 0 ? "model" : "stage " + std::to_string(p.stage);
+    if (p.view > 0) {
+      where += ", view " + std::to_string(p.view);
+      if (p.of > 0) where += " of " + std::to_string(p.of);
+    }
+    if (tty) {
+      std::cerr << "\r" << where << ": " << p.doing << "\033[K" << std::flush;
+    } else if (*last != std::make_pair(p.stage, p.view)) {
+      *last = {p.stage, p.view};
+      std::cerr << where << ": " << p.doing << "\n";
+    }
+  };
+}
+
+int run_mission_command(MissionArgs& a, const GlobalOptions& globals) {
+  JobRunner runner(globals, "mission");
+  a.req.on_progress = progress_display();
+  const jobs::MissionResult r = jobs::run_mission(runner.engine(), a.req, runner.options());
+  if (::isatty(STDERR_FILENO)) std::cerr << "\r\033[K";
+  if (a.json) std::cout << r.summary_json << "\n";
+  if (!r.finished) {
+    std::cerr << "vantage: mission stopped after its current step; continue it with "
+                 "'vantage mission --resume "
+              << a.req.site << " -o " << a.req.out_dir << "'\n";
+    return 130;
+  }
+  std::fprintf(stderr,
+               "mission: %d + %d views, %.0f m driven, surface coverage %.1f %% (%s); wrote %s\n",
+               r.stage1_views, r.stage2_views, r.distance_m, 100 * r.surface_coverage,
+               r.stop_reason.c_str(), a.req.out_dir.c_str());
+  return 0;
+}
+
+}  // namespace
+
+void register_mission_command(CLI::App& app, const GlobalOptions& globals) {
+  auto a = std::make_shared<MissionArgs>();
+  auto& q = a->req;
+  CLI::App* cmd = app.add_subcommand(
+      "mission", "Model a site autonomously: plan, drive, scan, register, integrate, next-best views");
+  cmd->add_option("SITE", q.site, "Site: a folder with site.geojson [+ scene.json], or a GeoJSON file")->required();
+  cmd->add_option("-o,--output", q.out_dir, "Output folder (site.vantage, voxels.vdb, model.ply, cloud.ply, summary.json, report.html)")
+      ->required();
+  cmd->add_option("--seed", q.seed, "Random seed of the plan, the scene's noise and every choice")->capture_default_str();
+  cmd->add_option("--max-views", q.max_views, "Budget: views in both stages together (count; 0 = no limit)")
+      ->check(CLI::NonNegativeNumber)->capture_default_str();
+  cmd->add_option("--max-distance", q.max_distance, "Budget: distance driven (metres; 0 = no limit)")
+      ->check(CLI::NonNegativeNumber)->capture_default_str();
+  cmd->add_option("--time-limit", q.time_limit, "Budget: wall-clock time (seconds; 0 = no limit)")
+      ->check(CLI::NonNegativeNumber)->capture_default_str();
+  cmd->add_option("--voxel", q.voxel_size, "Voxel size of the stage-2 model (metres)")->capture_default_str();
+  cmd->add_option("--min-gain", q.min_gain, "Stage 2 stops when the best view resolves fewer frontier voxels (count; 0 = 10 m^2 worth)")
+      ->check(CLI::NonNegativeNumber)->capture_default_str();
+  cmd->add_option("--samples", q.samples, "Stage-1 candidate samples (count)")->capture_default_str();
+  cmd->add_option_function<double>(
+         "--scan-resolution",
+         [&q](double deg) {
+           q.scan.h_resolution = q.scan.v_resolution = deg * M_PI / 180;
+         },
+         "Angular step of the scanner in azimuth and elevation (degrees; default 0.2)")
+      ->check(CLI::Range(0.01, 5.0));
+  cmd->add_flag("--resume", q.resume, "Continue the mission in the output folder from its last completed step");
+  cmd->add_option("--inject", q.inject,
+                  "Faults: scanner-fail=P, scanner-timeout=P (probabilities), gps-off=A:B[;C:D]|all (robot seconds), "
+                  "block=N (unmapped obstacles on the first N legs of the tour); comma-separated");
+  cmd->add_flag("--compare-baseline", q.compare_baseline,
+                "Also measure stage 1 alone and the seed's method (random samples, greedy tour)");
+  cmd->add_flag("--json", a->json, "Print summary.json on stdout");
+  add_command(cmd, [a, &globals] { return run_mission_command(*a, globals); });
+}
+
+}  // namespace vantage::cli

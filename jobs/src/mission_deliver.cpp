@@ -1,0 +1,137 @@
+// The mission's outputs and summary.json. The mesh merges every scan at its final pose
+// (registered, else the fused estimate) in a TSDF (mapping/tsdf.hpp) of kMeshVoxel.
+#include "mission_deliver.hpp"
+
+#include <chrono>
+#include <cmath>
+
+#include "mission_localize.hpp"
+#include "mission_model.hpp"
+#include "vantage/hw/pose_error.hpp"
+#include "vantage/jobs/mission_report.hpp"
+#include "vantage/mapping/tsdf.hpp"
+#include "vantage/storage/atomic_file.hpp"
+#include "vantage/storage/point_io.hpp"
+
+namespace vantage::jobs::mission {
+
+using nlohmann::json;
+
+namespace {
+
+constexpr double kMeshVoxel = 0.1;  ///< metres: the merged mesh's TSDF voxel
+
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+Pose final_pose(const ScanInfo& s) {
+  return s.registration.status == RegistrationStatus::registered && s.T_world_scan_registered
+             ? *s.T_world_scan_registered
+             : s.meta.T_world_scan;
+}
+
+json mesh_and_cloud(Context& ctx) {
+  mapping::TsdfVolume tsdf({.voxel_size = kMeshVoxel, .max_range = ctx.request.scan.max_range});
+  for (const ScanInfo& s : ctx.store->scans()) {
+    const Pose T = final_pose(s);
+    ctx.store->for_each_chunk(s.id, [&](std::uint32_t, const PointCloud& chunk) {
+      PointCloud world;
+      for (std::size_t i = 0; i < chunk.size(); ++i) {
+        const Eigen::Vector3d p = T * Eigen::Vector3d(chunk.x[i], chunk.y[i], chunk.z[i]);
+        world.x.push_back(static_cast<float>(p.x()));
+        world.y.push_back(static_cast<float>(p.y()));
+        world.z.push_back(static_cast<float>(p.z()));
+      }
+      tsdf.integrate(world, T.translation(), [&] { return ctx.cancelled(); });
+    });
+  }
+  const mapping::Mesh mesh = tsdf.extract_mesh();
+  mapping::write_mesh_ply(ctx.paths.mesh, mesh);
+  write_points(ctx.paths.cloud, ctx.model->merged_cloud());
+  return {{"mesh", "model.ply"}, {"points", "cloud.ply"}, {"vertices", mesh.vertices.size()},
+          {"triangles", mesh.triangles.size()}, {"cloud_points", ctx.model->merged_cloud().size()},
+          {"voxel_m", kMeshVoxel}, {"error_mean_m", nullptr}, {"error_p95_m", nullptr}};
+}
+
+}  // namespace
+
+void deliver(Context& ctx) {
+  const auto t0 = std::chrono::steady_clock::now();
+  ctx.progress(0, 0, 0, "merging the model");
+  ctx.model->voxels().save(ctx.paths.voxels);
+  json model;
+  ctx.engine.execute([&] { model = mesh_and_cloud(ctx); });
+  ctx.state.add_time("model", seconds_since(t0));
+  ctx.state.phase = "done";
+  {
+    ScanStore::Transaction tx(*ctx.store);
+    ctx.state.sim = ctx.sim->state();
+    ctx.state.filter = ctx.localizer->save();
+    ctx.store->put_checkpoint(kCheckpointKey, to_json(ctx.state).dump());
+    ctx.store->put_checkpoint("mission_model", model.dump());
+    tx.commit();
+  }
+  const std::string summary = summary_json(ctx).dump(2);
+  write_file_atomically(ctx.paths.summary, summary + "\n");
+  write_mission_report(ctx.paths.out, summary, ctx.map);
+}
+
+json summary_json(const Context& ctx) {
+  const MissionState& s = ctx.state;
+  json views = json::array(), paths = json::array(), obstacles = json::array();
+  int s1 = 0, s1_scanned = 0, s1_skipped = 0, s2 = 0;
+  double d1 = 0, d2 = 0;
+  std::vector<hw::PoseError> errors;
+  for (const auto& v : s.views) {
+    views.push_back(view_json(v));
+    if (v.index < 0) continue;
+    (v.stage == 1 ? s1 : s2) += 1;
+    (v.stage == 1 ? d1 : d2) += v.distance_m;
+    if (v.stage == 1) (v.status == "scanned" ? s1_scanned : s1_skipped) += 1;
+    if (v.pose_error.is_object())
+      errors.push_back({v.pose_error.at("translation_m").get<double>(),
+                        v.pose_error.at("rotation_deg").get<double>() * M_PI / 180});
+  }
+  for (const auto& p : s.paths) paths.push_back(path_json(p));
+  for (const auto& o : s.obstacles)
+    obstacles.push_back({{"at", point_json(o.at)}, {"radius", o.radius}, {"what", o.what}});
+  const hw::PoseErrorStats e = hw::summarize_pose_errors(errors);
+  const auto& cov = ctx.model->facade_coverage();
+  json model = nullptr;
+  if (const auto m = ctx.store->checkpoint("mission_model")) model = json::parse(*m);
+  double total = 0;
+  for (const auto& [k, t] : s.times.items()) total += t.get<double>();
+  json times = s.times;
+  times["total"] = total;
+  return {{"site", ctx.request.site},
+          {"seed", ctx.request.seed},
+          {"voxel_size", ctx.request.voxel_size},
+          {"finished", s.phase == "done"},
+          {"stop_reason", s.stop_reason},
+          {"stages",
+           {{"stage1", {{"views_planned", s.views_planned}, {"views_scanned", s1_scanned},
+                        {"views_skipped", s1_skipped}, {"views", s1}, {"distance_m", d1},
+                        {"time_s", s.times.value("stage1", 0.0)}}},
+            {"stage2", {{"views", s2}, {"distance_m", d2}, {"time_s", s.times.value("stage2", 0.0)}}}}},
+          {"views", views},
+          {"paths", paths},
+          {"obstacles_added", obstacles},
+          {"coverage",
+           {{"surface", cov.covered_fraction()},
+            {"stage1", s.stage1_coverage >= 0 ? json(s.stage1_coverage) : json(nullptr)},
+            {"patch_m", 0.25}, {"tolerance_m", 0.05}, {"facade_area_m2", cov.facade_area()}}},
+          {"model", model},
+          {"pose_errors",
+           {{"scans", e.count}, {"mean_translation_m", e.mean_translation},
+            {"p95_translation_m", e.p95_translation}, {"max_translation_m", e.max_translation},
+            {"mean_rotation_deg", e.mean_rotation * 180 / M_PI}}},
+          {"distance_m", s.distance_m},
+          {"time_s", times},
+          {"faults", s.faults},
+          {"outputs", {{"store", "site.vantage"}, {"voxels", "voxels.vdb"}, {"mesh", "model.ply"},
+                       {"points", "cloud.ply"}, {"report", "report.html"}, {"summary", "summary.json"}}},
+          {"baseline", nullptr}};
+}
+
+}  // namespace vantage::jobs::mission

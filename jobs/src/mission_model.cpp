@@ -1,0 +1,303 @@
+// Registration against the model, the voxel grid, the facade coverage and the
+// next-best-view decision of the mission.
+//
+// The registration model is the union of the registered scans in the world frame,
+// thinned to one point per 8 cm cell (first come, first kept: deterministic for the
+// order of scans). A new scan is registered (ICP, point-to-plane, registration/icp.hpp)
+// against the part of the model within the scanner's range of its initial position.
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <map>
+#include <unordered_map>
+
+#include "mission_fuse.hpp"
+#include "mission_model.hpp"
+#include "vantage/engine/error.hpp"
+#include "vantage/mapping/integrate.hpp"
+#include "vantage/mapping/png_image.hpp"
+#include "vantage/registration/icp.hpp"
+
+namespace vantage::jobs::mission {
+
+namespace {
+
+constexpr double kModelCell = 0.08;  ///< metres: thinning of the registration model
+constexpr double kNbvRange = 60.0;   ///< metres: stage 2 counts what lies this near
+
+std::uint64_t cell_key(const Eigen::Vector3d& p) {
+  auto c = [](double v) { return static_cast<std::uint64_t>(static_cast<std::int64_t>(std::floor(v / kModelCell)) + (1 << 20)) & 0x1FFFFF; };
+  return (c(p.x()) << 42) | (c(p.y()) << 21) | c(p.z());
+}
+
+/// Whether every voxel strictly between voxel `from` and the point `to` is seen-empty
+/// (3-D DDA, Amanatides & Woo 1987), as the tally's occlusion constraint.
+bool clear_line(const mapping::DenseVolume& v, const mapping::Index3& from, const Eigen::Vector3d& to) {
+  const double vs = v.voxel_size;
+  const Eigen::Vector3d a = (from.cast<double>().array() + 0.5).matrix();
+  const Eigen::Vector3d b = to / vs;
+  const mapping::Index3 end = b.array().floor().cast<int>();
+  const Eigen::Vector3d d = b - a;
+  mapping::Index3 ijk = from, step;
+  Eigen::Vector3d t_max, t_delta;
+  for (int k = 0; k < 3; ++k) {
+    step[k] = d[k] > 0 ? 1 : (d[k] < 0 ? -1 : 0);
+    t_delta[k] = step[k] != 0 ? std::abs(1.0 / d[k]) : INFINITY;
+    const double boundary = step[k] > 0 ? std::floor(a[k]) + 1 : std::floor(a[k]);
+    t_max[k] = step[k] != 0 ? (boundary - a[k]) / d[k] : INFINITY;
+  }
+  while (true) {
+    int k = 0;
+    if (t_max[1] < t_max[k]) k = 1;
+    if (t_max[2] < t_max[k]) k = 2;
+    if (t_max[k] > 1.0) return true;
+    ijk[k] += step[k];
+    t_max[k] += t_delta[k];
+    if (ijk == end) return true;
+    if (v.at(ijk) != mapping::VoxelState::empty) return false;
+  }
+}
+
+PointCloud transformed(const PointCloud& cloud, const Pose& T) {
+  PointCloud out;
+  out.x.resize(cloud.size());
+  out.y.resize(cloud.size());
+  out.z.resize(cloud.size());
+  const Eigen::Matrix3f R = T.rotation().cast<float>();
+  const Eigen::Vector3f t = T.translation().cast<float>();
+  for (std::size_t i = 0; i < cloud.size(); ++i) {
+    const Eigen::Vector3f p = R * Eigen::Vector3f(cloud.x[i], cloud.y[i], cloud.z[i]) + t;
+    out.x[i] = p.x();
+    out.y[i] = p.y();
+    out.z[i] = p.z();
+  }
+  return out;
+}
+
+bool is_stage2(const ScanInfo& info) { return info.meta.name.rfind("stage2-", 0) == 0; }
+
+}  // namespace
+
+struct ModelBuilder::Impl {
+  Context& ctx;
+  mapping::VoxelGrid voxels;
+  hw::FacadeCoverage coverage;
+  PointCloud model;  ///< registration model, world frame
+  std::unordered_map<std::uint64_t, std::uint32_t> cells;
+  std::vector<Eigen::Vector3d> positions;
+  std::map<std::int64_t, Pose> truth;
+  /// Frontier voxels a stage-2 scan looked at (clear line of sight, within range) and
+  /// did not resolve: open sky, or surfaces beyond the grazing limit. No scan will, so
+  /// they are taken as resolved (seen-empty) by later decisions.
+  mapping::VoxelGrid given_up;
+
+  explicit Impl(Context& c)
+      : ctx(c), voxels(c.request.voxel_size), coverage(*c.scene), given_up(c.request.voxel_size) {}
+
+  void add_to_model(const PointCloud& world) {
+    for (std::size_t i = 0; i < world.size(); ++i) {
+      const Eigen::Vector3d p(world.x[i], world.y[i], world.z[i]);
+      if (!p.allFinite()) continue;
+      if (cells.emplace(cell_key(p), static_cast<std::uint32_t>(model.size())).second) {
+        model.x.push_back(world.x[i]);
+        model.y.push_back(world.y[i]);
+        model.z.push_back(world.z[i]);
+      }
+    }
+  }
+
+  PointCloud model_near(const Eigen::Vector3d& at, double radius) const {
+    PointCloud out;
+    const double r2 = radius * radius;
+    for (std::size_t i = 0; i < model.size(); ++i) {
+      const double dx = model.x[i] - at.x(), dy = model.y[i] - at.y();
+      if (dx * dx + dy * dy > r2) continue;
+      out.x.push_back(model.x[i]);
+      out.y.push_back(model.y[i]);
+      out.z.push_back(model.z[i]);
+    }
+    return out;
+  }
+
+  planning::NbvConfig nbv_config(const Point2& from, std::int64_t min_gain) const {
+    planning::NbvConfig cfg;
+    cfg.min_range = ctx.request.scan.min_range;
+    cfg.max_range = std::min(ctx.request.scan.max_range, kNbvRange);
+    cfg.scanner_height = ctx.sim->config().scanner_height;
+    cfg.max_grazing = 70 * M_PI / 180;  // the seed's grazing constraint
+    cfg.travel_weight = 0.1;            // prefer near views among equal gains
+    cfg.from = from;
+    cfg.min_gain = min_gain;
+    return cfg;
+  }
+
+  /// The dense box the decision works on: the site's footprint, from the ground to the
+  /// top of what has been seen. Voxels given up become occupied there: no longer
+  /// targets, no new frontier next to them, and rays through them blocked as through
+  /// the unseen voxels they were (the tallies of other targets do not change).
+  mapping::DenseVolume decision_volume(int& layer, bool with_given_up = true) const {
+    const auto& scene = *ctx.planning_scene;
+    const double vs = voxels.voxel_size();
+    layer = static_cast<int>(std::floor(ctx.sim->config().scanner_height / vs));
+    mapping::Index3 lo(static_cast<int>(std::floor(scene.site_min().x() / vs)),
+                       static_cast<int>(std::floor(scene.site_min().y() / vs)), 0);
+    mapping::Index3 hi(static_cast<int>(std::floor(scene.site_max().x() / vs)),
+                       static_cast<int>(std::floor(scene.site_max().y() / vs)), layer + 1);
+    mapping::Index3 bmin, bmax;
+    if (voxels.bounds(bmin, bmax)) {
+      lo.z() = std::min(bmin.z(), 0);
+      hi.z() = std::max(bmax.z(), layer + 1);
+    }
+    mapping::DenseVolume volume = voxels.to_dense(lo, hi);
+    if (with_given_up)
+      given_up.for_each([&](const mapping::Index3& ijk, mapping::VoxelState) {
+        if (volume.contains(ijk) && volume.at(ijk) == mapping::VoxelState::unseen)
+          volume.set(ijk, mapping::VoxelState::occupied);
+      });
+    return volume;
+  }
+
+  /// After a stage-2 scan from `scanner`: the frontier voxels it had in clear sight
+  /// within range and left unresolved are given up (see `given_up`).
+  void give_up_unresolved(const Eigen::Vector3d& scanner) {
+    int layer = 0;
+    const mapping::DenseVolume volume = decision_volume(layer);
+    const planning::NbvConfig cfg = nbv_config(scanner.head<2>(), 0);
+    for (const mapping::Index3& t : mapping::frontier(volume)) {
+      const Eigen::Vector3d c = (t.cast<double>().array() + 0.5).matrix() * volume.voxel_size;
+      const double d = (c - scanner).norm();
+      if (d < cfg.min_range || d > cfg.max_range) continue;
+      if (clear_line(volume, t, scanner)) given_up.set(t, mapping::VoxelState::occupied);
+    }
+  }
+
+  /// Integrates scan points (scanner frame) at `pose` into every model.
+  double integrate(const PointCloud& cloud, const Pose& pose, bool into_registration_model) {
+    const PointCloud world = transformed(cloud, pose);
+    mapping::integrate_scan(voxels, world, pose.translation(), {.max_range = ctx.request.scan.max_range});
+    coverage.add(world);
+    if (into_registration_model) add_to_model(world);
+    positions.push_back(pose.translation());
+    return coverage.covered_fraction();
+  }
+};
+
+ModelBuilder::ModelBuilder(Context& ctx) : impl_(std::make_unique<Impl>(ctx)) {
+  // A resumed mission: the scans processed before the stop, in store order, with the
+  // poses they were given then (their truth comes back with the simulator's state).
+  const auto& truth = ctx.sim->scan_truth();
+  std::size_t k = 0;
+  for (const ScanInfo& info : ctx.store->scans()) {
+    if (k < truth.size()) impl_->truth[info.id] = truth[k++].T_world_scan;
+    const auto& pending = ctx.state.pending_registration;
+    if (std::find(pending.begin(), pending.end(), info.id) != pending.end()) continue;
+    const bool registered = info.registration.status == RegistrationStatus::registered;
+    const Pose pose = registered && info.T_world_scan_registered ? *info.T_world_scan_registered
+                                                                 : info.meta.T_world_scan;
+    impl_->integrate(ctx.store->read_scan(info.id), pose, true);
+    if (is_stage2(info)) impl_->give_up_unresolved(pose.translation());
+  }
+}
+
+ModelBuilder::~ModelBuilder() = default;
+
+void ModelBuilder::record_truth(std::int64_t id, const Pose& T_world_scan) { impl_->truth[id] = T_world_scan; }
+
+ScanOutcome ModelBuilder::process(std::int64_t id) {
+  Impl& m = *impl_;
+  ScanStore& store = *m.ctx.store;
+  const ScanInfo info = store.scan(id);
+  const PointCloud cloud = store.read_scan(id);
+  ScanOutcome out;
+  out.scan_id = id;
+  out.initial = info.meta.T_world_scan;
+  out.truth = m.truth.count(id) ? m.truth.at(id) : info.meta.T_world_scan;
+  RegistrationQuality& q = out.quality;
+  if (m.model.size() == 0) {
+    // The first scan defines the model: its fused pose is taken as it is.
+    q.status = RegistrationStatus::registered;
+    q.note = "first scan: the model's anchor (fused pose)";
+    out.registered = info.meta.T_world_scan;
+    out.covariance = info.meta.covariance.value_or(PoseCovariance::Identity());
+  } else {
+    const double radius = m.ctx.request.scan.max_range + 10;
+    const PointCloud target = m.model_near(info.meta.T_world_scan.translation(), radius);
+    registration::IcpResult r;
+    if (target.size() >= 100) {
+      r = registration::align(target, cloud, info.meta.T_world_scan, {});
+    } else {
+      r.message = "no model within range";
+    }
+    q.iterations = r.iterations;
+    q.rmse = r.rmse;
+    q.inlier_fraction = r.inlier_fraction;
+    q.note = r.message;
+    const PoseCovariance prior_cov = info.meta.covariance.value_or(PoseCovariance::Identity());
+    const FusedPose f = r.converged ? fuse_with_prior(info.meta.T_world_scan, prior_cov,
+                                                      r.T_target_source, r.information)
+                                    : FusedPose{};
+    if (f.accepted) {
+      q.status = RegistrationStatus::registered;
+      out.registered = f.T_world_scan;
+      out.covariance = f.covariance;
+      q.note += "; " + f.note;
+    } else {
+      // The fused pose is kept and the scan flagged: failed, or disagreeing with it.
+      q.status = RegistrationStatus::failed;
+      if (r.converged) q.note = "rejected: " + f.note;
+    }
+  }
+  store.set_registration(id, out.registered, q);
+  const Pose final_pose = out.registered.value_or(info.meta.T_world_scan);
+  // Scans that did not register join the model at their fused pose all the same: it is
+  // the best pose there is for them, and later scans need the overlap.
+  out.coverage_after = m.integrate(cloud, final_pose, true);
+  if (is_stage2(info)) m.give_up_unresolved(final_pose.translation());
+  return out;
+}
+
+NbvChoice ModelBuilder::next_best_view(const Point2& from, int step) {
+  Impl& m = *impl_;
+  const auto t0 = std::chrono::steady_clock::now();
+  const planning::NbvConfig cfg = m.nbv_config(from, min_gain());
+  int layer = 0;
+  const mapping::DenseVolume volume = m.decision_volume(layer);
+  const double vs = volume.voxel_size;
+  const int cstep = std::max(1, static_cast<int>(std::lround(1.0 / vs)));  // 1 m apart
+  std::vector<mapping::Index3> candidates =
+      planning::nbv_candidates(*m.ctx.planning_scene, volume, layer, cstep);
+  // Views already given up (unreachable, scanner failures) are not proposed again.
+  std::erase_if(candidates, [&](const mapping::Index3& c) {
+    const Point2 p = ((c.head<2>().cast<double>().array() + 0.5) * vs).matrix();
+    for (const auto& v : m.ctx.state.views)
+      if (v.stage == 2 && v.status == "skipped" && (v.target - p).norm() < 1.5) return true;
+    return false;
+  });
+  NbvChoice out;
+  out.nbv = planning::next_best_view(volume, candidates, cfg, {}, false,
+                                     [&] { return m.ctx.cancelled(); });
+  char name[32];
+  std::snprintf(name, sizeof name, "nbv/step-%02d.png", step);
+  std::optional<Eigen::Vector3d> chosen;
+  if (out.nbv.found && !out.nbv.done) chosen = out.nbv.best_position;
+  const mapping::DenseVolume seen = m.decision_volume(layer, false);  // the figure: as observed
+  mapping::write_png((std::filesystem::path(m.ctx.paths.out) / name).string(),
+                     planning::nbv_figure(seen, layer, &m.ctx.map, m.positions, chosen));
+  out.figure = name;
+  out.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return out;
+}
+
+double ModelBuilder::coverage() const { return impl_->coverage.covered_fraction(); }
+const PointCloud& ModelBuilder::merged_cloud() const { return impl_->model; }
+const hw::FacadeCoverage& ModelBuilder::facade_coverage() const { return impl_->coverage; }
+mapping::VoxelGrid& ModelBuilder::voxels() { return impl_->voxels; }
+const std::vector<Eigen::Vector3d>& ModelBuilder::scan_positions() const { return impl_->positions; }
+std::int64_t ModelBuilder::min_gain() const {
+  if (impl_->ctx.request.min_gain > 0) return impl_->ctx.request.min_gain;
+  const double vs = impl_->voxels.voxel_size();
+  return std::max<std::int64_t>(10, std::lround(10.0 / (vs * vs)));  // 10 m^2 of frontier
+}
+
+}  // namespace vantage::jobs::mission

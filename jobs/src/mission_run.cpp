@@ -1,0 +1,241 @@
+// The mission's loop: stage 1 over the tour, stage 2 over next-best views, then the
+// deliverables. Each step is a graph on the engine; the robot's part runs as `device`
+// jobs, registration and integration as `cpu` jobs, overlapping the drive in stage 1.
+#include <algorithm>
+#include <cmath>
+
+#include "mission_context.hpp"
+#include "mission_deliver.hpp"
+#include "mission_localize.hpp"
+#include "mission_model.hpp"
+#include "vantage/engine/error.hpp"
+#include "vantage/hw/pose_error.hpp"
+
+namespace vantage::jobs::mission {
+
+namespace {
+
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+/// Runs `graph`; a failure is rethrown, a cancellation is not an error here (the mission
+/// stops after the step, see the callers).
+void run_graph(Context& ctx, JobGraph& graph) {
+  RunOptions o;
+  o.cancel = ctx.options.cancel;
+  const RunReport report = ctx.engine.run(graph, o);
+  if (report.first_error) report.rethrow_if_failed();
+}
+
+ViewRecord* view_of_scan(MissionState& state, std::int64_t id) {
+  for (auto& v : state.views)
+    if (v.scan_id == id) return &v;
+  return nullptr;
+}
+
+nlohmann::json pose_error_json(const Pose& truth, const Pose& estimate) {
+  const hw::PoseError e = hw::pose_error(truth, estimate);
+  return {{"translation_m", e.translation}, {"rotation_deg", e.rotation_deg()}};
+}
+
+/// Applies what processing the scans gave: the view records, the registration as a pose
+/// measurement of the filter.
+void apply_outcomes(Context& ctx, const std::vector<ScanOutcome>& outcomes) {
+  for (const ScanOutcome& o : outcomes) {
+    auto& pending = ctx.state.pending_registration;
+    pending.erase(std::remove(pending.begin(), pending.end(), o.scan_id), pending.end());
+    ViewRecord* v = view_of_scan(ctx.state, o.scan_id);
+    if (!v) continue;
+    v->registration = {{"status", to_string(o.quality.status)}, {"rmse", o.quality.rmse},
+                       {"inlier_fraction", o.quality.inlier_fraction}, {"note", o.quality.note}};
+    v->pose_error_initial = pose_error_json(o.truth, o.initial);
+    v->pose_error = o.registered ? pose_error_json(o.truth, *o.registered) : nlohmann::json(nullptr);
+    v->coverage_after = o.coverage_after;
+    if (o.registered) {
+      if (!ctx.localizer->add_registration(o.scan_id, *o.registered, o.covariance))
+        ctx.state.count_fault("registration_gated");
+    } else {
+      ctx.state.count_fault("registration_failed");
+    }
+  }
+}
+
+/// The step's graph: process the pending scans [cpu] while `robot_part` runs [device].
+void step_graph(Context& ctx, const std::string& robot_job, const std::function<void()>& robot_part) {
+  std::vector<ScanOutcome> outcomes;
+  const std::vector<std::int64_t> pending = ctx.state.pending_registration;
+  JobGraph g;
+  if (!pending.empty())
+    g.add("register and integrate", ResourceClass::cpu, {}, [&](JobContext& job) {
+      job.set_total(pending.size());
+      for (std::int64_t id : pending) {
+        outcomes.push_back(ctx.model->process(id));
+        job.add_done(1);
+      }
+    });
+  if (robot_part) g.add(robot_job, ResourceClass::device, {}, [&](JobContext&) { robot_part(); });
+  if (g.size() > 0) run_graph(ctx, g);
+  apply_outcomes(ctx, outcomes);
+}
+
+void device_job(Context& ctx, const std::string& name, const std::function<void()>& fn) {
+  JobGraph g;
+  g.add(name, ResourceClass::device, {}, [&](JobContext&) { fn(); });
+  run_graph(ctx, g);
+}
+
+void skip(Context& ctx, ViewRecord& v, const std::string& why) {
+  v.status = "skipped";
+  v.skip_reason = why;
+  ctx.state.count_fault("views_skipped");
+  ctx.state.views.push_back(v);
+  ScanStore::Transaction tx(*ctx.store);
+  save_checkpoint(ctx);
+  tx.commit();
+}
+
+int stage_views(const MissionState& s, int stage) {
+  int n = 0;
+  for (const auto& v : s.views) n += v.stage == stage && v.index >= 0;
+  return n;
+}
+
+/// Stage 1: the tour. Returns false when stopped by a cancellation.
+bool run_stage1(Context& ctx) {
+  auto& s = ctx.state;
+  while (s.next_tour < s.tour.size()) {
+    const auto t0 = std::chrono::steady_clock::now();
+    if (ctx.cancelled()) return false;
+    if (const std::string b = ctx.budget_spent(); !b.empty()) {
+      s.stop_reason = b;
+      break;
+    }
+    ViewRecord v;
+    v.stage = 1;
+    v.index = stage_views(s, 1);
+    v.target = s.tour[s.next_tour];
+    bool reached = false;
+    std::string why;
+    step_graph(ctx, "drive to view " + std::to_string(v.index + 1),
+               [&] { reached = drive_to(ctx, v.target, v, why); });
+    ++s.next_tour;
+    if (!reached) {
+      skip(ctx, v, why);
+    } else {
+      device_job(ctx, "scan view " + std::to_string(v.index + 1), [&] {
+        if (scan_and_store(ctx, v)) ctx.model->record_truth(v.scan_id, ctx.sim->scan_truth().back().T_world_scan);
+      });
+    }
+    s.add_time("stage1", seconds_since(t0));
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  step_graph(ctx, "", {});
+  s.stage1_coverage = ctx.model->coverage();
+  s.phase = s.stop_reason.empty() ? "stage2" : "model";
+  s.add_time("stage1", seconds_since(t0));
+  save_checkpoint(ctx);
+  return true;
+}
+
+/// Stage 2: next-best views until the gain is too small or a budget is spent.
+bool run_stage2(Context& ctx) {
+  auto& s = ctx.state;
+  while (true) {
+    const auto t0 = std::chrono::steady_clock::now();
+    if (ctx.cancelled()) return false;
+    if (const std::string b = ctx.budget_spent(); !b.empty()) {
+      s.stop_reason = b;
+      break;
+    }
+    step_graph(ctx, "", {});
+    ViewRecord v;
+    v.stage = 2;
+    v.index = stage_views(s, 2);
+    const auto est = ctx.localizer->estimate();
+    NbvChoice choice;
+    {
+      JobGraph g;
+      g.add("next-best view " + std::to_string(v.index + 1), ResourceClass::cpu, {},
+            [&](JobContext&) { choice = ctx.model->next_best_view(Point2(est.x, est.y), v.index + 1); });
+      run_graph(ctx, g);
+    }
+    const auto& nbv = choice.nbv;
+    if (!nbv.found || nbv.done) {
+      s.stop_reason = nbv.found ? "best gain " + std::to_string(nbv.gain) + " < min gain " +
+                                      std::to_string(ctx.model->min_gain())
+                                : "no candidate position left";
+      s.add_time("stage2", seconds_since(t0));
+      break;
+    }
+    v.target = nbv.best_position.head<2>();
+    v.nbv = {{"gain", nbv.gain}, {"score", nbv.score}, {"frontier", nbv.frontier},
+             {"candidates", nbv.candidates}, {"figure", choice.figure}, {"time_s", choice.time_s}};
+    bool reached = false;
+    std::string why;
+    device_job(ctx, "drive to view " + std::to_string(v.index + 1),
+               [&] { reached = drive_to(ctx, v.target, v, why); });
+    if (!reached) {
+      skip(ctx, v, why);
+    } else {
+      device_job(ctx, "scan view " + std::to_string(v.index + 1), [&] {
+        if (scan_and_store(ctx, v)) ctx.model->record_truth(v.scan_id, ctx.sim->scan_truth().back().T_world_scan);
+      });
+    }
+    s.add_time("stage2", seconds_since(t0));
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  step_graph(ctx, "", {});
+  s.phase = "model";
+  s.add_time("stage2", seconds_since(t0));
+  save_checkpoint(ctx);
+  return true;
+}
+
+}  // namespace
+
+}  // namespace vantage::jobs::mission
+
+namespace vantage::jobs {
+
+hw::ScanSettings MissionRequest::mission_scan_settings() {
+  hw::ScanSettings s;
+  s.max_range = 80;
+  return s;
+}
+
+void MissionRequest::validate() const {
+  if (site.empty()) throw bad_input("mission: the site is missing");
+  if (out_dir.empty()) throw bad_input("mission: the output folder (-o) is missing");
+  if (max_views < 0) throw bad_input("mission: --max-views must be >= 0");
+  if (!(max_distance >= 0) || !std::isfinite(max_distance)) throw bad_input("mission: --max-distance must be >= 0 metres");
+  if (!(time_limit >= 0) || !std::isfinite(time_limit)) throw bad_input("mission: --time-limit must be >= 0 seconds");
+  if (!(voxel_size >= 0.05 && voxel_size <= 10)) throw bad_input("mission: --voxel must be in 0.05..10 metres");
+  if (scan_attempts < 1) throw bad_input("mission: scan_attempts must be >= 1");
+  if (min_gain < 0) throw bad_input("mission: --min-gain must be >= 0");
+  if (samples < 10) throw bad_input("mission: --samples must be >= 10");
+  if (!(speed > 0)) throw bad_input("mission: speed must be > 0 m/s");
+  scan.validate();
+}
+
+MissionResult run_mission(Engine& engine, const MissionRequest& request, const RunOptions& options) {
+  using namespace mission;
+  request.validate();
+  Context ctx(request, engine, options);
+  set_up(ctx);
+  bool running = true;
+  if (ctx.state.phase == "stage1") running = run_stage1(ctx);
+  if (running && ctx.state.phase == "stage2") running = run_stage2(ctx);
+  if (running && ctx.state.phase == "model") deliver(ctx);
+  MissionResult r;
+  r.finished = running && ctx.state.phase == "done";
+  r.stop_reason = running ? ctx.state.stop_reason : "stopped on request; continue with --resume";
+  r.stage1_views = stage_views(ctx.state, 1);
+  r.stage2_views = stage_views(ctx.state, 2);
+  r.distance_m = ctx.state.distance_m;
+  r.surface_coverage = ctx.model->coverage();
+  r.summary_json = summary_json(ctx).dump(2);
+  return r;
+}
+
+}  // namespace vantage::jobs

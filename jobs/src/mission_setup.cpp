@@ -1,0 +1,225 @@
+// Setting a mission up: the output folder, the site and its simulated scene, the plan
+// of stage 1 (views and tour), the robot, the store; or all of it from the checkpoint.
+#include <cmath>
+#include <filesystem>
+#include <sstream>
+
+#include "mission_context.hpp"
+#include "mission_localize.hpp"
+#include "mission_model.hpp"
+#include "vantage/engine/error.hpp"
+#include "vantage/planning/tour.hpp"
+#include "vantage/planning/view_planner.hpp"
+
+namespace vantage::jobs::mission {
+
+namespace fs = std::filesystem;
+
+Paths::Paths(const std::string& out_dir)
+    : out(out_dir),
+      store((fs::path(out_dir) / kDefaultStoreName).string()),
+      voxels((fs::path(out_dir) / "voxels.vdb").string()),
+      mesh((fs::path(out_dir) / "model.ply").string()),
+      cloud((fs::path(out_dir) / "cloud.ply").string()),
+      summary((fs::path(out_dir) / "summary.json").string()),
+      report((fs::path(out_dir) / "report.html").string()),
+      nbv_dir((fs::path(out_dir) / "nbv").string()) {}
+
+MissionFaults parse_mission_faults(const std::string& spec) {
+  MissionFaults out;
+  std::string sim_spec;
+  std::stringstream items(spec);
+  std::string item;
+  while (std::getline(items, item, ',')) {
+    if (item.rfind("block=", 0) == 0) {
+      const std::string v = item.substr(6);
+      char* end = nullptr;
+      const long n = std::strtol(v.c_str(), &end, 10);
+      if (v.empty() || *end != '\0' || n < 0 || n > 1000)
+        throw bad_input("--inject: block=N needs a whole number of obstacles 0..1000, got '" + v + "'");
+      out.block = static_cast<int>(n);
+    } else if (!item.empty()) {
+      if (!sim_spec.empty()) sim_spec += ',';
+      sim_spec += item;
+    }
+  }
+  out.sim = hw::parse_faults(sim_spec);
+  return out;
+}
+
+Context::Context(const MissionRequest& r, Engine& e, const RunOptions& o)
+    : request(r), engine(e), options(o), paths(r.out_dir) {}
+Context::~Context() = default;
+
+double Context::elapsed_s() const {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+}
+
+void Context::progress(int stage, int view, int of, const std::string& doing) const {
+  if (request.on_progress) request.on_progress({stage, view, of, doing});
+}
+
+void Context::rebuild_navigation() {
+  const double radius = sim ? sim->config().robot_radius : hw::SimConfig{}.robot_radius;
+  roadmap = std::make_unique<planning::Roadmap>(
+      planning::Roadmap::build(map, {.robot_radius = radius}));
+  planning_scene = std::make_unique<planning::PlanningScene>(map, radius, request.scan.max_range);
+}
+
+int Context::views_attempted() const {
+  int n = 0;
+  for (const auto& v : state.views) n += v.index >= 0;  // unreachable ones were never tried
+  return n;
+}
+
+std::string Context::budget_spent() const {
+  if (request.max_views > 0 && views_attempted() >= request.max_views)
+    return "view budget spent (" + std::to_string(request.max_views) + " views)";
+  if (request.max_distance > 0 && state.distance_m >= request.max_distance)
+    return "distance budget spent (" + std::to_string(static_cast<int>(request.max_distance)) + " m)";
+  if (request.time_limit > 0 && elapsed_s() >= request.time_limit)
+    return "time limit reached (" + std::to_string(static_cast<int>(request.time_limit)) + " s)";
+  return {};
+}
+
+namespace {
+
+/// What a resume must agree on with the mission it continues.
+std::string request_key(const MissionRequest& r) {
+  std::ostringstream k;
+  k << "seed=" << r.seed << ";voxel=" << r.voxel_size << ";inject=" << r.inject
+    << ";samples=" << r.samples << ";h_res=" << r.scan.h_resolution
+    << ";v_res=" << r.scan.v_resolution << ";range=" << r.scan.max_range;
+  return k.str();
+}
+
+/// Stage 1's plan: the initial views (seed 4.1) ordered as a tour (seed 4.2.3).
+void plan_stage1(Context& ctx) {
+  const auto t0 = std::chrono::steady_clock::now();
+  planning::InitialViewConfig cfg;
+  cfg.samples = static_cast<std::size_t>(ctx.request.samples);
+  cfg.seed = ctx.request.seed;
+  cfg.scanner.max_range = std::min(ctx.request.scan.max_range, kPlannerRange);
+  cfg.scanner.min_range = ctx.request.scan.min_range;
+  cfg.robot_radius = hw::SimConfig{}.robot_radius;
+  planning::InitialViewResult plan;
+  ctx.engine.execute([&] { plan = planning::plan_initial_views(ctx.map, cfg); });
+  std::vector<Point2> views;
+  for (const auto& v : plan.views) views.push_back(v.position);
+  if (views.empty()) throw bad_input("the site has nothing to scan: no initial view", {.file = ctx.site.map.source_path});
+  ctx.state.views_planned = views.size();
+  planning::TourResult tour;
+  ctx.engine.execute([&] { tour = planning::plan_tour(*ctx.roadmap, views.front(), views, {}); });
+  for (std::size_t i : tour.order) ctx.state.tour.push_back(views[i]);
+  for (const auto& [i, why] : tour.skipped) {
+    ViewRecord v;
+    v.index = -1;
+    v.target = views[i];
+    v.status = "skipped";
+    v.skip_reason = "unreachable: " + why;
+    ctx.state.views.push_back(v);  // reported, not counted against the budget's views
+    ctx.state.count_fault("views_unreachable");
+  }
+  // block=N: a vehicle the map does not show, across the middle of each of the first
+  // N legs of the tour (leg 0 starts at the first view itself, so legs 1..N).
+  for (int k = 1; k <= ctx.faults.block && k < static_cast<int>(tour.legs.size()); ++k) {
+    const auto& pts = tour.legs[k].points;
+    if (pts.size() < 2) continue;
+    double half = tour.legs[k].length_m / 2, run = 0;
+    for (std::size_t i = 1; i < pts.size(); ++i) {
+      const double seg = (pts[i] - pts[i - 1]).norm();
+      if (run + seg >= half && seg > 0) {
+        const Point2 at = pts[i - 1] + (pts[i] - pts[i - 1]) * ((half - run) / seg);
+        const Point2 d = pts[i] - pts[i - 1];
+        ctx.state.injected.push_back({{"at", point_json(at)}, {"heading", std::atan2(d.y(), d.x())}});
+        break;
+      }
+      run += seg;
+    }
+  }
+  ctx.state.add_time("plan", std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+}
+
+void build_world(Context& ctx) {
+  hw::SceneDescription scene = ctx.site.scene;
+  int n = 0;
+  for (const auto& b : ctx.state.injected) {
+    hw::VehicleSpec v;
+    v.id = "injected-" + std::to_string(++n);
+    v.at = {b.at("at").at(0).get<double>(), b.at("at").at(1).get<double>()};
+    // Across the path: turned by 90 degrees, 4 m long so that it blocks the lane.
+    v.heading = b.at("heading").get<double>() + M_PI / 2;
+    v.size = Eigen::Vector3d(4.0, 1.8, 1.6);
+    scene.vehicles.push_back(v);
+  }
+  ctx.scene = std::make_shared<hw::Scene>(hw::build_scene_mesh(ctx.site.map, scene));
+  hw::SimConfig sim;
+  sim.seed = ctx.request.seed;
+  sim.faults = ctx.faults.sim;
+  const Point2 start = ctx.state.tour.front();
+  ctx.sim = std::make_unique<hw::Simulator>(ctx.scene, sim, start.x(), start.y(), 0.0);
+  ctx.localizer = std::make_unique<Localizer>(*ctx.sim, localization::PlanarPose{start.x(), start.y(), 0},
+                                              0.5, 3 * M_PI / 180);
+}
+
+}  // namespace
+
+void set_up(Context& ctx) {
+  const MissionRequest& req = ctx.request;
+  ctx.faults = parse_mission_faults(req.inject);
+  const bool have_store = fs::exists(ctx.paths.store);
+  if (req.resume && !have_store) {
+    throw bad_input("no mission to resume here (no " + std::string(kDefaultStoreName) + ")",
+                    {.file = req.out_dir});
+  }
+  if (!req.resume && have_store) {
+    throw bad_input("already holds a mission (" + std::string(kDefaultStoreName) +
+                        "); continue it with --resume or choose another folder",
+                    {.file = req.out_dir});
+  }
+  ctx.site = hw::load_site(req.site);
+  ctx.map = ctx.site.map;
+  std::error_code ec;
+  fs::create_directories(ctx.paths.nbv_dir, ec);
+  if (ec) throw bad_input("cannot create the output folder: " + ec.message(), {.file = req.out_dir});
+
+  if (req.resume) {
+    ctx.store = std::make_unique<ScanStore>(ctx.paths.store);
+    const auto saved = ctx.store->checkpoint(kCheckpointKey);
+    if (!saved) throw bad_input("the store holds no mission checkpoint", {.file = ctx.paths.store});
+    nlohmann::json j;
+    try {
+      j = nlohmann::json::parse(*saved);
+    } catch (const nlohmann::json::exception& e) {
+      throw bad_input(std::string("the mission checkpoint is not JSON: ") + e.what(), {.file = ctx.paths.store});
+    }
+    ctx.state = state_from_json(j);
+    if (ctx.state.request_key != request_key(req)) {
+      throw bad_input("the mission here was started with other settings (" + ctx.state.request_key +
+                          "); resume it with the same --seed, --voxel and --inject",
+                      {.file = ctx.paths.store});
+    }
+    for (const auto& o : ctx.state.obstacles) {
+      MapFeature f;
+      f.kind = FeatureKind::obstacle;
+      f.id = "found";
+      const double h = o.radius;
+      f.polygon.outer = {o.at + Point2(-h, -h), o.at + Point2(h, -h), o.at + Point2(h, h), o.at + Point2(-h, h)};
+      add_obstacle(ctx.map, std::move(f));
+    }
+    ctx.rebuild_navigation();
+    build_world(ctx);
+    ctx.sim->restore(ctx.state.sim);
+    ctx.localizer->load(ctx.state.filter);
+  } else {
+    ctx.rebuild_navigation();
+    ctx.state.request_key = request_key(req);
+    plan_stage1(ctx);
+    build_world(ctx);
+    ctx.store = std::make_unique<ScanStore>(ctx.paths.store, StoreOptions{.create_if_missing = true});
+    save_checkpoint(ctx);
+  }
+  ctx.model = std::make_unique<ModelBuilder>(ctx);
+}
+
+}  // namespace vantage::jobs::mission

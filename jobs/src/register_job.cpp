@@ -1,0 +1,104 @@
+#include "vantage/jobs/register_job.hpp"
+
+#include <filesystem>
+
+#include "vantage/engine/error.hpp"
+#include "vantage/storage/point_io.hpp"
+#include "vantage/storage/scan_store.hpp"
+
+namespace vantage::jobs {
+
+AlignJobResult align_files(Engine& engine, const AlignRequest& req, const RunOptions& options) {
+  req.config.validate();
+  for (const std::string* f : {&req.source_path, &req.target_path})
+    if (!std::filesystem::is_regular_file(*f)) throw bad_input("no such point file", {.file = *f});
+  AlignJobResult result;
+  PointCloud source, target;
+  JobGraph g;
+  const JobId rt = g.add("read target", ResourceClass::io, {}, [&](JobContext&) {
+    target = read_points(req.target_path, {.drop_invalid = true}).cloud;
+  });
+  const JobId rs = g.add("read source", ResourceClass::io, {}, [&](JobContext&) {
+    source = read_points(req.source_path, {.drop_invalid = true}).cloud;
+  });
+  g.add("align", ResourceClass::cpu, {rt, rs}, [&](JobContext& ctx) {
+    ctx.throw_if_cancelled();
+    result.source_points = source.size();
+    result.target_points = target.size();
+    result.icp = registration::align(target, source, req.T_target_source_init, req.config);
+  });
+  result.report = engine.run(g, options);
+  result.report.rethrow_if_failed();
+  return result;
+}
+
+RegisterJobResult register_store(Engine& engine, const RegisterRequest& req, const RunOptions& options) {
+  req.config.validate();
+  if (!std::filesystem::is_regular_file(req.store_path)) throw bad_input("no such scan store", {.file = req.store_path});
+  RegisterJobResult result;
+  std::vector<registration::ScanInput> scans;
+  std::vector<registration::PreparedCloud> prepared;
+  std::vector<registration::ScanPair> pairs;
+  std::vector<registration::PairResult> pair_results;
+  JobGraph g;
+  const JobId read = g.add("read scans", ResourceClass::io, {}, [&](JobContext& ctx) {
+    ScanStore store(req.store_path, {.read_only = true});
+    const auto infos = store.scans();
+    if (infos.empty()) throw bad_input("the store has no scans to register", {.file = req.store_path});
+    std::uint64_t total = 0;
+    for (const auto& info : infos) total += info.point_count;
+    ctx.set_total(total);
+    for (const auto& info : infos) {
+      ctx.throw_if_cancelled();
+      registration::ScanInput in;
+      in.id = info.id;
+      in.T_world_scan = info.meta.T_world_scan;
+      in.covariance = info.meta.covariance;
+      in.points = store.read_scan(info.id);
+      ctx.add_done(info.point_count);
+      result.ids.push_back(info.id);
+      scans.push_back(std::move(in));
+    }
+  });
+  const JobId prep = g.add("prepare", ResourceClass::cpu, {read}, [&](JobContext& ctx) {
+    std::vector<Pose> T;
+    std::vector<BoundingBox> boxes;
+    for (const auto& s : scans) {
+      T.push_back(s.T_world_scan);
+      boxes.push_back(BoundingBox::of(s.points));
+    }
+    pairs = registration::candidate_pairs(T, boxes, req.config);
+    ctx.throw_if_cancelled();
+    prepared = registration::prepare_scans(scans, req.config.icp);
+  });
+  const JobId icp = g.add("pairwise ICP", ResourceClass::cpu, {prep}, [&](JobContext& ctx) {
+    ctx.set_total(pairs.size());
+    std::vector<Pose> T;
+    for (const auto& s : scans) T.push_back(s.T_world_scan);
+    pair_results = registration::register_pairs(prepared, T, pairs, req.config.icp, [&ctx] {
+      ctx.add_done(1);
+      ctx.throw_if_cancelled();
+    });
+    prepared.clear();  // the levels and trees are no longer needed
+  });
+  const JobId graph = g.add("pose graph", ResourceClass::cpu, {icp}, [&](JobContext&) {
+    result.batch = registration::solve_batch(scans, std::move(pair_results), req.config);
+  });
+  g.add("write poses", ResourceClass::io, {graph}, [&](JobContext& ctx) {
+    ScanStore store(req.store_path);
+    ScanStore::Transaction tx(store);
+    for (std::size_t i = 0; i < result.ids.size(); ++i) {
+      ctx.throw_if_cancelled();
+      const auto& q = result.batch.quality[i];
+      std::optional<Pose> pose;
+      if (q.status == RegistrationStatus::registered) pose = result.batch.T_world_scan[i];
+      store.set_registration(result.ids[i], pose, q);
+    }
+    tx.commit();
+  });
+  result.report = engine.run(g, options);
+  result.report.rethrow_if_failed();
+  return result;
+}
+
+}  // namespace vantage::jobs

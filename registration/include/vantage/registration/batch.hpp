@@ -1,0 +1,82 @@
+#pragma once
+// Batch registration of many scans (seed section 4.3, end of section 6): candidate
+// pairs from the initial poses (scanners near each other whose world-frame boxes
+// meet), point-to-plane ICP per pair from the relative initial pose, and a pose graph
+// over all scans with the accepted pairs as edges and the initial poses as priors.
+// A pair that fails ICP (too little overlap, no convergence) adds no edge; a scan left
+// without any edge keeps its initial pose and is reported as failed.
+//
+// The stages are separate functions so that a caller (jobs/register_job) can run each
+// as an engine job with progress; register_batch() runs them all. Parallel loops run
+// in the caller's TBB arena; results are identical at any thread count.
+#include <cstddef>
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <utility>
+#include <vector>
+
+#include "vantage/registration/icp.hpp"
+#include "vantage/registration/pose_graph.hpp"
+#include "vantage/storage/scan_store.hpp"
+
+namespace vantage::registration {
+
+struct ScanInput {
+  std::int64_t id = 0;
+  PointCloud points;                        ///< scanner frame
+  Pose T_world_scan = Pose::Identity();     ///< initial estimate
+  std::optional<PoseCovariance> covariance{};  ///< of the estimate; none: the graph's default
+  bool fixed = false;                       ///< hold this scan's pose (defines the world frame)
+};
+
+struct BatchConfig {
+  IcpConfig icp;
+  PoseGraphConfig graph;
+  double max_pair_distance = 40;  ///< metres between scanner positions of a candidate pair
+  int max_neighbors = 6;          ///< candidate partners per scan, nearest first
+  /// Names the bad field; throws a BadInput Error.
+  void validate() const;
+};
+
+using ScanPair = std::pair<std::size_t, std::size_t>;  ///< (target, source) indices, target < source
+
+struct PairResult {
+  std::size_t target = 0, source = 0;  ///< indices into the scans
+  IcpResult icp;                       ///< T_target_source and its statistics
+};
+
+struct BatchResult {
+  bool ok = false;                           ///< the pose graph was solved
+  std::vector<Pose> T_world_scan;            ///< per scan: registered, or initial when failed
+  std::vector<RegistrationQuality> quality;  ///< per scan (status registered or failed)
+  std::vector<PairResult> pairs;             ///< every candidate pair tried
+  std::size_t edges = 0;                     ///< pairs accepted into the graph
+  PoseGraphResult graph;
+  std::string message;
+  double time_s = 0;
+};
+
+/// Candidate pairs: for each scan its nearest `max_neighbors` scanners within
+/// `max_pair_distance` whose world boxes (bbox in the scanner frame, moved by the pose)
+/// intersect; each pair once, as (lower index, higher index), in index order.
+std::vector<ScanPair> candidate_pairs(const std::vector<Pose>& T_world_scan, const std::vector<BoundingBox>& bbox,
+                                      const BatchConfig& config);
+
+/// Levels, normals and trees of every scan (scanner frame), in parallel.
+std::vector<PreparedCloud> prepare_scans(const std::vector<ScanInput>& scans, const IcpConfig& config);
+
+/// ICP of every pair (in parallel) from T_world_target^-1 T_world_source of the initial
+/// poses. `done` (optional) is called once per finished pair, from any thread.
+std::vector<PairResult> register_pairs(const std::vector<PreparedCloud>& prepared, const std::vector<Pose>& T_world_scan,
+                                       const std::vector<ScanPair>& pairs, const IcpConfig& config,
+                                       const std::function<void()>& done = {});
+
+/// The pose graph over the scans with the converged pairs as edges, and each scan's
+/// quality. `scans` provides ids, poses, covariances and `fixed` (points are not used).
+BatchResult solve_batch(const std::vector<ScanInput>& scans, std::vector<PairResult> pairs, const BatchConfig& config);
+
+/// All stages: candidate_pairs, prepare_scans, register_pairs, solve_batch.
+BatchResult register_batch(const std::vector<ScanInput>& scans, const BatchConfig& config = {});
+
+}  // namespace vantage::registration

@@ -1,0 +1,168 @@
+#include "vantage/registration/batch.hpp"
+
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <map>
+
+#include "box.hpp"
+#include "vantage/engine/error.hpp"
+
+namespace vantage::registration {
+
+void BatchConfig::validate() const {
+  icp.validate();
+  graph.validate();
+  if (!(max_pair_distance > 0) || !std::isfinite(max_pair_distance))
+    throw bad_input("BatchConfig.max_pair_distance must be > 0 metres, got " + std::to_string(max_pair_distance));
+  if (max_neighbors < 1) throw bad_input("BatchConfig.max_neighbors must be >= 1, got " + std::to_string(max_neighbors));
+}
+
+
+std::vector<ScanPair> candidate_pairs(const std::vector<Pose>& T, const std::vector<BoundingBox>& bbox,
+                                      const BatchConfig& config) {
+  config.validate();
+  if (T.size() != bbox.size()) throw bad_input("candidate_pairs: one bounding box per pose is needed");
+  std::vector<BoundingBox> world(T.size());
+  for (std::size_t i = 0; i < T.size(); ++i) world[i] = detail::moved_box(bbox[i], T[i]);
+  std::vector<ScanPair> pairs;
+  for (std::size_t i = 0; i < T.size(); ++i) {
+    std::vector<std::pair<double, std::size_t>> near;
+    for (std::size_t j = 0; j < T.size(); ++j) {
+      if (j == i) continue;
+      const double d = (T[i].translation() - T[j].translation()).norm();
+      if (d <= config.max_pair_distance && detail::boxes_intersect(world[i], world[j])) near.emplace_back(d, j);
+    }
+    std::sort(near.begin(), near.end());
+    if (near.size() > static_cast<std::size_t>(config.max_neighbors)) near.resize(static_cast<std::size_t>(config.max_neighbors));
+    for (const auto& [d, j] : near) pairs.emplace_back(std::min(i, j), std::max(i, j));
+  }
+  std::sort(pairs.begin(), pairs.end());
+  pairs.erase(std::unique(pairs.begin(), pairs.end()), pairs.end());
+  return pairs;
+}
+
+std::vector<PreparedCloud> prepare_scans(const std::vector<ScanInput>& scans, const IcpConfig& config) {
+  config.validate();
+  std::vector<PreparedCloud> out(scans.size());
+  tbb::parallel_for(std::size_t{0}, scans.size(), [&](std::size_t i) {
+    if (scans[i].points.empty()) throw bad_input("registration: the scan has no points", {.scan = scans[i].id});
+    out[i] = PreparedCloud(scans[i].points, config);
+  });
+  return out;
+}
+
+std::vector<PairResult> register_pairs(const std::vector<PreparedCloud>& prepared, const std::vector<Pose>& T,
+                                       const std::vector<ScanPair>& pairs, const IcpConfig& config,
+                                       const std::function<void()>& done) {
+  config.validate();
+  if (prepared.size() != T.size()) throw bad_input("register_pairs: one pose per prepared scan is needed");
+  std::vector<PairResult> out(pairs.size());
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, pairs.size(), 1), [&](const auto& r) {
+    for (std::size_t k = r.begin(); k < r.end(); ++k) {
+      const auto [i, j] = pairs[k];
+      if (i >= T.size() || j >= T.size() || i == j) throw bad_input("register_pairs: pair " + std::to_string(k) + " is not valid");
+      out[k].target = i;
+      out[k].source = j;
+      out[k].icp = align(prepared[i], prepared[j], T[i].inverse() * T[j], config);
+      if (done) done();
+    }
+  });
+  return out;
+}
+
+BatchResult solve_batch(const std::vector<ScanInput>& scans, std::vector<PairResult> pairs, const BatchConfig& config) {
+  const auto start = std::chrono::steady_clock::now();
+  config.validate();
+  BatchResult res;
+  res.pairs = std::move(pairs);
+  std::vector<PoseGraphNode> nodes;
+  for (const auto& s : scans) {
+    nodes.push_back({s.id, s.T_world_scan, s.covariance, s.fixed});
+    res.T_world_scan.push_back(s.T_world_scan);
+  }
+  std::vector<PoseGraphEdge> edges;
+  struct Stats {
+    int edges = 0, iterations = 0, tried = 0;
+    double rmse = 0, inliers = 0;
+    std::map<std::string, int> failures;
+  };
+  std::vector<Stats> stats(scans.size());
+  for (const auto& p : res.pairs) {
+    if (p.target >= scans.size() || p.source >= scans.size()) throw bad_input("solve_batch: a pair names a scan that does not exist");
+    for (std::size_t s : {p.target, p.source}) {
+      ++stats[s].tried;
+      if (!p.icp.converged) {
+        ++stats[s].failures[to_string(p.icp.status)];
+        continue;
+      }
+      ++stats[s].edges;
+      stats[s].iterations += p.icp.iterations;
+      stats[s].rmse += p.icp.rmse;
+      stats[s].inliers += p.icp.inlier_fraction;
+    }
+    if (p.icp.converged) edges.push_back({p.target, p.source, p.icp.T_target_source, p.icp.information});
+  }
+  res.edges = edges.size();
+  res.quality.resize(scans.size());
+  if (scans.empty()) {
+    res.message = "no scans";
+    return res;
+  }
+  res.graph = optimize_pose_graph(nodes, edges, config.graph);
+  res.ok = res.graph.ok;
+  for (std::size_t i = 0; i < scans.size(); ++i) {
+    RegistrationQuality& q = res.quality[i];
+    const Stats& st = stats[i];
+    char buf[160];
+    if (res.ok && st.edges > 0) {
+      res.T_world_scan[i] = res.graph.T_world_scan[i];
+      q.status = RegistrationStatus::registered;
+      q.rmse = st.rmse / st.edges;
+      q.inlier_fraction = st.inliers / st.edges;
+      q.iterations = st.iterations;
+      std::snprintf(buf, sizeof buf, "pose graph: %d of %d pairs registered, %zu edges in all", st.edges, st.tried,
+                    edges.size());
+      q.note = buf;
+    } else {
+      q.status = RegistrationStatus::failed;
+      if (!res.ok) {
+        q.note = res.graph.message;
+      } else if (st.tried == 0) {
+        q.note = "no overlapping scan near its initial pose";
+      } else {
+        q.note = "no pair registered:";
+        for (const auto& [why, n] : st.failures) q.note.append(" ").append(std::to_string(n)).append(" ").append(why);
+      }
+    }
+  }
+  std::size_t registered = 0;
+  for (const auto& q : res.quality) registered += q.status == RegistrationStatus::registered;
+  char buf[200];
+  std::snprintf(buf, sizeof buf, "%zu of %zu scans registered; %zu of %zu pairs accepted; %s", registered, scans.size(),
+                edges.size(), res.pairs.size(), res.graph.message.c_str());
+  res.message = buf;
+  res.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return res;
+}
+
+BatchResult register_batch(const std::vector<ScanInput>& scans, const BatchConfig& config) {
+  const auto start = std::chrono::steady_clock::now();
+  config.validate();
+  std::vector<Pose> T;
+  std::vector<BoundingBox> boxes;
+  for (const auto& s : scans) {
+    T.push_back(s.T_world_scan);
+    boxes.push_back(BoundingBox::of(s.points));
+  }
+  const auto pairs = candidate_pairs(T, boxes, config);
+  const auto prepared = prepare_scans(scans, config.icp);
+  BatchResult res = solve_batch(scans, register_pairs(prepared, T, pairs, config.icp), config);
+  res.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return res;
+}
+
+}  // namespace vantage::registration
