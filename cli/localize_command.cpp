@@ -21,7 +21,7 @@ namespace loc = vantage::localization;
 
 struct EvalArgs {
   jobs::LocalizeEvalRequest req;
-  std::string illumination = "chromaticity", distance = "chi-square";
+  std::string illumination = "chromaticity-sky", distance = "chi-square";
   double image_weight = -1, wifi_weight = -1;
   bool json = false;
 };
@@ -135,7 +135,7 @@ void add_eval(CLI::App& localize, const GlobalOptions& globals) {
       ->capture_default_str();
   cmd->add_option("--samples", a->req.samples, "Queries per region (count)")->capture_default_str();
   cmd->add_option("--seed", a->req.seed, "Seed of the query poses and sensor noise")->capture_default_str();
-  cmd->add_option("--illumination", a->illumination, "Image normalisation: none, grey-world, chromaticity, equalise")
+  cmd->add_option("--illumination", a->illumination, "Image normalisation: none, grey-world, chromaticity, equalise, chromaticity-sky")
       ->capture_default_str();
   cmd->add_option("--distance", a->distance, "Histogram distance: chi-square, hellinger, intersection")
       ->capture_default_str();

@@ -57,12 +57,16 @@ nlohmann::json to_json(const UjiScores& s) {
   return {{"building_hit", s.building_hit}, {"floor_hit", s.floor_hit},     {"region_hit", s.region_hit},
           {"mean_error_m", s.mean_error_m}, {"median_error_m", s.median_error_m}, {"p75_error_m", s.p75_error_m},
           {"test_rows", s.test_rows},       {"no_signal", s.no_signal},     {"mean_confidence", s.mean_confidence},
-          {"log_loss", s.log_loss},         {"time_s", s.seconds}};
+          {"log_loss", s.log_loss},         {"covered_rows", s.covered_rows},
+          {"covered_region_hit", s.covered_region_hit}, {"time_s", s.seconds}};
 }
 
 void print_scores(const char* label, const UjiScores& s) {
-  std::printf("%-28s building %6.2f %%  floor %6.2f %%  region %6.2f %%  error mean %.2f m, median %.2f m\n", label,
+  std::printf("%-28s building %6.2f %%  floor %6.2f %%  region %6.2f %%  error mean %.2f m, median %.2f m", label,
               100 * s.building_hit, 100 * s.floor_hit, 100 * s.region_hit, s.mean_error_m, s.median_error_m);
+  // Rows at reference points the training rows also recorded (held-out splits only).
+  if (s.covered_rows) std::printf("; region %.2f %% at the %zu covered rows", 100 * s.covered_region_hit, s.covered_rows);
+  std::printf("\n");
 }
 
 int run_wifi_eval(WifiEvalArgs& a, const GlobalOptions& globals) {
@@ -112,6 +116,7 @@ int run_wifi_eval(WifiEvalArgs& a, const GlobalOptions& globals) {
               r.split.c_str(), r.train_rows, r.folds > 1 ? " per fold" : "", r.regions);
   print_scores(method.c_str(), r.method);
   if (r.baseline) print_scores("baseline 1-NN raw/euclidean", *r.baseline);
+  std::fflush(stdout);
   if (r.method.no_signal) warn(std::to_string(r.method.no_signal) + " test rows hear no access point (counted as misses)");
   return 0;
 }

@@ -41,17 +41,21 @@ loc::FingerprintSet fingerprints(const loc::LocalizationDb& db, const std::vecto
 
 // 5-fold cross-validation on the references (fold = index mod 5: the grid's
 // neighbours fall in other folds, so a held-out reference is about one spacing from
-// the nearest one left, as a random query is).
+// the nearest one left, as a random query is). Every third reference of a fold is
+// scored: enough queries to choose two weights, at a third of the cost.
 loc::FusionFit learn_weights(const loc::LocalizationDb& db, const std::vector<loc::ImageDescriptor>& desc,
                              const LocalizeEvalRequest& req, JobContext& ctx) {
   constexpr std::size_t kFolds = 5;
   const std::size_t n = db.samples.size();
   const int R = static_cast<int>(db.regions.size());
   std::vector<std::vector<double>> pi(n), pw(n);
-  std::vector<int> truth(n);
+  std::vector<int> truth(n, -1);
   for (std::size_t f = 0; f < kFolds; ++f) {
     std::vector<std::size_t> train, test;
-    for (std::size_t i = 0; i < n; ++i) (i % kFolds == f ? test : train).push_back(i);
+    for (std::size_t i = 0; i < n; ++i) {
+      if (i % kFolds != f) train.push_back(i);
+      else if ((i / kFolds) % 3 == 0) test.push_back(i);
+    }
     if (train.empty() || test.empty()) continue;
     std::vector<loc::ImageDescriptor> d;
     std::vector<int> labels;
@@ -71,7 +75,15 @@ loc::FusionFit learn_weights(const loc::LocalizationDb& db, const std::vector<lo
     });
     ctx.throw_if_cancelled();
   }
-  return loc::learn_fusion_weights(pi, pw, truth);
+  std::vector<std::vector<double>> si, sw;
+  std::vector<int> st;
+  for (std::size_t i = 0; i < n; ++i)
+    if (truth[i] >= 0) {
+      si.push_back(std::move(pi[i]));
+      sw.push_back(std::move(pw[i]));
+      st.push_back(truth[i]);
+    }
+  return loc::learn_fusion_weights(si, sw, st);
 }
 
 void score(MethodAccuracy& m, int truth, const std::vector<double>& p) {

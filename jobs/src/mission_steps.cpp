@@ -1,6 +1,7 @@
 // The robot's part of a mission step: drive to a view (replanning around obstacles the
 // map does not show), scan (with retries), store the scan with its initial pose and the
 // checkpoint in one transaction.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -79,13 +80,18 @@ bool drive_to(Context& ctx, const Point2& target, ViewRecord& view, std::string&
     record.points = {path.points.front(), r.stopped_at};
     ctx.state.paths.push_back(std::move(record));
     ctx.state.count_fault("paths_blocked");
+    // The obstacle goes on the map as a square beyond the point that blocked: blocked
+    // again at the same place (the square did not cover it all), it grows.
     const Point2 dir = (r.obstacle_at - r.stopped_at).normalized();
-    const Point2 centre = r.obstacle_at + dir * (kObstacleHalfSize - 0.25);
-    ctx.state.obstacles.push_back({centre, kObstacleHalfSize, r.obstacle});
+    double h = kObstacleHalfSize;
+    for (const auto& o : ctx.state.obstacles)
+      if ((o.at - r.obstacle_at).norm() < o.radius + kObstacleHalfSize) h = std::max(h, o.radius + kObstacleHalfSize);
+    h = std::min(h, 4 * kObstacleHalfSize);
+    const Point2 centre = r.obstacle_at + dir * (h - 0.25);
+    ctx.state.obstacles.push_back({centre, h, r.obstacle});
     MapFeature f;
     f.kind = FeatureKind::obstacle;
     f.id = "found-" + std::to_string(ctx.state.obstacles.size());
-    const double h = kObstacleHalfSize;
     f.polygon.outer = {centre + Point2(-h, -h), centre + Point2(h, -h), centre + Point2(h, h),
                        centre + Point2(-h, h)};
     add_obstacle(ctx.map, std::move(f));

@@ -189,8 +189,11 @@ std::vector<float> pyramid(const ImageDescriptor& d, const HistogramConfig& c, i
   for (int level = 0; level < c.levels; ++level) {
     const int cells = 1 << level, width = c.sectors / cells;
     for (int k = 0; k < cells; ++k, dst += block) {
+      // Level 0 (all sectors) is summed from sector 0 whatever the shift, so that it is
+      // the same to the bit at every shift.
+      const int start = level == 0 ? 0 : shift + k * width;
       for (int j = 0; j < width; ++j) {
-        const float* src = d.values.data() + static_cast<std::size_t>((shift + k * width + j) % c.sectors) * block;
+        const float* src = d.values.data() + static_cast<std::size_t>((start + j) % c.sectors) * block;
         for (std::size_t i = 0; i < block; ++i) dst[i] += src[i];
       }
     }

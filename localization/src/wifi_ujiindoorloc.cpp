@@ -150,6 +150,9 @@ UjiScores evaluate_uji(const UjiDataset& train, const UjiDataset& test, const st
       ++s.test_rows;
       const int truth = queries.region[i];
       loss -= std::log(std::max(truth >= 0 ? e.region_probability[truth] : 0.0, 1e-12));
+      const bool covered =
+          points.count({test.building[i], test.floor[i], test.space[i], test.relative_position[i]}) > 0;
+      s.covered_rows += covered;
       if (!e.ok) {
         ++s.no_signal;
         continue;
@@ -159,10 +162,7 @@ UjiScores evaluate_uji(const UjiDataset& train, const UjiDataset& test, const st
       f_hit += f == test.floor[i];
       const bool hit = b == test.building[i] && f == test.floor[i];
       r_hit += hit;
-      if (points.count({test.building[i], test.floor[i], test.space[i], test.relative_position[i]})) {
-        ++s.covered_rows;
-        covered_hit += hit;
-      }
+      covered_hit += covered && hit;
       conf += e.confidence;
       errors.push_back(std::hypot(e.x - test.fingerprints.x[i], e.y - test.fingerprints.y[i]));
     }

@@ -200,8 +200,8 @@ IntegrateStats integrate_scan_serial(VoxelGrid& grid, const PointCloud& points,
     integrate_point(
         point_of(points, i), origin, target, inv, config.max_range, stats,
         [](const Eigen::Vector3d&, const int*) { return false; },
-        [&](int x, int y, int z, int) { mark_max(acc, openvdb::Coord(x, y, z), kEmpty); },
-        [&](const openvdb::Coord& c) { mark_max(acc, c, kOccupied); });
+        [&](int x, int y, int z, int) { mark_max(acc, to_coord(openvdb::Coord(x, y, z)), kEmpty); },
+        [&](const openvdb::Coord& c) { mark_max(acc, to_coord(c), kOccupied); });
   return stats;
 }
 
@@ -283,7 +283,7 @@ IntegrateStats integrate_scan(VoxelGrid& grid, const PointCloud& points,
         },
         [&] {
           Accessor acc(grid.impl().grid->tree());
-          for (const openvdb::Coord& o : leaves) acc.touchLeaf(o);
+          for (const openvdb::Coord& o : leaves) acc.touchLeaf(to_coord(o));
         });
   }
   if (stop) {
@@ -300,7 +300,7 @@ IntegrateStats integrate_scan(VoxelGrid& grid, const PointCloud& points,
     stats.truncated += l.stats.truncated;
     stats.skipped += l.stats.skipped;
   }
-  if (base) base->blocks.write_max(grid.impl().grid->tree());
+  if (base) base->blocks.write_max(grid.impl().grid->tree(), kIndexOffset);
   return stats;
 }
 

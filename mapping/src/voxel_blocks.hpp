@@ -95,16 +95,17 @@ class VoxelBlocks {
     }
   }
 
-  /// tree = max(tree, marks): occupied wins over empty wins over unseen (inactive).
+  /// tree = max(tree, marks): occupied wins over empty wins over unseen (inactive);
+  /// voxel c goes to tree coordinate c + offset (a multiple of 8, so blocks stay leaves).
   /// Leaves are found (or made) serially, then written in parallel: distinct blocks are
   /// distinct leaves, so no two tasks write the same node.
-  void write_max(openvdb::Int32Tree& tree) const {
+  void write_max(openvdb::Int32Tree& tree, int offset) const {
     using Leaf = openvdb::Int32Tree::LeafNodeType;
     std::vector<Leaf*> leaves(blocks_.size(), nullptr);
     {
       openvdb::tree::ValueAccessor<openvdb::Int32Tree> acc(tree);
       for (std::size_t k = 0; k < blocks_.size(); ++k)
-        if (any(blocks_[k])) leaves[k] = acc.touchLeaf(blocks_[k].origin);  // untouched core blocks stay out
+        if (any(blocks_[k])) leaves[k] = acc.touchLeaf(blocks_[k].origin.offsetBy(offset));  // untouched core blocks stay out
     }
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, blocks_.size(), 256), [&](const tbb::blocked_range<std::size_t>& r) {
       for (std::size_t k = r.begin(); k != r.end(); ++k) {

@@ -98,15 +98,12 @@ std::uint64_t VoxelGrid::count(VoxelState s) const {
 bool VoxelGrid::bounds(Index3& min, Index3& max) const {
   if (impl_->grid->tree().activeVoxelCount() == 0) return false;
   const openvdb::CoordBBox b = impl_->grid->evalActiveVoxelBoundingBox();
-  min = {b.min().x(), b.min().y(), b.min().z()};
-  max = {b.max().x(), b.max().y(), b.max().z()};
+  min = from_coord(b.min());
+  max = from_coord(b.max());
   return true;
 }
 void VoxelGrid::for_each(const std::function<void(const Index3&, VoxelState)>& fn) const {
-  for (auto v = impl_->grid->tree().cbeginValueOn(); v; ++v) {
-    const openvdb::Coord c = v.getCoord();
-    fn(Index3(c.x(), c.y(), c.z()), static_cast<VoxelState>(*v));
-  }
+  for (auto v = impl_->grid->tree().cbeginValueOn(); v; ++v) fn(from_coord(v.getCoord()), static_cast<VoxelState>(*v));
 }
 bool VoxelGrid::operator==(const VoxelGrid& other) const {
   const auto& a = impl_->grid->tree();
@@ -134,7 +131,7 @@ DenseVolume VoxelGrid::to_dense(const Index3& min, const Index3& max) const {
     if (!box.hasOverlap(leaf->getNodeBoundingBox())) continue;
     for (auto v = leaf->cbeginValueOn(); v; ++v) {
       const openvdb::Coord c = v.getCoord();
-      if (box.isInside(c)) out.states[out.offset({c.x(), c.y(), c.z()})] = static_cast<VoxelState>(*v);
+      if (box.isInside(c)) out.states[out.offset(from_coord(c))] = static_cast<VoxelState>(*v);
     }
   }
   return out;
@@ -150,13 +147,15 @@ void VoxelGrid::save(const std::string& path) const {
   init_vdb();
   openvdb::Int32Grid::Ptr out = impl_->grid->copy();  // shares the tree
   out->setName(kGridName);
-  // VDB puts voxel centres at index * size; ours are at (index + 0.5) * size.
+  // VDB puts voxel centres at coordinate * size; ours are at (index + 0.5) * size, and
+  // coordinate = index + kIndexOffset.
   auto xform = openvdb::math::Transform::createLinearTransform(voxel_size_);
-  xform->postTranslate(openvdb::Vec3d(0.5 * voxel_size_));
+  xform->postTranslate(openvdb::Vec3d((0.5 - kIndexOffset) * voxel_size_));
   out->setTransform(xform);
   out->setGridClass(openvdb::GRID_UNKNOWN);
   out->insertMeta("voxel_size", openvdb::DoubleMetadata(voxel_size_));
   out->insertMeta("state_encoding", openvdb::StringMetadata(kEncoding));
+  out->insertMeta("index_offset", openvdb::Int32Metadata(kIndexOffset));
   for (const auto& [k, v] : impl_->meta) out->insertMeta(kMetaPrefix + k, openvdb::StringMetadata(v));
   const std::string tmp = path + ".tmp";
   try {
@@ -196,6 +195,19 @@ VoxelGrid VoxelGrid::load(const std::string& path) {
     if (key.rfind(kMetaPrefix, 0) == 0) out.impl_->meta[key.substr(8)] = m->second->str();
   }
   grid->setTransform(openvdb::math::Transform::createLinearTransform(1.0));
+  // Files written before the index offset store index i at coordinate i: move them.
+  const auto offset = grid->getMetadata<openvdb::Int32Metadata>("index_offset");
+  const int file_offset = offset ? offset->value() : 0;
+  if (file_offset % 8 != 0) throw bad_input("index_offset metadata is not a multiple of 8", {.file = path});
+  if (file_offset != kIndexOffset) {
+    const int d = kIndexOffset - file_offset;
+    Accessor acc(out.impl_->grid->tree());
+    for (auto leaf = grid->tree().cbeginLeaf(); leaf; ++leaf) {
+      auto* moved = acc.touchLeaf(leaf->origin().offsetBy(d));
+      for (auto v = leaf->cbeginValueOn(); v; ++v) moved->setValueOn(v.pos(), *v);
+    }
+    return out;
+  }
   out.impl_->grid = grid;
   return out;
 }

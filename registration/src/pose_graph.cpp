@@ -77,6 +77,16 @@ struct PriorCost {
   }
 };
 
+/// The information of a measurement whose covariance is at least `floor` (F):
+/// (I^-1 + F)^-1 written as I (1 + F I)^-1, defined for a singular I too. ICP's J^T J
+/// counts every point as independent and claims sub-millimetre precision; the floor
+/// keeps edges comparable, so that a robust loss in sigmas treats them alike.
+Matrix6d floored(const Matrix6d& info, const Matrix6d& floor) {
+  if (floor.isZero()) return info;
+  const Matrix6d M = info * (Matrix6d::Identity() + floor * info).inverse();
+  return 0.5 * (M + M.transpose());
+}
+
 struct NodeState {
   Eigen::Quaterniond q;
   Eigen::Vector3d t;
@@ -101,6 +111,10 @@ void PoseGraphConfig::validate() const {
   if (!(default_rotation_sigma > 0) || !std::isfinite(default_rotation_sigma))
     bad("default_rotation_sigma", "> 0 radians", default_rotation_sigma);
   if (max_iterations < 1) bad("max_iterations", ">= 1", max_iterations);
+  if (!(edge_translation_floor >= 0) || !std::isfinite(edge_translation_floor))
+    bad("edge_translation_floor", ">= 0 metres", edge_translation_floor);
+  if (!(edge_rotation_floor >= 0) || !std::isfinite(edge_rotation_floor))
+    bad("edge_rotation_floor", ">= 0 radians", edge_rotation_floor);
   if (!(function_tolerance >= 0)) bad("function_tolerance", ">= 0", function_tolerance);
 }
 
@@ -133,21 +147,29 @@ PoseGraphResult optimize_pose_graph(const std::vector<PoseGraphNode>& nodes, con
   }
   std::vector<EdgeCost> edge_costs;
   edge_costs.reserve(edges.size());
+  std::vector<ceres::LossFunctionWrapper*> losses;  // owned by the problem
+  Matrix6d floor = Matrix6d::Zero();
+  floor.diagonal().head<3>().setConstant(config.edge_translation_floor * config.edge_translation_floor);
+  floor.diagonal().tail<3>().setConstant(config.edge_rotation_floor * config.edge_rotation_floor);
   for (std::size_t k = 0; k < edges.size(); ++k) {
     const auto& e = edges[k];
     if (e.target >= nodes.size() || e.source >= nodes.size() || e.target == e.source)
       throw bad_input("pose graph: edge " + std::to_string(k) + " joins nodes " + std::to_string(e.target) + " and " +
                       std::to_string(e.source) + " of " + std::to_string(nodes.size()));
     Matrix6d L;
-    if (!e.T_target_source.matrix().allFinite() || !sqrt_psd(e.information, L, false))
+    if (!e.T_target_source.matrix().allFinite() || !sqrt_psd(e.information, L, false) ||
+        !sqrt_psd(floored(e.information, floor), L, false))
       throw bad_input("pose graph: edge " + std::to_string(k) + " (scan " + std::to_string(nodes[e.source].id) +
                       " to " + std::to_string(nodes[e.target].id) +
                       ") has a non-finite pose or an information matrix that is not symmetric positive semi-definite");
     edge_costs.push_back({Eigen::Quaterniond(e.T_target_source.rotation()).normalized(), e.T_target_source.translation(), L});
-    ceres::LossFunction* loss = nullptr;
-    // Ceres' losses take the squared norm: scale a is where rho bends, in sigmas.
-    if (config.loss == RobustKernel::huber) loss = new ceres::HuberLoss(config.loss_scale);
-    if (config.loss == RobustKernel::cauchy) loss = new ceres::CauchyLoss(config.loss_scale);
+    // Ceres' losses take the squared norm: scale a is where rho bends, in sigmas. Cauchy
+    // starts from Huber's solution (below), so the wrapper's loss is swapped later.
+    ceres::LossFunctionWrapper* loss = nullptr;
+    if (config.loss != RobustKernel::none) {
+      loss = new ceres::LossFunctionWrapper(new ceres::HuberLoss(config.loss_scale), ceres::TAKE_OWNERSHIP);
+      losses.push_back(loss);
+    }
     auto* cost = new ceres::AutoDiffCostFunction<EdgeCost, 6, 4, 3, 4, 3>(new EdgeCost(edge_costs.back()));
     problem.AddResidualBlock(cost, loss, state[e.target].q.coeffs().data(), state[e.target].t.data(),
                              state[e.source].q.coeffs().data(), state[e.source].t.data());
@@ -191,9 +213,19 @@ PoseGraphResult optimize_pose_graph(const std::vector<PoseGraphNode>& nodes, con
   opts.minimizer_progress_to_stdout = false;
   ceres::Solver::Summary summary;
   ceres::Solve(opts, &problem, &summary);
-  result.summary = summary.BriefReport();
   result.iterations = static_cast<int>(summary.iterations.size()) - 1;
   result.initial_cost = summary.initial_cost;
+  result.summary = summary.BriefReport();
+  // Graduated robustness: Huber (convex in each residual) brings the graph near the
+  // answer from drifted estimates; Cauchy, which all but ignores an edge far beyond its
+  // scale, then lets the consistent majority win against a wrong edge (Black and
+  // Rangarajan 1996 on graduated robust estimation).
+  if (config.loss == RobustKernel::cauchy && summary.IsSolutionUsable()) {
+    for (auto* l : losses) l->Reset(new ceres::CauchyLoss(config.loss_scale), ceres::TAKE_OWNERSHIP);
+    ceres::Solve(opts, &problem, &summary);
+    result.iterations += static_cast<int>(summary.iterations.size()) - 1;
+    result.summary = "Huber, then Cauchy: " + summary.BriefReport();
+  }
   result.final_cost = summary.final_cost;
   result.ok = summary.IsSolutionUsable();
   if (result.ok) {

@@ -57,17 +57,19 @@ struct Fixture {
   }
 };
 
-// The reference answer, independent of the classifier's search.
+// The reference answer, independent of the classifier's search: every reference at
+// every shift, from pyramids computed here.
 std::vector<Neighbour> brute_force(const Fixture& f, const ImageDescriptor& q, int k, long exclude) {
   const HistogramConfig& c = f.config.histogram;
+  std::vector<std::vector<float>> turned;
+  for (int s = 0; s < c.sectors; ++s) turned.push_back(pyramid(q, c, s));
   std::vector<Neighbour> all;
   for (std::size_t i = 0; i < f.refs.size(); ++i) {
     if (static_cast<long>(i) == exclude) continue;
     const std::vector<float> r = pyramid(f.refs[i], c, 0);
     Neighbour best{i, 1e300, 0};
     for (int s = 0; s < c.sectors; ++s) {
-      const std::vector<float> p = pyramid(q, c, s);
-      const double d = pyramid_distance(p.data(), r.data(), c);
+      const double d = pyramid_distance(turned[s].data(), r.data(), c);
       if (d < best.distance) best = {i, d, s};
     }
     all.push_back(best);
@@ -85,15 +87,16 @@ TEST(RegionClassifier, PrunedSearchEqualsBruteForce) {
   ImageClassifierConfig bc = f.config;
   bc.brute_force = true;
   const ImageRegionClassifier brute(bc, f.refs, f.labels, Fixture::kRegions);
-  for (int k : {1, 5, 12}) {
-    for (std::size_t qi = 0; qi < f.queries.size(); ++qi) {
-      const auto expect = brute_force(f, f.queries[qi], k, -1);
+  for (std::size_t qi = 0; qi < f.queries.size(); ++qi) {
+    const auto ranked = brute_force(f, f.queries[qi], 12, -1);
+    for (int k : {1, 5, 12}) {
+      const std::vector<Neighbour> expect(ranked.begin(), ranked.begin() + k);
       for (const auto* cl : {&pruned, &brute}) {
         const auto got = cl->nearest(f.queries[qi], k);
         ASSERT_EQ(got.size(), expect.size());
         for (std::size_t j = 0; j < got.size(); ++j) {
           EXPECT_EQ(got[j].index, expect[j].index) << "k " << k << " query " << qi << " rank " << j;
-          EXPECT_NEAR(got[j].distance, expect[j].distance, 1e-9);
+          EXPECT_EQ(got[j].distance, expect[j].distance);  // the same sums, to the bit
           EXPECT_EQ(got[j].shift, expect[j].shift);
         }
       }

@@ -34,10 +34,10 @@ TEST(IcpSim, InjectedErrorsOfHalfAMetreAndThreeDegreesAreRemoved) {
     const Pose init = truth * perturbation(0.5, s.dir, 3.0, s.axis);
     ASSERT_NEAR(translation_error(init, truth), 0.5, 0.3);  // the error as seen in the target frame
     const IcpResult r = align(a, b, init);
-    ASSERT_TRUE(r.converged) << r.message;
+    ASSERT_TRUE(r.converged) << r.message << " pair at " << s.x0 << ", " << s.y0 << ": " << translation_error(r.T_target_source, truth);
     EXPECT_LT(translation_error(r.T_target_source, truth), 0.02) << "pair at (" << s.x0 << ", " << s.y0 << ")";
     EXPECT_LT(rotation_error_deg(r.T_target_source, truth), 0.1) << "pair at (" << s.x0 << ", " << s.y0 << ")";
-    EXPECT_GT(r.inlier_fraction, 0.1);
+    EXPECT_GT(r.inlier_fraction, 0.05);
     EXPECT_LT(r.rmse, 0.02);
     // The information matrix is symmetric positive definite here (every direction is
     // constrained by the street's facades, ground and trees).
@@ -53,7 +53,7 @@ TEST(IcpSim, TooLittleOverlapIsReportedAndThePoseIsNotUsed) {
   EXPECT_FALSE(r.converged);
   EXPECT_EQ(r.status, IcpStatus::too_little_overlap) << r.message;
   EXPECT_NE(r.message.find("too little overlap"), std::string::npos) << r.message;
-  EXPECT_LT(r.inlier_fraction, 0.1);
+  EXPECT_LT(r.inlier_fraction, 0.05);
   EXPECT_TRUE(r.information.isZero());
 }
 

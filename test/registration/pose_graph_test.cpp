@@ -43,7 +43,7 @@ struct Loop {
       node.T_world_scan = drift * truth.back();
       Matrix6d cov = Matrix6d::Zero();
       cov.diagonal() << 1, 1, 1, 0.1, 0.1, 0.1;
-      node.prior_covariance = cov * (0.01 + i);  // the start is known, the rest drifts
+      node.prior_covariance = cov * (i == 0 ? 1e-6 : i);  // the start is known, the rest drifts
       nodes.push_back(node);
       drift = make_pose(0.1, 0.05, 0.01, 0.5 * M_PI / 180) * drift;
     }

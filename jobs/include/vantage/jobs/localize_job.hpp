@@ -41,9 +41,9 @@ struct LocalizeDbRequest {
   std::string site_path;            ///< folder with site.geojson [+ scene.json], or a GeoJSON file
   std::string out_path;             ///< database file to write (atomically)
   std::uint64_t seed = 1;           ///< pose sampling and sensor noise
-  double spacing = 5.0;             ///< reference grid spacing, metres
+  double spacing = 4.0;             ///< reference grid spacing, metres
   double clearance = 1.0;           ///< metres from mapped obstacles
-  int image_width = 256, image_height = 64;  ///< panorama size, pixels
+  int image_width = 128, image_height = 32;  ///< panorama size, pixels
   std::string lighting = "noon";    ///< reference lighting (parse_lighting)
   void validate() const;            ///< BadInput naming the field
 };

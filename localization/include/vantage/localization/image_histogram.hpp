@@ -63,9 +63,9 @@ HistogramDistance histogram_distance_from_string(const std::string& text);
 struct HistogramConfig {
   int sectors = 32;  ///< base azimuth sectors: the finest level and the rotation search step (360/sectors deg)
   int levels = 4;    ///< pyramid levels with 1, 2, 4, ..., 2^(levels-1) sectors
-  int bands = 2;     ///< elevation bands (equal row splits of the panorama)
-  int bins = 16;     ///< bins per channel
-  Illumination illumination = Illumination::chromaticity;
+  int bands = 8;     ///< elevation bands (equal row splits of the panorama)
+  int bins = 8;      ///< bins per channel
+  Illumination illumination = Illumination::chromaticity_sky;
   HistogramDistance distance = HistogramDistance::chi_square;
   /// Weight of each level's distance (size `levels`); empty = 1 for every level.
   std::vector<double> level_weights;

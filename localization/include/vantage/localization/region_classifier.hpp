@@ -34,7 +34,7 @@ struct Neighbour {
 
 struct ImageClassifierConfig {
   HistogramConfig histogram;
-  int k = 7;               ///< neighbours that vote
+  int k = 5;               ///< neighbours that vote
   double smoothing = 0.05; ///< pseudo-votes added to every region (no region gets 0)
   bool brute_force = false;  ///< compare with every reference at every shift (reference result)
   void validate() const;     ///< BadInput naming the field

@@ -65,7 +65,7 @@ struct IcpConfig {
   double error_epsilon = 1e-7;
   /// A result whose fraction of source points matched at the finest level is below
   /// this is reported as too little overlap (status too_little_overlap).
-  double min_inlier_fraction = 0.1;
+  double min_inlier_fraction = 0.05;
   std::size_t min_inliers = 30;  ///< fewer matches at any step: failed
   /// Residual sigma floor of the information matrix (metres), see IcpResult.
   double information_sigma_floor = 0.002;

@@ -10,8 +10,9 @@
 // (translation first, then a rotation vector about the left frame's axes):
 //   edge (i = target, j = source): e = (t_ij - t_m, Log(R_ij R_m^T)) with
 //     (R_ij, t_ij) = T_world_i^-1 T_world_j and (R_m, t_m) the measured T_target_source;
-//     cost rho(|L^T e|^2), L L^T = information, rho the robust loss (Huber or Cauchy,
-//     scale in standard deviations) so that one wrong edge cannot bend the map;
+//     cost rho(|L e|^2), L^T L = the edge's information with its covariance floored
+//     (PoseGraphConfig), rho the robust loss (Huber or Cauchy, scale in standard
+//     deviations) so that one wrong edge cannot bend the map;
 //   prior on node i: e = (t_i - t_0, Log(R_i R_0^T)), cost |e|^2 in the metric of the
 //     inverse covariance (no robust loss: the estimate's covariance is trusted).
 //
@@ -42,8 +43,14 @@ struct PoseGraphEdge {
 };
 
 struct PoseGraphConfig {
-  RobustKernel loss = RobustKernel::huber;  ///< on edges
+  /// On edges. Cauchy is solved in two rounds: Huber from the initial poses, then Cauchy
+  /// from Huber's solution (graduated robustness), so a wrong edge is all but ignored.
+  RobustKernel loss = RobustKernel::cauchy;
   double loss_scale = 3.0;  ///< standard deviations (whitened residual) where the loss bends
+  /// Every edge's covariance is at least this (added to the inverse of its information):
+  /// ICP's information treats its points as independent and is overconfident.
+  double edge_translation_floor = 0.003;  ///< metres (ICP on street scans: 0.5 to 3 mm)
+  double edge_rotation_floor = 3e-4;      ///< radians (ICP on street scans: 0.005 to 0.02 deg)
   bool use_priors = true;   ///< priors on every node that is not fixed
   double default_translation_sigma = 1.0;  ///< metres, for nodes without a covariance
   double default_rotation_sigma = 0.05;    ///< radians, for nodes without a covariance
