@@ -4,6 +4,7 @@
 // wifi-eval (cli/localize_wifi_eval.cpp) scores WiFi matching on real data.
 #include <nlohmann/json.hpp>
 
+#include <cmath>
 #include <cstdio>
 #include <iostream>
 
@@ -186,6 +187,72 @@ void add_coverage(CLI::App& localize, const GlobalOptions& globals) {
   });
 }
 
+
+// "X,Y[,HEADING]": metres in the map frame, heading in degrees.
+void parse_at(const std::string& text, jobs::LocalizeQueryRequest& req) {
+  double v[3] = {0, 0, 0};
+  char tail = 0;
+  const int n = std::sscanf(text.c_str(), "%lf,%lf,%lf%c", &v[0], &v[1], &v[2], &tail);
+  if ((n != 2 && n != 3) || !std::isfinite(v[0]) || !std::isfinite(v[1]) || !std::isfinite(v[2]))
+    throw bad_input("--at must be X,Y[,HEADING] (metres, metres, degrees), got '" + text + "'");
+  req.x = v[0];
+  req.y = v[1];
+  req.heading = v[2] * M_PI / 180;
+}
+
+void add_query(CLI::App& localize, const GlobalOptions& globals) {
+  auto req = std::make_shared<jobs::LocalizeQueryRequest>();
+  auto at = std::make_shared<std::string>();
+  auto json = std::make_shared<bool>(false);
+  CLI::App* cmd = localize.add_subcommand(
+      "query", "Which region the robot is in at a pose, and how sure: image, WiFi and combined probabilities");
+  cmd->add_option("SITE", req->site_path, "Site the database was built on")->required();
+  cmd->add_option("--db", req->db_path, "Localization database from 'vantage localize build-db'")->required();
+  cmd->add_option("--at", *at, "Robot pose X,Y[,HEADING] (metres, metres, degrees ccw from east; default heading 0)")
+      ->required();
+  cmd->add_option("--lighting", req->lighting,
+                  "Lighting: noon, morning, afternoon, dawn, dusk, overcast, or HOUR[,OVERCAST]")
+      ->capture_default_str();
+  cmd->add_option("--seed", req->seed, "Seed of the WiFi noise")->capture_default_str();
+  auto weights = std::make_shared<std::pair<double, double>>(-1, -1);
+  cmd->add_option("--image-weight", weights->first,
+                  "Fusion exponent of the image probabilities (>= 0; default: learned by cross-validation)");
+  cmd->add_option("--wifi-weight", weights->second,
+                  "Fusion exponent of the WiFi probabilities (>= 0; default: learned by cross-validation)");
+  cmd->add_flag("--json", *json, "Print one JSON summary object on stdout");
+  add_command(cmd, [req, at, json, weights, &globals] {
+    parse_at(*at, *req);
+    if (weights->first >= 0 || weights->second >= 0) {
+      req->settings.learn_fusion = false;
+      req->settings.fusion.image_weight = weights->first >= 0 ? weights->first : 1.0;
+      req->settings.fusion.wifi_weight = weights->second >= 0 ? weights->second : 1.0;
+    }
+    JobRunner runner(globals, "localize query");
+    const jobs::LocalizeQueryResult r = jobs::localize_at(runner.engine(), *req, runner.options());
+    const auto& a = r.answer;
+    const std::string truth = r.true_region >= 0 ? r.regions[static_cast<std::size_t>(r.true_region)] : "";
+    if (*json) {
+      nlohmann::json per = nlohmann::json::array();
+      for (std::size_t i = 0; i < r.regions.size(); ++i)
+        per.push_back({{"region", r.regions[i]}, {"image", a.image.probability[i]}, {"wifi", a.wifi.probability[i]},
+                       {"combined", a.combined.probability[i]}});
+      std::cout << nlohmann::json{{"region", a.name}, {"probability", a.probability},
+                                  {"image", r.regions[static_cast<std::size_t>(a.image.best)]},
+                                  {"wifi", r.regions[static_cast<std::size_t>(a.wifi.best)]},
+                                  {"true", truth.empty() ? nlohmann::json() : nlohmann::json(truth)},
+                                  {"probabilities", per}}
+                       .dump()
+                << "\n";
+      return 0;
+    }
+    std::printf("region %s (probability %.3f; image says %s %.2f, wifi %s %.2f)%s%s\n", a.name.c_str(), a.probability,
+                r.regions[static_cast<std::size_t>(a.image.best)].c_str(), a.image.confidence,
+                r.regions[static_cast<std::size_t>(a.wifi.best)].c_str(), a.wifi.confidence,
+                truth.empty() ? "" : "; truly in ", truth.c_str());
+    return 0;
+  });
+}
+
 }  // namespace
 
 void register_localize_command(CLI::App& app, const GlobalOptions& globals) {
@@ -194,6 +261,7 @@ void register_localize_command(CLI::App& app, const GlobalOptions& globals) {
   add_build_db(*localize, globals);
   add_eval(*localize, globals);
   add_coverage(*localize, globals);
+  add_query(*localize, globals);
   add_localize_wifi_eval_command(*localize, globals);
 }
 

@@ -16,11 +16,55 @@ namespace {
 
 struct RegisterArgs {
   jobs::RegisterRequest req;
-  std::string loss = "huber";
+  std::string loss = "cauchy";
+  bool incremental = false;
   bool json = false;
 };
 
+nlohmann::json scan_json(std::int64_t id, const RegistrationQuality& q, const Pose& T) {
+  return {{"id", id},
+          {"status", to_string(q.status)},
+          {"rmse", q.rmse},
+          {"inlier_fraction", q.inlier_fraction},
+          {"iterations", q.iterations},
+          {"note", q.note},
+          {"T_world_scan", pose_to_row_major(T)}};
+}
+
+int run_incremental(RegisterArgs& a, const GlobalOptions& globals) {
+  jobs::IncrementalRequest req;
+  req.store_path = a.req.store_path;
+  req.config.icp = a.req.config.icp;
+  JobRunner runner(globals, "register");
+  const auto r = jobs::register_new_scans(runner.engine(), req, runner.options());
+  std::size_t registered = 0;
+  nlohmann::json scans = nlohmann::json::array();
+  for (std::size_t i = 0; i < r.ids.size(); ++i) {
+    const auto& o = r.outcomes[i];
+    registered += o.quality.status == RegistrationStatus::registered;
+    scans.push_back(scan_json(r.ids[i], o.quality, o.T_world_scan));
+  }
+  if (registered < r.ids.size())
+    warn(std::to_string(r.ids.size() - registered) + " of " + std::to_string(r.ids.size()) +
+         " scans could not be registered and keep their poses");
+  if (a.json) {
+    std::cout << nlohmann::json{{"mode", "incremental"}, {"scans", scans}, {"registered", registered},
+                                {"failed", r.ids.size() - registered}, {"already", r.already},
+                                {"time_s", r.report.wall_time_s}}
+                     .dump()
+              << "\n";
+  } else {
+    std::printf("%zu of %zu new scans registered against the model (%zu registered before), %.2f s\n", registered,
+                r.ids.size(), r.already, r.report.wall_time_s);
+    for (std::size_t i = 0; i < r.ids.size(); ++i)
+      std::printf("  scan %lld: %s, %s\n", static_cast<long long>(r.ids[i]), to_string(r.outcomes[i].quality.status),
+                  r.outcomes[i].quality.note.c_str());
+  }
+  return 0;
+}
+
 int run_register(RegisterArgs& a, const GlobalOptions& globals) {
+  if (a.incremental) return run_incremental(a, globals);
   a.req.config.graph.loss = registration::parse_robust_kernel(a.loss, "--loss");
   JobRunner runner(globals, "register");
   const auto r = jobs::register_store(runner.engine(), a.req, runner.options());
@@ -32,16 +76,7 @@ int run_register(RegisterArgs& a, const GlobalOptions& globals) {
          " scans could not be registered and keep their poses");
   if (a.json) {
     nlohmann::json scans = nlohmann::json::array();
-    for (std::size_t i = 0; i < r.ids.size(); ++i) {
-      const auto& q = b.quality[i];
-      scans.push_back({{"id", r.ids[i]},
-                       {"status", to_string(q.status)},
-                       {"rmse", q.rmse},
-                       {"inlier_fraction", q.inlier_fraction},
-                       {"iterations", q.iterations},
-                       {"note", q.note},
-                       {"T_world_scan", pose_to_row_major(b.T_world_scan[i])}});
-    }
+    for (std::size_t i = 0; i < r.ids.size(); ++i) scans.push_back(scan_json(r.ids[i], b.quality[i], b.T_world_scan[i]));
     nlohmann::json pairs = nlohmann::json::array();
     for (const auto& p : b.pairs)
       pairs.push_back({{"target", r.ids[p.target]},
@@ -49,7 +84,8 @@ int run_register(RegisterArgs& a, const GlobalOptions& globals) {
                        {"status", to_string(p.icp.status)},
                        {"rmse", p.icp.rmse},
                        {"inlier_fraction", p.icp.inlier_fraction}});
-    std::cout << nlohmann::json{{"scans", scans},
+    std::cout << nlohmann::json{{"mode", "batch"},
+                                {"scans", scans},
                                 {"registered", registered},
                                 {"failed", b.quality.size() - registered},
                                 {"pairs", pairs},
@@ -92,7 +128,12 @@ void register_register_command(CLI::App& app, const GlobalOptions& globals) {
                   "Matched fraction of a pair's source points below which it is too little overlap (0-1)")
       ->check(CLI::Range(0.0, 1.0))
       ->capture_default_str();
-  cmd->add_option("--loss", a->loss, "Robust loss on pose-graph edges: huber, cauchy or none")->capture_default_str();
+  cmd->add_flag("--incremental", a->incremental,
+                "Register only the scans not registered yet, in id order, each against the model of those "
+                "registered before it (as a mission does after every scan); no pose graph");
+  cmd->add_option("--loss", a->loss,
+                  "Robust loss on pose-graph edges: cauchy (after a huber start), huber or none")
+      ->capture_default_str();
   cmd->add_option("--loss-scale", c.graph.loss_scale, "Where the robust loss bends (standard deviations)")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
@@ -101,8 +142,9 @@ void register_register_command(CLI::App& app, const GlobalOptions& globals) {
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
   cmd->add_flag("--json", a->json,
-                "Print one JSON object: scans [{id, status, rmse, inlier_fraction, iterations, note, "
-                "T_world_scan}], registered, failed, pairs, edges, graph, time_s");
+                "Print one JSON object: mode, scans [{id, status, rmse (m), inlier_fraction, iterations, note, "
+                "T_world_scan (16, row-major)}], registered, failed, time_s; batch adds pairs, edges, graph; "
+                "incremental adds already");
   add_command(cmd, [a, &globals] { return run_register(*a, globals); });
 }
 

@@ -2,6 +2,7 @@
 // CoverageMap adapter for the next-best-view localization term.
 #include <tbb/parallel_for.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <limits>

@@ -29,62 +29,6 @@ struct Scored {
   std::vector<double> image, wifi;
 };
 
-loc::FingerprintSet fingerprints(const loc::LocalizationDb& db, const std::vector<std::size_t>& rows) {
-  loc::FingerprintSet set;
-  set.access_points = db.access_points.size();
-  for (std::size_t i : rows) {
-    const loc::DbSample& s = db.samples[i];
-    set.add(s.rssi, s.region, s.x, s.y);
-  }
-  return set;
-}
-
-// 5-fold cross-validation on the references (fold = index mod 5: the grid's
-// neighbours fall in other folds, so a held-out reference is about one spacing from
-// the nearest one left, as a random query is). Every third reference of a fold is
-// scored: enough queries to choose two weights, at a third of the cost.
-loc::FusionFit learn_weights(const loc::LocalizationDb& db, const std::vector<loc::ImageDescriptor>& desc,
-                             const LocalizeEvalRequest& req, JobContext& ctx) {
-  constexpr std::size_t kFolds = 5;
-  const std::size_t n = db.samples.size();
-  const int R = static_cast<int>(db.regions.size());
-  std::vector<std::vector<double>> pi(n), pw(n);
-  std::vector<int> truth(n, -1);
-  for (std::size_t f = 0; f < kFolds; ++f) {
-    std::vector<std::size_t> train, test;
-    for (std::size_t i = 0; i < n; ++i) {
-      if (i % kFolds != f) train.push_back(i);
-      else if ((i / kFolds) % 3 == 0) test.push_back(i);
-    }
-    if (train.empty() || test.empty()) continue;
-    std::vector<loc::ImageDescriptor> d;
-    std::vector<int> labels;
-    for (std::size_t i : train) {
-      d.push_back(desc[i]);
-      labels.push_back(db.samples[i].region);
-    }
-    const loc::ImageRegionClassifier images(req.image, std::move(d), std::move(labels), R);
-    loc::WifiMatcher wifi(req.wifi);
-    wifi.train(fingerprints(db, train), R);
-    tbb::parallel_for(std::size_t{0}, test.size(), [&](std::size_t t) {
-      if (ctx.cancelled()) return;
-      const std::size_t i = test[t];
-      pi[i] = images.classify(desc[i]).probability;
-      pw[i] = wifi.match(db.samples[i].rssi).region_probability;
-      truth[i] = db.samples[i].region;
-    });
-    ctx.throw_if_cancelled();
-  }
-  std::vector<std::vector<double>> si, sw;
-  std::vector<int> st;
-  for (std::size_t i = 0; i < n; ++i)
-    if (truth[i] >= 0) {
-      si.push_back(std::move(pi[i]));
-      sw.push_back(std::move(pw[i]));
-      st.push_back(truth[i]);
-    }
-  return loc::learn_fusion_weights(si, sw, st);
-}
 
 void score(MethodAccuracy& m, int truth, const std::vector<double>& p) {
   loc::RegionScores s;
@@ -120,12 +64,20 @@ LocalizeEvalResult evaluate_localization(Engine& engine, const LocalizeEvalReque
     db = loc::read_localization_db(req.db_path);
     if (db.samples.empty()) throw bad_input("the localization database has no samples", {.file = req.db_path});
   });
-  const JobId build = g.add("scene", ResourceClass::cpu, {load, read}, [&](JobContext&) {
+  const JobId check = g.add("check db", ResourceClass::cpu, {load, read}, [&](JobContext&) {
     if (db.regions != regions->names)
       throw bad_input("the localization database was built for other regions than the site's (" +
                           std::to_string(db.regions.size()) + " vs " + std::to_string(regions->names.size()) +
                           "); rebuild it with 'vantage localize build-db'",
                       {.file = req.db_path});
+    const auto& h = req.image.histogram;
+    if (db.image_width < h.sectors || db.image_height < h.bands)
+      throw bad_input("the database's " + std::to_string(db.image_width) + " x " + std::to_string(db.image_height) +
+                          " panoramas are smaller than the histogram's " + std::to_string(h.sectors) + " sectors x " +
+                          std::to_string(h.bands) + " bands",
+                      {.file = req.db_path});
+  });
+  const JobId build = g.add("scene", ResourceClass::cpu, {check}, [&](JobContext&) {
     scene = std::make_unique<hw::Scene>(hw::build_scene_mesh(site.map, site.scene));
     if (access_point_ids(*scene) != db.access_points)
       throw bad_input("the localization database was built for other access points than the site's scene",
@@ -145,7 +97,7 @@ LocalizeEvalResult evaluate_localization(Engine& engine, const LocalizeEvalReque
     });
     ctx.throw_if_cancelled();
   });
-  const JobId refs_job = g.add("references", ResourceClass::cpu, {read}, [&](JobContext&) {
+  const JobId refs_job = g.add("references", ResourceClass::cpu, {check}, [&](JobContext&) {
     refs.resize(db.samples.size());
     tbb::parallel_for(std::size_t{0}, db.samples.size(),
                       [&](std::size_t i) { refs[i] = loc::describe_image(db.image(i), req.image.histogram); });
@@ -160,10 +112,12 @@ LocalizeEvalResult evaluate_localization(Engine& engine, const LocalizeEvalReque
     wifi.train(fingerprints(db, all), static_cast<int>(db.regions.size()));
   });
   const JobId weights = g.add("fusion weights", ResourceClass::cpu, {refs_job}, [&](JobContext& ctx) {
-    if (req.learn_fusion)
-      result.fusion = learn_weights(db, refs, req, ctx);
-    else
+    if (req.learn_fusion) {
+      result.fusion = cross_validate_fusion(db, refs, req.image, req.wifi, [&ctx] { return ctx.cancelled(); });
+      ctx.throw_if_cancelled();
+    } else {
       result.fusion.config = req.fusion;
+    }
   });
   g.add("classify", ResourceClass::cpu, {query, refs_job, weights}, [&](JobContext& ctx) {
     scored.resize(queries.size());

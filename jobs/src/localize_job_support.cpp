@@ -1,6 +1,8 @@
 // Shared pieces of the localization jobs: regions, free space, seeded poses, captures.
 #include "localize_job_support.hpp"
 
+#include <tbb/parallel_for.h>
+
 #include <algorithm>
 #include <cmath>
 #include <set>
@@ -9,6 +11,8 @@
 #include "vantage/localization/localization_db.hpp"
 
 namespace vantage::jobs::localize_detail {
+
+namespace loc = vantage::localization;
 
 std::uint64_t stream(std::uint64_t seed, std::uint64_t tag, std::uint64_t k) {
   const auto mix = [](std::uint64_t z) {
@@ -175,5 +179,64 @@ std::vector<std::string> access_point_ids(const hw::Scene& scene) {
   for (const hw::AccessPoint& a : scene.mesh().access_points) ids.push_back(a.id);
   return ids;
 }
+
+loc::FingerprintSet fingerprints(const loc::LocalizationDb& db, const std::vector<std::size_t>& rows) {
+  loc::FingerprintSet set;
+  set.access_points = db.access_points.size();
+  for (std::size_t i : rows) {
+    const loc::DbSample& s = db.samples[i];
+    set.add(s.rssi, s.region, s.x, s.y);
+  }
+  return set;
+}
+
+// 5-fold cross-validation on the references (fold = index mod 5: the grid's
+// neighbours fall in other folds, so a held-out reference is about one spacing from
+// the nearest one left, as a random query is). Every third reference of a fold is
+// scored: enough queries to choose two weights, at a third of the cost.
+loc::FusionFit cross_validate_fusion(const loc::LocalizationDb& db, const std::vector<loc::ImageDescriptor>& desc,
+                                     const loc::ImageClassifierConfig& image, const loc::WifiMatcherConfig& wifi_config,
+                                     const std::function<bool()>& cancelled) {
+  constexpr std::size_t kFolds = 5;
+  const std::size_t n = db.samples.size();
+  const int R = static_cast<int>(db.regions.size());
+  std::vector<std::vector<double>> pi(n), pw(n);
+  std::vector<int> truth(n, -1);
+  for (std::size_t f = 0; f < kFolds; ++f) {
+    std::vector<std::size_t> train, test;
+    for (std::size_t i = 0; i < n; ++i) {
+      if (i % kFolds != f) train.push_back(i);
+      else if ((i / kFolds) % 3 == 0) test.push_back(i);
+    }
+    if (train.empty() || test.empty()) continue;
+    std::vector<loc::ImageDescriptor> d;
+    std::vector<int> labels;
+    for (std::size_t i : train) {
+      d.push_back(desc[i]);
+      labels.push_back(db.samples[i].region);
+    }
+    const loc::ImageRegionClassifier images(image, std::move(d), std::move(labels), R);
+    loc::WifiMatcher wifi(wifi_config);
+    wifi.train(fingerprints(db, train), R);
+    tbb::parallel_for(std::size_t{0}, test.size(), [&](std::size_t t) {
+      if (cancelled && cancelled()) return;
+      const std::size_t i = test[t];
+      pi[i] = images.classify(desc[i]).probability;
+      pw[i] = wifi.match(db.samples[i].rssi).region_probability;
+      truth[i] = db.samples[i].region;
+    });
+    if (cancelled && cancelled()) return {};
+  }
+  std::vector<std::vector<double>> si, sw;
+  std::vector<int> st;
+  for (std::size_t i = 0; i < n; ++i)
+    if (truth[i] >= 0) {
+      si.push_back(std::move(pi[i]));
+      sw.push_back(std::move(pw[i]));
+      st.push_back(truth[i]);
+    }
+  return loc::learn_fusion_weights(si, sw, st);
+}
+
 
 }  // namespace vantage::jobs::localize_detail

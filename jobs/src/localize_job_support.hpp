@@ -4,6 +4,7 @@
 // WiFi at a pose (hw::render_panorama and hw::simulate_wifi called directly, as
 // hw::Simulator does at that pose).
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <random>
 #include <string>
@@ -12,7 +13,9 @@
 #include "vantage/hw/scene.hpp"
 #include "vantage/hw/sim_models.hpp"
 #include "vantage/hw/site_scene.hpp"
-#include "vantage/localization/image_histogram.hpp"
+#include "vantage/localization/localization_db.hpp"
+#include "vantage/localization/region_fusion.hpp"
+#include "vantage/localization/wifi_fingerprint.hpp"
 
 namespace vantage::jobs::localize_detail {
 
@@ -61,5 +64,17 @@ Capture capture(const hw::Scene& scene, const SitePose& pose, const hw::CameraMo
 
 /// Access point ids of the scene, in its order.
 std::vector<std::string> access_point_ids(const hw::Scene& scene);
+
+/// The db's fingerprints of `rows` (region and position labels) for a WifiMatcher.
+localization::FingerprintSet fingerprints(const localization::LocalizationDb& db, const std::vector<std::size_t>& rows);
+
+/// Fusion weights by 5-fold cross-validation on the references (see the .cpp);
+/// `descriptors` are the db's images described with `image.histogram`. Returns a
+/// default fit when `cancelled` fires.
+localization::FusionFit cross_validate_fusion(const localization::LocalizationDb& db,
+                                              const std::vector<localization::ImageDescriptor>& descriptors,
+                                              const localization::ImageClassifierConfig& image,
+                                              const localization::WifiMatcherConfig& wifi,
+                                              const std::function<bool()>& cancelled = {});
 
 }  // namespace vantage::jobs::localize_detail

@@ -101,4 +101,39 @@ RegisterJobResult register_store(Engine& engine, const RegisterRequest& req, con
   return result;
 }
 
+IncrementalJobResult register_new_scans(Engine& engine, const IncrementalRequest& req, const RunOptions& options) {
+  req.config.validate();
+  if (!std::filesystem::is_regular_file(req.store_path)) throw bad_input("no such scan store", {.file = req.store_path});
+  IncrementalJobResult result;
+  JobGraph g;
+  g.add("incremental", ResourceClass::cpu, {}, [&](JobContext& ctx) {
+    ScanStore store(req.store_path);
+    const auto infos = store.scans();
+    registration::IncrementalRegistrar reg(req.config);
+    std::vector<const ScanInfo*> todo;
+    for (const auto& info : infos) {
+      if (info.registration.status == RegistrationStatus::registered && info.T_world_scan_registered) {
+        reg.add_registered(info.id, store.read_scan(info.id), *info.T_world_scan_registered);
+        ++result.already;
+      } else {
+        todo.push_back(&info);
+      }
+    }
+    ctx.set_total(todo.size());
+    for (const ScanInfo* info : todo) {
+      ctx.throw_if_cancelled();
+      auto outcome = reg.add(info->id, store.read_scan(info->id), info->meta.T_world_scan);
+      std::optional<Pose> pose;
+      if (outcome.quality.status == RegistrationStatus::registered) pose = outcome.T_world_scan;
+      store.set_registration(info->id, pose, outcome.quality);
+      result.ids.push_back(info->id);
+      result.outcomes.push_back(std::move(outcome));
+      ctx.add_done(1);
+    }
+  });
+  result.report = engine.run(g, options);
+  result.report.rethrow_if_failed();
+  return result;
+}
+
 }  // namespace vantage::jobs

@@ -159,7 +159,7 @@ LocalizationDb read_localization_db(const std::string& path) {
   if (db.image_width <= 0 || db.image_height <= 0 || db.image_width > 100000 || db.image_height > 100000)
     throw fail("image size out of range");
   const std::size_t rec = record_size(db);
-  if ((bytes.size() - pos) != samples * rec)
+  if (samples > (bytes.size() - pos) / rec || (bytes.size() - pos) != samples * rec)
     throw bad_input("localization database is truncated or damaged: " + std::to_string(bytes.size() - pos) +
                         " data bytes, expected " + std::to_string(samples) + " records of " + std::to_string(rec),
                     {.file = path});

@@ -7,9 +7,11 @@
 //   manhattan   = sum q + sum t - 2 sum_{both heard} min(q, t)
 //   sorensen    = manhattan / (sum q + sum t)
 // The per-row sums are precomputed; the cross term only involves APs the query hears,
-// accumulated from an inverted index (AP -> rows hearing it, rows ascending). A
-// UJIIndoorLoc query hears about 18 of 520 APs, so a query costs the lengths of ~18
-// posting lists plus one pass over the rows, instead of rows x 520 (bench/README.md).
+// accumulated from an inverted index (AP -> rows hearing it, rows ascending). Rows that
+// share no AP with the query are ranked by their own sum alone. A UJIIndoorLoc query
+// hears about 16 of 520 APs and shares one with about a quarter of the rows, so it
+// costs ~16 posting lists and those rows instead of rows x 520: 0.1 ms against 4.6 ms
+// for a vectorised dense scan of 15,421 rows (bench/README.md, "WiFi fingerprints").
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 

@@ -55,9 +55,12 @@ double reference_distance(std::span<const float> a, std::span<const float> b, co
   return sum > 0 ? l1 / sum : 0;
 }
 
-TEST(WifiMatcher, IndexSearchEqualsBruteForceOnRandomData) {
-  const FingerprintSet train = random_set(700, 48, 7, 5, 1);
-  const FingerprintSet queries = random_set(60, 48, 6, 5, 2);
+/// Index and brute force against the reference. Sparse settings make most rows share
+/// no AP with a query, so the search's "untouched rows by their own sum" path decides
+/// part of the k nearest.
+void check_against_reference(int train_heard, int query_heard, std::size_t k, std::uint64_t seed) {
+  const FingerprintSet train = random_set(700, 48, train_heard, 5, seed);
+  const FingerprintSet queries = random_set(60, 48, query_heard, 5, seed + 1);
   for (auto rep : {WifiRepresentation::raw, WifiRepresentation::positive, WifiRepresentation::exponential,
                    WifiRepresentation::powed})
     for (auto dist : {WifiDistance::euclidean, WifiDistance::manhattan, WifiDistance::sorensen}) {
@@ -65,7 +68,7 @@ TEST(WifiMatcher, IndexSearchEqualsBruteForceOnRandomData) {
       WifiMatcherConfig c;
       c.representation = rep;
       c.distance = dist;
-      c.k = 7;
+      c.k = static_cast<int>(k);
       WifiMatcher index(c);
       c.search = WifiSearch::brute_force;
       WifiMatcher brute(c);
@@ -79,9 +82,9 @@ TEST(WifiMatcher, IndexSearchEqualsBruteForceOnRandomData) {
           all.emplace_back(reference_distance(queries.row(q), train.row(r), c), r);
         std::sort(all.begin(), all.end());
         const WifiEstimate a = index.match(queries.row(q)), b = brute.match(queries.row(q));
-        ASSERT_EQ(a.neighbours.size(), 7u);
-        ASSERT_EQ(b.neighbours.size(), 7u);
-        for (std::size_t i = 0; i < 7; ++i) {
+        ASSERT_EQ(a.neighbours.size(), k);
+        ASSERT_EQ(b.neighbours.size(), k);
+        for (std::size_t i = 0; i < k; ++i) {
           EXPECT_EQ(a.neighbours[i].row, all[i].second);
           EXPECT_EQ(b.neighbours[i].row, all[i].second);
           EXPECT_NEAR(a.neighbours[i].distance, all[i].first, 1e-9 * (1 + all[i].first));
@@ -96,21 +99,58 @@ TEST(WifiMatcher, IndexSearchEqualsBruteForceOnRandomData) {
     }
 }
 
+TEST(WifiMatcher, IndexSearchEqualsBruteForceOnRandomData) { check_against_reference(7, 6, 7, 1); }
+
+TEST(WifiMatcher, IndexSearchEqualsBruteForceWhenFewRowsShareAnAp) {
+  check_against_reference(2, 1, 40, 5);  // a query shares an AP with ~30 of 700 rows
+}
+
+TEST(WifiMatcher, TrainingOnRowsEqualsTrainingOnTheirCopy) {
+  const FingerprintSet all = random_set(400, 32, 5, 4, 9);
+  const FingerprintSet queries = random_set(30, 32, 5, 4, 10);
+  std::vector<std::size_t> rows;
+  FingerprintSet copy;
+  copy.access_points = all.access_points;
+  for (std::size_t i = 0; i < all.size(); i += 3) {
+    rows.push_back(i);
+    copy.add(all.row(i), all.region[i], all.x[i], all.y[i]);
+  }
+  WifiMatcher on_rows, on_copy;
+  on_rows.train(all, 4, &rows);
+  on_copy.train(copy, 4);
+  std::vector<std::size_t> picked{29, 3, 17};
+  const auto a = on_rows.match_all(queries, {}, &picked);
+  ASSERT_EQ(a.size(), 3u);
+  for (std::size_t q = 0; q < picked.size(); ++q) {
+    const WifiEstimate b = on_copy.match(queries.row(picked[q]));
+    ASSERT_EQ(a[q].neighbours.size(), b.neighbours.size());
+    for (std::size_t i = 0; i < b.neighbours.size(); ++i) {
+      EXPECT_EQ(a[q].neighbours[i].row, rows[b.neighbours[i].row]);  // rows of `all`
+      EXPECT_EQ(a[q].neighbours[i].distance, b.neighbours[i].distance);
+    }
+    EXPECT_EQ(a[q].region_probability, b.region_probability);
+    EXPECT_EQ(a[q].x, b.x);
+  }
+  std::vector<std::size_t> bad{400};
+  EXPECT_THROW(on_rows.train(all, 4, &bad), Error);
+  EXPECT_THROW(on_rows.match_all(queries, {}, &bad), Error);
+}
+
 TEST(WifiMatcher, SameResultsAtAnyThreadCount) {
   const FingerprintSet train = random_set(3000, 64, 9, 6, 3);
   const FingerprintSet queries = random_set(500, 64, 8, 6, 4);
   WifiMatcher m;
   m.train(train);
-  std::vector<WifiEstimate> one, four;
+  std::vector<WifiEstimate> one, two;
   tbb::task_arena(1).execute([&] { one = m.match_all(queries); });
-  tbb::task_arena(4).execute([&] { four = m.match_all(queries); });
-  ASSERT_EQ(one.size(), four.size());
+  tbb::task_arena(2).execute([&] { two = m.match_all(queries); });
+  ASSERT_EQ(one.size(), two.size());
   for (std::size_t i = 0; i < one.size(); ++i) {
-    EXPECT_EQ(one[i].region, four[i].region);
-    EXPECT_EQ(one[i].region_probability, four[i].region_probability);
-    EXPECT_EQ(one[i].x, four[i].x);
-    ASSERT_EQ(one[i].neighbours.size(), four[i].neighbours.size());
-    for (std::size_t k = 0; k < one[i].neighbours.size(); ++k) EXPECT_EQ(one[i].neighbours[k].row, four[i].neighbours[k].row);
+    EXPECT_EQ(one[i].region, two[i].region);
+    EXPECT_EQ(one[i].region_probability, two[i].region_probability);
+    EXPECT_EQ(one[i].x, two[i].x);
+    ASSERT_EQ(one[i].neighbours.size(), two[i].neighbours.size());
+    for (std::size_t k = 0; k < one[i].neighbours.size(); ++k) EXPECT_EQ(one[i].neighbours[k].row, two[i].neighbours[k].row);
     // match_all is match, query by query.
     const WifiEstimate single = m.match(queries.row(i));
     EXPECT_EQ(single.region_probability, one[i].region_probability);

@@ -96,10 +96,6 @@ TEST(BatchSim, AWrongPairDoesNotBendTheMap) {
   results[1].icp.T_target_source = results[1].icp.T_target_source * perturbation(1.0, {1, 1, 0}, 5, {0, 0, 1});
   const BatchResult r = solve_batch(l.scans, results, config);
   ASSERT_TRUE(r.ok);
-  for (std::size_t k = 0; k < r.pairs.size(); ++k)
-    std::printf("pair %zu-%zu %s err %g\n", r.pairs[k].target, r.pairs[k].source, r.pairs[k].icp.message.c_str(), 0.0);
-  for (std::size_t k = 0; k < r.graph.edge_error.size(); ++k) std::printf("edge %zu: %g\n", k, r.graph.edge_error[k]);
-  std::printf("%s\n%s\n", r.graph.summary.c_str(), r.message.c_str());
   EXPECT_LT(l.max_terr(r.T_world_scan), 0.02);
   EXPECT_LT(l.max_rerr(r.T_world_scan), 0.1);
   std::size_t outliers = 0;
@@ -186,6 +182,47 @@ TEST(RegisterStore, WritesRegisteredPosesAndKeepsTheInitialOnes) {
   EXPECT_EQ(bad.exit_code, 2);
   EXPECT_NE(bad.err.find("none.vantage"), std::string::npos) << bad.err;
   EXPECT_FALSE(std::filesystem::exists(dir.file("none.vantage")));
+}
+
+TEST(RegisterStore, IncrementalRegistersOnlyTheNewScans) {
+  const Pose truth[] = {scan_pose(54, 53, 0.2), scan_pose(78, 53, -1.0), scan_pose(198, 149, 0.0)};
+  const Pose err[] = {Pose::Identity(), perturbation(0.5, {1, -0.6, 0.1}, 3, {0.2, 0.1, 1}),
+                      perturbation(0.5, {1, 1, 0}, 3, {0, 0, 1})};
+  vantage::test::TempDir dir;
+  const std::string path = dir.file("site.vantage");
+  auto add = [&](int i) {
+    ScanStore store(path, {.create_if_missing = true});
+    ScanMetadata meta;
+    meta.T_world_scan = truth[i] * err[i];
+    store.add_scan(meta, scan_at(truth[i], 400 + i));
+  };
+  add(0);
+  add(1);
+  auto r = vantage::test::run_vantage("register '" + path + "' --incremental --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["mode"], "incremental");
+  EXPECT_EQ(j["registered"], 2);
+  EXPECT_EQ(j["already"], 0);
+  {
+    ScanStore store(path, {.read_only = true});
+    const auto infos = store.scans();
+    ASSERT_TRUE(infos[1].T_world_scan_registered.has_value());
+    EXPECT_LT(translation_error(*infos[1].T_world_scan_registered, truth[1]), 0.02);
+    EXPECT_LT(rotation_error_deg(*infos[1].T_world_scan_registered, truth[1]), 0.1);
+  }
+  add(2);  // across the site: too little overlap with the model
+  r = vantage::test::run_vantage("register '" + path + "' --incremental --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["already"], 2);
+  ASSERT_EQ(j["scans"].size(), 1u);
+  EXPECT_EQ(j["scans"][0]["status"], "failed");
+  EXPECT_NE(r.err.find("could not be registered"), std::string::npos);
+  ScanStore store(path, {.read_only = true});
+  const auto info = store.scan(3);
+  EXPECT_EQ(info.registration.status, RegistrationStatus::failed);
+  EXPECT_FALSE(info.T_world_scan_registered.has_value());
 }
 
 }  // namespace

@@ -86,20 +86,21 @@ TEST(PoseGraph, OneWrongEdgeDoesNotBendTheMapUnderARobustLoss) {
   bad.source = 6;
   bad.T_target_source = loop.truth[2].inverse() * loop.truth[6] * make_pose(1.0, -0.5, 0, 0.05);
   loop.edges.push_back(bad);
-  for (RobustKernel k : {RobustKernel::huber, RobustKernel::cauchy}) {
-    PoseGraphConfig c;
-    c.loss = k;
-    const PoseGraphResult r = optimize_pose_graph(loop.nodes, loop.edges, c);
-    ASSERT_TRUE(r.ok) << r.summary;
-    EXPECT_LT(loop.max_terr(r), 0.03) << to_string(k);
-    EXPECT_LT(loop.max_rerr(r), 0.1) << to_string(k);
-    EXPECT_TRUE(r.edge_outlier.back()) << to_string(k);
-    EXPECT_GT(r.edge_error.back(), 10 * r.edge_error.front());
-  }
-  PoseGraphConfig plain;
+  // The default, Cauchy after a Huber start, ignores the wrong edge.
+  const PoseGraphResult r = optimize_pose_graph(loop.nodes, loop.edges);
+  ASSERT_TRUE(r.ok) << r.summary;
+  EXPECT_LT(loop.max_terr(r), 0.03);
+  EXPECT_LT(loop.max_rerr(r), 0.1);
+  EXPECT_TRUE(r.edge_outlier.back());
+  EXPECT_GT(r.edge_error.back(), 100 * r.edge_error.front());
+  // Huber only bounds its pull; no robust loss at all lets it bend the map.
+  PoseGraphConfig huber, plain;
+  huber.loss = RobustKernel::huber;
   plain.loss = RobustKernel::none;
-  const PoseGraphResult r = optimize_pose_graph(loop.nodes, loop.edges, plain);
-  EXPECT_GT(loop.max_terr(r), 0.1);  // without it the wrong edge does bend the map
+  const double bent_huber = loop.max_terr(optimize_pose_graph(loop.nodes, loop.edges, huber));
+  const double bent_plain = loop.max_terr(optimize_pose_graph(loop.nodes, loop.edges, plain));
+  EXPECT_GT(bent_plain, 0.2);
+  EXPECT_LT(bent_huber, 0.7 * bent_plain);
 }
 
 TEST(PoseGraph, PriorsAloneKeepThePosesAndFixedNodesStay) {

@@ -6,20 +6,24 @@
 //
 // build_localization_db jobs: "load site" (io), "scene" (cpu), "sample poses" (cpu),
 // "capture" (cpu: panoramas + WiFi, parallel over poses), "write db" (io).
-// evaluate_localization jobs: "load site" and "read db" (io, in parallel), "scene",
-// "queries" (capture at random free-space poses, headings and the test lighting),
-// "references" (descriptors + WiFi matcher), "fusion weights" (5-fold cross-validation
-// on the reference db), "classify" (parallel over queries).
+// evaluate_localization jobs: "load site" and "read db" (io, in parallel), "check db"
+// (regions and image size), then "scene" and "queries" (capture at random free-space
+// poses and headings under the test lighting) beside "references" (descriptors + WiFi
+// matcher) and "fusion weights" (5-fold cross-validation on the reference db), then
+// "classify" (parallel over queries).
 //
 // Poses: references on a jittered square grid of `spacing` metres over the free space
 // (at least `clearance` metres from mapped obstacles, nothing of the scene within
 // 0.6 m), random headings; queries uniformly in each region's free space. Everything
 // is drawn from the seed and computed per pose, so results do not depend on threads.
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "vantage/engine/engine.hpp"
+#include "vantage/hw/sensors.hpp"
+#include "vantage/localization/localization_db.hpp"
 #include "vantage/localization/region_fusion.hpp"
 #include "vantage/localization/wifi_fingerprint.hpp"
 
@@ -92,5 +96,62 @@ struct LocalizeEvalResult {
 /// BadInput when the site or db cannot be read, or the db was built for other regions.
 LocalizeEvalResult evaluate_localization(Engine& engine, const LocalizeEvalRequest& request,
                                          const RunOptions& options = {});
+
+
+/// A reference database loaded and ready to localize single captures: what a mission
+/// asks at each view ("which region, and how sure"). Construct it inside the engine's
+/// arena (Engine::execute or a job): learning the fusion weights runs a parallel_for.
+/// localize() is const and may be called from any number of threads.
+struct RegionLocalizerSettings {
+  localization::ImageClassifierConfig image{};
+  localization::WifiMatcherConfig wifi{};
+  bool learn_fusion = true;           ///< weights by cross-validation on the db; else `fusion`
+  localization::FusionConfig fusion{};
+};
+
+class RegionLocalizer {
+ public:
+  using Settings = RegionLocalizerSettings;
+  struct Answer {
+    int region = -1;                    ///< index into regions(); -1 before any answer
+    std::string name;                   ///< its name
+    double probability = 0;             ///< fused probability of `region`
+    localization::RegionScores image{}, wifi{}, combined{};
+  };
+  /// BadInput when the db is inconsistent or has no samples (read it with
+  /// localization::read_localization_db, which names the file).
+  explicit RegionLocalizer(localization::LocalizationDb db, Settings settings = {});
+  /// The panorama must have the database's size (BadInput otherwise); observations of
+  /// access points the database does not know are ignored.
+  Answer localize(const hw::RgbImage& panorama, const std::vector<hw::WifiObservation>& wifi) const;
+  const std::vector<std::string>& regions() const noexcept { return db_.regions; }
+  const localization::LocalizationDb& db() const noexcept { return db_; }
+  const localization::FusionFit& fusion() const noexcept { return fusion_; }
+
+ private:
+  localization::LocalizationDb db_;
+  Settings settings_;
+  std::unique_ptr<localization::ImageRegionClassifier> images_;
+  localization::WifiMatcher wifi_;
+  localization::FusionFit fusion_{};
+};
+
+/// One query at a pose of the site (`vantage localize query`).
+struct LocalizeQueryRequest {
+  std::string site_path, db_path;
+  double x = 0, y = 0, heading = 0;   ///< metres, metres, radians (map frame)
+  std::string lighting = "dawn";
+  std::uint64_t seed = 7;             ///< WiFi noise
+  RegionLocalizerSettings settings{};
+};
+struct LocalizeQueryResult {
+  bool ok = false;
+  RegionLocalizer::Answer answer{};
+  int true_region = -1;               ///< from the site's polygons; -1 outside every region
+  std::vector<std::string> regions;
+  RunReport report{};
+};
+/// BadInput when the position is outside the free space, or the site or db is bad.
+LocalizeQueryResult localize_at(Engine& engine, const LocalizeQueryRequest& request, const RunOptions& options = {});
 
 }  // namespace vantage::jobs

@@ -6,6 +6,8 @@
 //   scans" (io), "prepare" (cpu: levels, normals, trees per scan), "pairwise ICP" (cpu:
 //   every candidate pair in parallel), "pose graph" (cpu), "write poses" (io: one
 //   transaction; the initial poses stay).
+// - register_new_scans: incremental (registration/incremental.hpp), as the mission does
+//   after every scan. One cpu job "incremental".
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -13,6 +15,7 @@
 #include "vantage/engine/engine.hpp"
 #include "vantage/registration/batch.hpp"
 #include "vantage/registration/icp.hpp"
+#include "vantage/registration/incremental.hpp"
 
 namespace vantage::jobs {
 
@@ -47,5 +50,24 @@ struct RegisterJobResult {
 /// scans get their pose-graph pose, failed ones keep theirs. BadInput when the store is
 /// missing or has no scans.
 RegisterJobResult register_store(Engine& engine, const RegisterRequest& request, const RunOptions& options = {});
+
+struct IncrementalRequest {
+  std::string store_path;
+  registration::IncrementalConfig config;
+};
+
+struct IncrementalJobResult {
+  std::vector<std::int64_t> ids;  ///< the scans registered now, in id order
+  std::vector<registration::IncrementalOutcome> outcomes;
+  std::size_t already = 0;  ///< registered scans that formed the model first
+  RunReport report;
+};
+
+/// Registers, in id order, every scan of the store whose status is not `registered`
+/// against the model of the registered ones (which enter it at their registered pose)
+/// and of those registered before it now; writes each outcome as it is found
+/// (set_registration: a failed scan keeps its pose, status failed).
+IncrementalJobResult register_new_scans(Engine& engine, const IncrementalRequest& request,
+                                        const RunOptions& options = {});
 
 }  // namespace vantage::jobs

@@ -119,7 +119,7 @@ struct WifiNeighbour {
 };
 
 struct WifiEstimate {
-  bool ok = false;          ///< false until a match was made (empty training set)
+  bool ok = false;          ///< false: untrained matcher, or a query that heard no AP
   int heard = 0;            ///< APs the query heard (0: no evidence; the vote is flat)
   std::vector<WifiNeighbour> neighbours{};  ///< ascending distance, ties by row
   std::vector<double> region_probability{};  ///< per region id, sums to 1
