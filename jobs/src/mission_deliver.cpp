@@ -94,8 +94,7 @@ json summary_json(const Context& ctx) {
                         v.pose_error.at("rotation_deg").get<double>() * M_PI / 180});
   }
   for (const auto& p : s.paths) paths.push_back(path_json(p));
-  for (const auto& o : s.obstacles)
-    obstacles.push_back({{"at", point_json(o.at)}, {"radius", o.radius}, {"what", o.what}});
+  for (const auto& o : s.obstacles) obstacles.push_back(obstacle_json(o));
   const hw::PoseErrorStats e = hw::summarize_pose_errors(errors);
   const auto& cov = ctx.model->facade_coverage();
   json model = nullptr;

@@ -203,8 +203,7 @@ void set_up(Context& ctx) {
       MapFeature f;
       f.kind = FeatureKind::obstacle;
       f.id = "found";
-      const double h = o.radius;
-      f.polygon.outer = {o.at + Point2(-h, -h), o.at + Point2(h, -h), o.at + Point2(h, h), o.at + Point2(-h, h)};
+      f.polygon.outer = o.outline;
       add_obstacle(ctx.map, std::move(f));
     }
     ctx.rebuild_navigation();

@@ -124,12 +124,31 @@ json path_json(const PathRecord& p) {
           {"length_m", p.length_m}};
 }
 
+Point2 AddedObstacle::centre() const {
+  Point2 c(0, 0);
+  for (const Point2& p : outline) c += p;
+  return outline.empty() ? c : Point2(c / static_cast<double>(outline.size()));
+}
+
+double AddedObstacle::radius() const {
+  const Point2 c = centre();
+  double r = 0;
+  for (const Point2& p : outline) r = std::max(r, (p - c).norm());
+  return r;
+}
+
+json obstacle_json(const AddedObstacle& o) {
+  json j = {{"at", point_json(o.centre())}, {"radius", o.radius()}, {"outline", points_json(o.outline)},
+            {"what", o.what}};
+  if (!o.note.empty()) j["note"] = o.note;
+  return j;
+}
+
 json to_json(const MissionState& s) {
   json views = json::array(), paths = json::array(), obstacles = json::array();
   for (const auto& v : s.views) views.push_back(view_json(v));
   for (const auto& p : s.paths) paths.push_back(path_json(p));
-  for (const auto& o : s.obstacles)
-    obstacles.push_back({{"at", point_json(o.at)}, {"radius", o.radius}, {"what", o.what}});
+  for (const auto& o : s.obstacles) obstacles.push_back(obstacle_json(o));
   return {{"version", s.version},
           {"request_key", s.request_key},
           {"phase", s.phase},
@@ -170,7 +189,7 @@ MissionState state_from_json(const json& j) {
       s.paths.push_back({p.at("to_view"), points_from(p.at("points")), p.at("status"),
                          p.at("length_m")});
     for (const auto& o : j.at("obstacles"))
-      s.obstacles.push_back({point_from(o.at("at")), o.at("radius"), o.at("what")});
+      s.obstacles.push_back({points_from(o.at("outline")), o.at("what"), o.value("note", "")});
     s.injected = j.at("injected");
     s.pending_registration = j.at("pending_registration").get<std::vector<std::int64_t>>();
     s.distance_m = j.at("distance_m");

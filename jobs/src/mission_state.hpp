@@ -15,7 +15,7 @@
 namespace vantage::jobs::mission {
 
 inline constexpr const char* kCheckpointKey = "mission";
-inline constexpr int kStateVersion = 1;
+inline constexpr int kStateVersion = 2;  // 2: obstacles as outlines
 
 struct ViewRecord {
   int index = 0;
@@ -43,10 +43,13 @@ struct PathRecord {
   double length_m = 0;
 };
 
+/// An unmapped obstacle found on the way, as put on the robot's map.
 struct AddedObstacle {
-  Point2 at{0, 0};
-  double radius = 0;
-  std::string what;
+  Ring2 outline;     ///< footprint grown by the stopping distance
+  std::string what;  ///< what the robot ran into
+  std::string note;  ///< how the footprint was found when not by looking at it
+  Point2 centre() const;
+  double radius() const;  ///< of the smallest circle about centre() holding the outline
 };
 
 /// The planar pose filter's state as the checkpoint keeps it.
@@ -89,5 +92,7 @@ MissionState state_from_json(const nlohmann::json& j);
 nlohmann::json view_json(const ViewRecord& v);
 nlohmann::json path_json(const PathRecord& p);
 nlohmann::json point_json(const Point2& p);
+/// {"at": centre, "radius", "outline": [[x, y], ...], "what"[, "note"]}
+nlohmann::json obstacle_json(const AddedObstacle& o);
 
 }  // namespace vantage::jobs::mission

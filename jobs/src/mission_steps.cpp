@@ -7,6 +7,7 @@
 
 #include "mission_context.hpp"
 #include "mission_localize.hpp"
+#include "mission_obstacle.hpp"
 #include "vantage/engine/error.hpp"
 
 namespace vantage::jobs::mission {
@@ -14,7 +15,7 @@ namespace vantage::jobs::mission {
 namespace {
 
 constexpr int kMaxReplans = 4;
-constexpr double kObstacleHalfSize = 1.5;  ///< metres: the square put on the map when blocked
+constexpr double kBackOff = 1.0;  ///< metres the robot backs away from what blocked it
 
 std::string format_m(double v) {
   char buf[32];
@@ -22,28 +23,67 @@ std::string format_m(double v) {
   return buf;
 }
 
-/// A path from where the robot believes it is; when that belief is not a valid start
-/// (the estimate is off by more than the clearance), from where it was sent.
-planning::Path plan_from(const Context& ctx, const Point2& believed, const Point2& fallback,
-                         const Point2& target) {
+/// The nearest point to `p` (rings of 0.25 m out to 3 m) where the robot keeps its
+/// clearance, or p itself when there is none.
+Point2 nearest_clear(const Context& ctx, const Point2& p) {
+  const double need = ctx.roadmap->config().robot_radius + 0.05;
+  for (double r = 0.25; r <= 3.0; r += 0.25)
+    for (int k = 0; k < 24; ++k) {
+      const Point2 q = p + r * Point2(std::cos(k * M_PI / 12), std::sin(k * M_PI / 12));
+      if (ctx.roadmap->in_free_space(q) && ctx.roadmap->clearance(q) >= need) return q;
+    }
+  return p;
+}
+
+/// A path from where the robot believes it is. When that is not a valid start (too near
+/// an obstacle just put on the map, or the estimate is off by more than the clearance),
+/// the path first steps to the nearest point that is.
+planning::Path plan_from(const Context& ctx, const Point2& believed, const Point2& target) {
   try {
     return ctx.roadmap->shortest_path(believed, target);
   } catch (const Error& e) {
-    if (e.kind() != ErrorKind::BadInput || (believed - fallback).norm() < 1e-9) throw;
-    return ctx.roadmap->shortest_path(fallback, target);
+    if (e.kind() != ErrorKind::BadInput) throw;
+    const Point2 clear = nearest_clear(ctx, believed);
+    if ((clear - believed).norm() < 1e-9) throw;
+    planning::Path path;
+    try {
+      path = ctx.roadmap->shortest_path(clear, target);
+    } catch (const Error&) {
+      throw e;  // the first reason is the one to report
+    }
+    path.length_m += (clear - believed).norm();
+    path.points.insert(path.points.begin(), believed);
+    return path;
   }
+}
+
+/// Backs straight away from the obstacle (the way it came is free), so that the robot
+/// stands clear of the obstacle's grown footprint before it replans.
+void back_off(Context& ctx, const hw::FollowResult& blocked, const hw::FollowOptions& follow,
+                ViewRecord& view) {
+  const Point2 away = (blocked.stopped_at - blocked.obstacle_at).normalized();
+  const double need = ctx.roadmap->config().robot_radius + 0.05;
+  Point2 to = blocked.stopped_at;
+  for (double d = kBackOff; d <= 3 * kBackOff && to == blocked.stopped_at; d += 0.5 * kBackOff) {
+    const Point2 q = blocked.stopped_at + away * d;
+    if (ctx.roadmap->in_free_space(q) && ctx.roadmap->clearance(q) >= need) to = q;
+  }
+  if (to == blocked.stopped_at) return;  // boxed in: the replanned path steps out itself
+  const hw::FollowResult r = ctx.sim->follow({blocked.stopped_at, to}, follow);
+  ctx.localizer->on_control_step();
+  ctx.state.distance_m += r.distance;
+  view.distance_m += r.distance;
 }
 
 }  // namespace
 
 bool drive_to(Context& ctx, const Point2& target, ViewRecord& view, std::string& why) {
   hw::Robot& robot = *ctx.sim;
-  Point2 sent_from = ctx.sim->true_pose().translation().head<2>();  // the last commanded stop
   for (int attempt = 0; attempt <= kMaxReplans; ++attempt) {
     const auto est = ctx.localizer->estimate();
     planning::Path path;
     try {
-      path = plan_from(ctx, Point2(est.x, est.y), sent_from, target);
+      path = plan_from(ctx, Point2(est.x, est.y), target);
     } catch (const Error& e) {
       if (e.kind() != ErrorKind::BadInput) throw;
       why = std::string("no path: ") + e.what();
@@ -76,27 +116,25 @@ bool drive_to(Context& ctx, const Point2& target, ViewRecord& view, std::string&
       why = "drive stopped: " + r.reason;
       return false;
     }
-    // Cut the record at the stop, put the obstacle on the map, replan from here.
+    // Cut the record at the stop, look at the obstacle, put it on the map, back off and
+    // replan from there.
     record.points = {path.points.front(), r.stopped_at};
     ctx.state.paths.push_back(std::move(record));
     ctx.state.count_fault("paths_blocked");
-    // The obstacle goes on the map as a square beyond the point that blocked: blocked
-    // again at the same place (the square did not cover it all), it grows.
-    const Point2 dir = (r.obstacle_at - r.stopped_at).normalized();
-    double h = kObstacleHalfSize;
-    for (const auto& o : ctx.state.obstacles)
-      if ((o.at - r.obstacle_at).norm() < o.radius + kObstacleHalfSize) h = std::max(h, o.radius + kObstacleHalfSize);
-    h = std::min(h, 4 * kObstacleHalfSize);
-    const Point2 centre = r.obstacle_at + dir * (h - 0.25);
-    ctx.state.obstacles.push_back({centre, h, r.obstacle});
+    ctx.progress(stage, number, of, "blocked by " + r.obstacle + "; looking at it");
+    SensedObstacle seen = sense_obstacle(ctx, r);
+    AddedObstacle added;
+    added.outline = seen.outline;
+    added.what = r.obstacle;
+    added.note = seen.note;
+    ctx.state.obstacles.push_back(added);
     MapFeature f;
     f.kind = FeatureKind::obstacle;
     f.id = "found-" + std::to_string(ctx.state.obstacles.size());
-    f.polygon.outer = {centre + Point2(-h, -h), centre + Point2(h, -h), centre + Point2(h, h),
-                       centre + Point2(-h, h)};
+    f.polygon.outer = std::move(seen.outline);
     add_obstacle(ctx.map, std::move(f));
     ctx.rebuild_navigation();
-    sent_from = r.stopped_at;
+    back_off(ctx, r, follow, view);
     ctx.progress(stage, number, of, "replanning around " + r.obstacle);
   }
   why = "blocked " + std::to_string(kMaxReplans + 1) + " times on the way";

@@ -97,9 +97,6 @@ TEST(Mission, ScannerFailuresAreRetriedThenTheViewIsSkipped) {
 }
 
 TEST(Mission, ABlockedPathIsReplannedAroundTheObstacle) {
-  // Known defect (issue 9 stays open): after a block the replanned path starts towards
-  // the same vehicle again and the robot stays blocked until the view is skipped.
-  GTEST_SKIP() << "block=N recovery: the robot stays blocked after replanning (issue 9, open)";
   TempDir dir;
   Engine engine({.threads = 2});
   MissionRequest req = small_request(dir.file("out"));

@@ -1,0 +1,144 @@
+// What the robot learns when an unmapped obstacle blocks its path: it looks at it with a
+// coarse sweep of its scanner and puts the obstacle's footprint (the convex hull of the
+// returns at body height connected to the point that blocked it, grown by the stopping
+// distance) on the map, so that the replanned path keeps clear of all of it, not only of
+// the point it touched.
+#include "mission_obstacle.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <unordered_map>
+
+#include "mission_localize.hpp"
+
+namespace vantage::jobs::mission {
+
+namespace {
+
+constexpr double kSenseRange = 10.0;    ///< metres: how far the look reaches
+constexpr double kLinkDistance = 0.6;   ///< metres: returns closer than this are one object
+constexpr double kMapMargin = 0.1;      ///< metres: returns this near the map's boundary are mapped already
+constexpr double kFallbackHalf = 1.5;   ///< metres: the square put down when the look sees nothing
+
+double cross(const Point2& o, const Point2& a, const Point2& b) {
+  return (a.x() - o.x()) * (b.y() - o.y()) - (a.y() - o.y()) * (b.x() - o.x());
+}
+
+/// The returns of one cluster: those linked (within kLinkDistance, in the plane) to the
+/// return nearest `seed`. Grid hashing keeps it linear in the number of returns.
+std::vector<Point2> cluster_around(const std::vector<Point2>& pts, const Point2& seed) {
+  if (pts.empty()) return {};
+  auto key = [](const Point2& p) {
+    const auto ix = static_cast<std::int64_t>(std::floor(p.x() / kLinkDistance));
+    const auto iy = static_cast<std::int64_t>(std::floor(p.y() / kLinkDistance));
+    return (ix << 32) ^ (iy & 0xffffffff);
+  };
+  std::unordered_map<std::int64_t, std::vector<std::size_t>> cells;
+  for (std::size_t i = 0; i < pts.size(); ++i) cells[key(pts[i])].push_back(i);
+  std::size_t first = 0;
+  for (std::size_t i = 1; i < pts.size(); ++i)
+    if ((pts[i] - seed).squaredNorm() < (pts[first] - seed).squaredNorm()) first = i;
+  if ((pts[first] - seed).norm() > 2 * kLinkDistance) return {};
+  std::vector<char> taken(pts.size(), 0);
+  std::vector<std::size_t> todo{first};
+  taken[first] = 1;
+  std::vector<Point2> out;
+  while (!todo.empty()) {
+    const Point2 p = pts[todo.back()];
+    todo.pop_back();
+    out.push_back(p);
+    for (int dx = -1; dx <= 1; ++dx)
+      for (int dy = -1; dy <= 1; ++dy) {
+        const auto it = cells.find(key(p + Point2(dx * kLinkDistance, dy * kLinkDistance)));
+        if (it == cells.end()) continue;
+        for (std::size_t j : it->second)
+          if (!taken[j] && (pts[j] - p).norm() <= kLinkDistance) {
+            taken[j] = 1;
+            todo.push_back(j);
+          }
+      }
+  }
+  return out;
+}
+
+}  // namespace
+
+Ring2 convex_hull(std::vector<Point2> pts) {
+  std::sort(pts.begin(), pts.end(), [](const Point2& a, const Point2& b) {
+    return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y());
+  });
+  pts.erase(std::unique(pts.begin(), pts.end()), pts.end());
+  if (pts.size() < 3) return pts;
+  Ring2 hull(2 * pts.size());
+  std::size_t k = 0;
+  for (std::size_t i = 0; i < pts.size(); ++i) {  // lower chain
+    while (k >= 2 && cross(hull[k - 2], hull[k - 1], pts[i]) <= 0) --k;
+    hull[k++] = pts[i];
+  }
+  for (std::size_t i = pts.size() - 1, lower = k + 1; i-- > 0;) {  // upper chain
+    while (k >= lower && cross(hull[k - 2], hull[k - 1], pts[i]) <= 0) --k;
+    hull[k++] = pts[i];
+  }
+  hull.resize(k - 1);  // the last point repeats the first
+  return hull;
+}
+
+Ring2 grow_convex(const Ring2& hull, double margin) {
+  // The Minkowski sum with a regular octagon circumscribing the disc of radius `margin`.
+  std::vector<Point2> pts;
+  const double r = margin / std::cos(M_PI / 8);
+  for (const Point2& p : hull)
+    for (int k = 0; k < 8; ++k) pts.push_back(p + r * Point2(std::cos(k * M_PI / 4 + M_PI / 8), std::sin(k * M_PI / 4 + M_PI / 8)));
+  return convex_hull(std::move(pts));
+}
+
+SensedObstacle sense_obstacle(Context& ctx, const hw::FollowResult& blocked) {
+  const hw::SimConfig& cfg = ctx.sim->config();
+  const Point2 dir = (blocked.obstacle_at - blocked.stopped_at).normalized();
+  const double margin = cfg.safety + 0.25;  // a path at the robot's radius from it stops short of nothing
+  SensedObstacle out;
+  std::vector<Point2> low;  // returns at body height, in the world frame of the estimate
+  try {
+    hw::ScanSettings look;
+    look.h_resolution = look.v_resolution = 1.0 * M_PI / 180;
+    look.v_min = -35 * M_PI / 180;
+    look.v_max = 10 * M_PI / 180;
+    look.max_range = kSenseRange;
+    look.max_grazing = 89 * M_PI / 180;
+    look.intensity = false;
+    look.duration = 2.0;
+    const hw::ScanResult scan = ctx.sim->scanner().scan(look);
+    const Pose T = ctx.localizer->scan_pose().T_world_scan;
+    const double ground = T.translation().z() - cfg.scanner_height;
+    for (std::size_t i = 0; i < scan.cloud.size(); ++i) {
+      const Eigen::Vector3d p = T * scan.cloud.point(i).cast<double>();
+      const double h = p.z() - ground;
+      if (h < cfg.clearance + 0.05 || h > cfg.body_height) continue;
+      const Point2 q = p.head<2>();
+      // Returns on what the map already shows (buildings, mapped obstacles) are not news.
+      if (!ctx.roadmap->in_free_space(q) || ctx.roadmap->clearance(q) < kMapMargin) continue;
+      low.push_back(q);
+    }
+    out.returns = low.size();
+  } catch (const hw::DeviceError& e) {
+    out.note = std::string("look failed (") + e.what() + ")";
+  }
+  // The point that blocked is where the robot believes it was, plus what it measured.
+  const auto est = ctx.localizer->estimate();
+  const Point2 shift = Point2(est.x, est.y) - blocked.stopped_at;
+  const Point2 touched = blocked.obstacle_at + shift;
+  std::vector<Point2> cluster = cluster_around(low, touched);
+  cluster.push_back(touched);
+  out.cluster = cluster.size() - 1;
+  if (out.cluster >= 3) {
+    out.outline = grow_convex(convex_hull(std::move(cluster)), margin);
+  } else {
+    const Point2 c = touched + dir * (kFallbackHalf - 0.25);
+    const double h = kFallbackHalf + margin;
+    out.outline = {c + Point2(-h, -h), c + Point2(h, -h), c + Point2(h, h), c + Point2(-h, h)};
+    if (out.note.empty()) out.note = "nothing seen at body height; a square put down";
+  }
+  return out;
+}
+
+}  // namespace vantage::jobs::mission

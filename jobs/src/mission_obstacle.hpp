@@ -1,0 +1,26 @@
+#pragma once
+// An unmapped obstacle that blocked the robot, as the robot sees it (mission_obstacle.cpp).
+#include <string>
+
+#include "mission_context.hpp"
+
+namespace vantage::jobs::mission {
+
+struct SensedObstacle {
+  Ring2 outline;            ///< footprint grown by the stopping distance, counter-clockwise
+  std::size_t returns = 0;  ///< returns of the look at body height, off the map
+  std::size_t cluster = 0;  ///< of those, the ones that make up the obstacle
+  std::string note;         ///< why a fallback square was used, else empty
+};
+
+/// Looks at what blocked the robot (a coarse sweep of its scanner, from where it stands)
+/// and returns the obstacle's footprint in the map frame of the pose estimate. When the
+/// look fails or sees nothing there, a square beyond the point that blocked it.
+SensedObstacle sense_obstacle(Context& ctx, const hw::FollowResult& blocked);
+
+/// Andrew's monotone chain: counter-clockwise, no repeated point, no collinear vertex.
+Ring2 convex_hull(std::vector<Point2> pts);
+/// A convex ring grown outwards by at least `margin` everywhere.
+Ring2 grow_convex(const Ring2& hull, double margin);
+
+}  // namespace vantage::jobs::mission
