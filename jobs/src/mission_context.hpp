@@ -13,6 +13,7 @@
 #include "vantage/jobs/mission.hpp"
 #include "vantage/mapping/voxel_grid.hpp"
 #include "vantage/planning/planning_scene.hpp"
+#include "vantage/planning/view_planner.hpp"
 #include "vantage/planning/roadmap.hpp"
 #include "vantage/storage/scan_store.hpp"
 
@@ -83,5 +84,7 @@ void save_checkpoint(Context& ctx);
 /// Loads the site, builds the scene (with injected obstacles), the robot and the store;
 /// plans stage 1 or restores the state from the checkpoint.
 void set_up(Context& ctx);
+/// Stage 1's view planning settings (also the baseline's, less its improvements).
+planning::InitialViewConfig stage1_view_config(const MissionRequest& request);
 
 }  // namespace vantage::jobs::mission

@@ -5,9 +5,12 @@
 #include <chrono>
 #include <cmath>
 
+#include "mission_baseline.hpp"
+#include "mission_batch.hpp"
 #include "mission_localize.hpp"
 #include "mission_model.hpp"
 #include "vantage/hw/pose_error.hpp"
+#include "vantage/hw/surface_distance.hpp"
 #include "vantage/jobs/mission_report.hpp"
 #include "vantage/mapping/tsdf.hpp"
 #include "vantage/storage/atomic_file.hpp"
@@ -48,21 +51,35 @@ json mesh_and_cloud(Context& ctx) {
   }
   const mapping::Mesh mesh = tsdf.extract_mesh();
   mapping::write_mesh_ply(ctx.paths.mesh, mesh);
+  // Against the simulator's true surfaces, area-weighted over the triangles.
+  const hw::SurfaceDistance truth(*ctx.scene);
+  const hw::SurfaceError err = hw::mesh_surface_error(truth, mesh.vertices, mesh.triangles);
   write_points(ctx.paths.cloud, ctx.model->merged_cloud());
   return {{"mesh", "model.ply"}, {"points", "cloud.ply"}, {"vertices", mesh.vertices.size()},
           {"triangles", mesh.triangles.size()}, {"cloud_points", ctx.model->merged_cloud().size()},
-          {"voxel_m", kMeshVoxel}, {"error_mean_m", nullptr}, {"error_p95_m", nullptr}};
+          {"voxel_m", kMeshVoxel}, {"error_mean_m", err.mean}, {"error_p95_m", err.p95}};
 }
 
 }  // namespace
 
 void deliver(Context& ctx) {
   const auto t0 = std::chrono::steady_clock::now();
+  ctx.progress(0, 0, 0, "registering all scans (pose graph)");
+  const json batch = register_all_scans(ctx);
+  ctx.state.add_time("batch registration", seconds_since(t0));
+  const auto t1 = std::chrono::steady_clock::now();
   ctx.progress(0, 0, 0, "merging the model");
   ctx.model->voxels().save(ctx.paths.voxels);
   json model;
   ctx.engine.execute([&] { model = mesh_and_cloud(ctx); });
-  ctx.state.add_time("model", seconds_since(t0));
+  model["batch_registration"] = batch;
+  ctx.state.add_time("model", seconds_since(t1));
+  json baseline = nullptr;
+  if (ctx.request.compare_baseline) {
+    const auto t2 = std::chrono::steady_clock::now();
+    baseline = compare_baseline(ctx);
+    ctx.state.add_time("baseline", seconds_since(t2));
+  }
   ctx.state.phase = "done";
   {
     ScanStore::Transaction tx(*ctx.store);
@@ -70,6 +87,7 @@ void deliver(Context& ctx) {
     ctx.state.filter = ctx.localizer->save();
     ctx.store->put_checkpoint(kCheckpointKey, to_json(ctx.state).dump());
     ctx.store->put_checkpoint("mission_model", model.dump());
+    ctx.store->put_checkpoint("mission_baseline", baseline.dump());
     tx.commit();
   }
   const std::string summary = summary_json(ctx).dump(2);
@@ -97,8 +115,9 @@ json summary_json(const Context& ctx) {
   for (const auto& o : s.obstacles) obstacles.push_back(obstacle_json(o));
   const hw::PoseErrorStats e = hw::summarize_pose_errors(errors);
   const auto& cov = ctx.model->facade_coverage();
-  json model = nullptr;
+  json model = nullptr, baseline = nullptr;
   if (const auto m = ctx.store->checkpoint("mission_model")) model = json::parse(*m);
+  if (const auto b = ctx.store->checkpoint("mission_baseline")) baseline = json::parse(*b);
   double total = 0;
   for (const auto& [k, t] : s.times.items()) total += t.get<double>();
   json times = s.times;
@@ -118,6 +137,7 @@ json summary_json(const Context& ctx) {
           {"obstacles_added", obstacles},
           {"coverage",
            {{"surface", cov.covered_fraction()},
+            {"surface_true_poses", ctx.model->coverage_at_truth() ? json(*ctx.model->coverage_at_truth()) : json(nullptr)},
             {"stage1", s.stage1_coverage >= 0 ? json(s.stage1_coverage) : json(nullptr)},
             {"patch_m", 0.25}, {"tolerance_m", 0.05}, {"facade_area_m2", cov.facade_area()}}},
           {"model", model},
@@ -130,7 +150,7 @@ json summary_json(const Context& ctx) {
           {"faults", s.faults},
           {"outputs", {{"store", "site.vantage"}, {"voxels", "voxels.vdb"}, {"mesh", "model.ply"},
                        {"points", "cloud.ply"}, {"report", "report.html"}, {"summary", "summary.json"}}},
-          {"baseline", nullptr}};
+          {"baseline", baseline}};
 }
 
 }  // namespace vantage::jobs::mission

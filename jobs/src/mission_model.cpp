@@ -25,6 +25,7 @@ namespace {
 
 constexpr double kModelCell = 0.08;  ///< metres: thinning of the registration model
 constexpr double kNbvRange = 60.0;   ///< metres: stage 2 counts what lies this near
+constexpr double kCandidateSpacing = 2.0;  ///< metres between stage-2 candidate views
 
 std::uint64_t cell_key(const Eigen::Vector3d& p) {
   auto c = [](double v) { return static_cast<std::uint64_t>(static_cast<std::int64_t>(std::floor(v / kModelCell)) + (1 << 20)) & 0x1FFFFF; };
@@ -91,6 +92,7 @@ struct ModelBuilder::Impl {
   /// did not resolve: open sky, or surfaces beyond the grazing limit. No scan will, so
   /// they are taken as resolved (seen-empty) by later decisions.
   mapping::VoxelGrid given_up;
+  std::optional<double> coverage_at_truth;  ///< set by rebuild()
 
   explicit Impl(Context& c)
       : ctx(c), voxels(c.request.voxel_size), coverage(*c.scene), given_up(c.request.voxel_size) {}
@@ -204,6 +206,26 @@ ModelBuilder::~ModelBuilder() = default;
 
 void ModelBuilder::record_truth(std::int64_t id, const Pose& T_world_scan) { impl_->truth[id] = T_world_scan; }
 
+std::optional<Pose> ModelBuilder::truth(std::int64_t id) const {
+  const auto it = impl_->truth.find(id);
+  return it == impl_->truth.end() ? std::nullopt : std::optional<Pose>(it->second);
+}
+
+void ModelBuilder::rebuild(const std::vector<std::int64_t>& ids, const std::vector<const PointCloud*>& clouds,
+                           const std::vector<Pose>& poses) {
+  Impl& m = *impl_;
+  hw::FacadeCoverage at_truth(*m.ctx.scene);
+  for (std::size_t i = 0; i < clouds.size() && i < ids.size(); ++i)
+    if (const auto t = truth(ids[i])) at_truth.add(*clouds[i], *t);
+  m.coverage_at_truth = at_truth.covered_fraction();
+  m.voxels = mapping::VoxelGrid(m.voxels.voxel_size());
+  m.coverage.reset();
+  m.model = PointCloud{};
+  m.cells.clear();
+  m.positions.clear();
+  for (std::size_t i = 0; i < clouds.size() && i < poses.size(); ++i) m.integrate(*clouds[i], poses[i], true);
+}
+
 ScanOutcome ModelBuilder::process(std::int64_t id) {
   Impl& m = *impl_;
   ScanStore& store = *m.ctx.store;
@@ -264,7 +286,7 @@ NbvChoice ModelBuilder::next_best_view(const Point2& from, int step) {
   int layer = 0;
   const mapping::DenseVolume volume = m.decision_volume(layer);
   const double vs = volume.voxel_size;
-  const int cstep = std::max(1, static_cast<int>(std::lround(1.0 / vs)));  // 1 m apart
+  const int cstep = std::max(1, static_cast<int>(std::lround(kCandidateSpacing / vs)));
   std::vector<mapping::Index3> candidates =
       planning::nbv_candidates(*m.ctx.planning_scene, volume, layer, cstep);
   // Views already given up (unreachable, scanner failures) are not proposed again.
@@ -290,6 +312,7 @@ NbvChoice ModelBuilder::next_best_view(const Point2& from, int step) {
 }
 
 double ModelBuilder::coverage() const { return impl_->coverage.covered_fraction(); }
+std::optional<double> ModelBuilder::coverage_at_truth() const { return impl_->coverage_at_truth; }
 const PointCloud& ModelBuilder::merged_cloud() const { return impl_->model; }
 const hw::FacadeCoverage& ModelBuilder::facade_coverage() const { return impl_->coverage; }
 mapping::VoxelGrid& ModelBuilder::voxels() { return impl_->voxels; }

@@ -44,11 +44,19 @@ class ModelBuilder {
   ScanOutcome process(std::int64_t id);
   /// The simulator's true pose of scan `id` (for the quality figures only).
   void record_truth(std::int64_t id, const Pose& T_world_scan);
+  std::optional<Pose> truth(std::int64_t id) const;
+  /// Rebuilds the voxel grid, the facade coverage and the merged cloud from these scans
+  /// (scanner frame) at these poses, in order (after the final pose graph), and the
+  /// coverage the same scans give at their true poses.
+  void rebuild(const std::vector<std::int64_t>& ids, const std::vector<const PointCloud*>& clouds,
+               const std::vector<Pose>& poses);
   /// The next-best view from the voxel grid, from the robot's position; writes the
   /// seed's Fig. 14 as nbv/step-NN.png.
   NbvChoice next_best_view(const Point2& from, int step);
 
   double coverage() const;
+  /// Coverage of the scans at their true poses (what registration errors cost); after rebuild().
+  std::optional<double> coverage_at_truth() const;
   /// The registered scans merged in the world frame, one point per 8 cm cell.
   const PointCloud& merged_cloud() const;
   const hw::FacadeCoverage& facade_coverage() const;

@@ -9,7 +9,6 @@
 #include "mission_localize.hpp"
 #include "mission_model.hpp"
 #include "vantage/engine/error.hpp"
-#include "vantage/hw/pose_error.hpp"
 
 namespace vantage::jobs::mission {
 
@@ -32,11 +31,6 @@ ViewRecord* view_of_scan(MissionState& state, std::int64_t id) {
   for (auto& v : state.views)
     if (v.scan_id == id) return &v;
   return nullptr;
-}
-
-nlohmann::json pose_error_json(const Pose& truth, const Pose& estimate) {
-  const hw::PoseError e = hw::pose_error(truth, estimate);
-  return {{"translation_m", e.translation}, {"rotation_deg", e.rotation_deg()}};
 }
 
 /// Applies what processing the scans gave: the view records, the registration as a pose

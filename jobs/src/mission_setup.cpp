@@ -93,15 +93,24 @@ std::string request_key(const MissionRequest& r) {
   return k.str();
 }
 
+}  // namespace
+
+planning::InitialViewConfig stage1_view_config(const MissionRequest& request) {
+  planning::InitialViewConfig cfg;
+  cfg.samples = static_cast<std::size_t>(request.samples);
+  cfg.seed = request.seed;
+  cfg.scanner.max_range = std::min(request.scan.max_range, kPlannerRange);
+  cfg.scanner.min_range = request.scan.min_range;
+  cfg.robot_radius = hw::SimConfig{}.robot_radius;
+  return cfg;
+}
+
+namespace {
+
 /// Stage 1's plan: the initial views (seed 4.1) ordered as a tour (seed 4.2.3).
 void plan_stage1(Context& ctx) {
   const auto t0 = std::chrono::steady_clock::now();
-  planning::InitialViewConfig cfg;
-  cfg.samples = static_cast<std::size_t>(ctx.request.samples);
-  cfg.seed = ctx.request.seed;
-  cfg.scanner.max_range = std::min(ctx.request.scan.max_range, kPlannerRange);
-  cfg.scanner.min_range = ctx.request.scan.min_range;
-  cfg.robot_radius = hw::SimConfig{}.robot_radius;
+  const planning::InitialViewConfig cfg = stage1_view_config(ctx.request);
   planning::InitialViewResult plan;
   ctx.engine.execute([&] { plan = planning::plan_initial_views(ctx.map, cfg); });
   std::vector<Point2> views;

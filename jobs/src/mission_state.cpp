@@ -1,5 +1,6 @@
 // The mission state as JSON. Doubles are written by nlohmann's shortest round-trip
 // form, so a state read back is bit-identical: a resumed simulation continues exactly.
+#include "vantage/hw/pose_error.hpp"
 #include "mission_state.hpp"
 
 #include "vantage/engine/error.hpp"
@@ -135,6 +136,11 @@ double AddedObstacle::radius() const {
   double r = 0;
   for (const Point2& p : outline) r = std::max(r, (p - c).norm());
   return r;
+}
+
+json pose_error_json(const Pose& truth, const Pose& estimate) {
+  const hw::PoseError e = hw::pose_error(truth, estimate);
+  return {{"translation_m", e.translation}, {"rotation_deg", e.rotation_deg()}};
 }
 
 json obstacle_json(const AddedObstacle& o) {

@@ -94,5 +94,7 @@ nlohmann::json path_json(const PathRecord& p);
 nlohmann::json point_json(const Point2& p);
 /// {"at": centre, "radius", "outline": [[x, y], ...], "what"[, "note"]}
 nlohmann::json obstacle_json(const AddedObstacle& o);
+/// {"translation_m", "rotation_deg"} of `estimate` against `truth`.
+nlohmann::json pose_error_json(const Pose& truth, const Pose& estimate);
 
 }  // namespace vantage::jobs::mission

@@ -5,6 +5,10 @@
 
 #include <filesystem>
 #include <fstream>
+#include <random>
+#include <set>
+
+#include <sys/wait.h>
 
 #include "test_support.hpp"
 #include "vantage/engine/error.hpp"
@@ -55,7 +59,9 @@ std::vector<std::string> view_list(const json& summary) {
 TEST(Mission, RunsBothStagesAndDeliversEveryOutput) {
   TempDir dir;
   Engine engine({.threads = 2});
-  const MissionResult r = run_mission(engine, small_request(dir.file("out")));
+  MissionRequest req = small_request(dir.file("out"));
+  req.compare_baseline = true;
+  const MissionResult r = run_mission(engine, req);
   ASSERT_TRUE(r.finished) << r.stop_reason;
   EXPECT_GT(r.stage1_views, 2);
   for (const char* f : {"site.vantage", "voxels.vdb", "model.ply", "cloud.ply", "summary.json", "report.html"})
@@ -77,6 +83,16 @@ TEST(Mission, RunsBothStagesAndDeliversEveryOutput) {
   // Registered poses are close to the truth (metres, degrees).
   EXPECT_LT(s.at("pose_errors").at("mean_translation_m").get<double>(), 0.1);
   EXPECT_LT(s.at("pose_errors").at("mean_rotation_deg").get<double>(), 0.5);
+  // The mesh against the true surfaces (the seed's goal: centimetres).
+  EXPECT_LT(s.at("model").at("error_mean_m").get<double>(), 0.03);
+  EXPECT_GT(s.at("model").at("batch_registration").at("edges").get<int>(), 0);
+  // The baselines of the same run: stage 1 alone covers less than both stages.
+  const json& b = s.at("baseline");
+  EXPECT_LT(b.at("stage1_only").at("coverage").get<double>(), s.at("coverage").at("surface").get<double>());
+  EXPECT_EQ(b.at("stage1_only").at("views").get<int>(), r.stage1_views);
+  EXPECT_GT(b.at("seed_method").at("views").get<int>(), 0);
+  EXPECT_GT(b.at("seed_method").at("coverage").get<double>(), 0.3);
+  EXPECT_GT(b.at("seed_method").at("distance_m").get<double>(), 0);
   // Stage-2 steps have their Fig. 14.
   for (const auto& v : s.at("views"))
     if (v.at("stage") == 2) EXPECT_TRUE(fs::exists(dir.file("out/") + v.at("nbv").at("figure").get<std::string>()));
@@ -117,12 +133,22 @@ TEST(Mission, AGpsDropoutIsRiddenOutOnOdometryAndRegistration) {
   TempDir dir;
   Engine engine({.threads = 2});
   MissionRequest req = small_request(dir.file("out"));
-  req.inject = "gps-off=all";
-  req.max_views = 6;
+  req.inject = "gps-off=100:500";  // robot seconds: most of stage 1
+  req.max_views = 10;
   const MissionResult r = run_mission(engine, req);
   ASSERT_TRUE(r.finished);
   const json s = json::parse(r.summary_json);
-  EXPECT_LT(s.at("pose_errors").at("mean_translation_m").get<double>(), 0.2);
+  // On odometry alone the scans' initial poses drift by decimetres; registered, they
+  // come back to centimetres.
+  int drifted = 0;
+  for (const auto& v : s.at("views")) {
+    if (v.at("status") != "scanned" || !v.at("pose_error").is_object()) continue;
+    if (v.at("pose_error_initial").at("translation_m").get<double>() < 0.3) continue;
+    ++drifted;
+    EXPECT_LT(v.at("pose_error").at("translation_m").get<double>(), 0.1) << v.dump();
+  }
+  EXPECT_GE(drifted, 2);
+  EXPECT_LT(s.at("pose_errors").at("mean_translation_m").get<double>(), 0.1);
 }
 
 TEST(Mission, BadRequestsAndFoldersAreBadInputAndTouchNothing) {
@@ -166,6 +192,48 @@ TEST(MissionCli, AFolderWithAMissionNeedsResumeAndAResumeNeedsTheSameSeed) {
   const auto done = test::run_vantage("mission " + common + " --seed 3 --resume --json");
   EXPECT_EQ(done.exit_code, 0) << done.err;
   EXPECT_TRUE(json::parse(done.out).at("finished").get<bool>());
+}
+
+TEST(MissionCli, KilledAtRandomPointsResumesToTheSameViewsWithNoScanLostOrTakenTwice) {
+  TempDir dir;
+  const std::string common = site() + " --seed 3 --voxel 1 --samples 300 --scan-resolution 0.6 --max-views 10";
+  const auto whole = test::run_vantage("mission " + common + " -o " + dir.file("whole") + " --json");
+  ASSERT_EQ(whole.exit_code, 0) << whole.err;
+  const json expected = json::parse(whole.out);
+  const double wall = expected.at("time_s").at("total").get<double>();
+
+  // SIGKILL after a random share of the uninterrupted run's time, then --resume, again
+  // and again until a run finishes (each run at least gets past its set-up).
+  std::mt19937 rng(20261213);
+  std::uniform_real_distribution<double> share(0.05, 0.6);
+  int kills = 0;
+  bool finished = false;
+  for (int round = 0; round < 12 && !finished; ++round) {
+    const bool first = round == 0;
+    const std::string args = "mission " + common + " -o " + dir.file("killed") + (first ? "" : " --resume");
+    const double after = round < 8 ? std::max(0.3, share(rng) * wall) : 600.0;
+    char cmd[64];
+    std::snprintf(cmd, sizeof cmd, "timeout -s KILL %.2f ", after);
+    const int status = std::system((std::string(cmd) + "'" + VANTAGE_CLI_PATH + "' " + args + " >/dev/null 2>&1").c_str());
+    const int code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    if (code == 137) {
+      ++kills;
+      continue;
+    }
+    ASSERT_EQ(code, 0) << "round " << round << ": " << args;
+    finished = true;
+  }
+  ASSERT_TRUE(finished);
+  EXPECT_GE(kills, 1);
+  const json got = read_json(dir.file("killed/summary.json"));
+  EXPECT_EQ(view_list(got), view_list(expected));
+  // Every scanned view has exactly one scan in the store, and no scan is there twice.
+  ScanStore store(dir.file("killed/site.vantage"), StoreOptions{.read_only = true});
+  std::set<std::string> names;
+  for (const ScanInfo& s : store.scans()) EXPECT_TRUE(names.insert(s.meta.name).second) << s.meta.name;
+  int scanned = 0;
+  for (const auto& v : got.at("views")) scanned += v.at("status") == "scanned";
+  EXPECT_EQ(static_cast<int>(store.scans().size()), scanned);
 }
 
 }  // namespace

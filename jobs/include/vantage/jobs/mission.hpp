@@ -42,7 +42,7 @@ struct MissionRequest {
   int max_views = 0;          ///< both stages together; 0 = no limit
   double max_distance = 0;    ///< metres driven; 0 = no limit
   double time_limit = 0;      ///< wall-clock seconds; 0 = no limit
-  double voxel_size = 0.5;    ///< metres, the voxel model of stage 2
+  double voxel_size = 1.0;    ///< metres, the voxel model of stage 2 (the seed's)
   bool resume = false;        ///< continue the mission in out_dir
   /// Faults: scanner-fail=P, scanner-timeout=P, gps-off=A:B[;C:D]|all (robot seconds),
   /// block=N (an unmapped obstacle on each of the first N legs of the tour).

@@ -1,0 +1,89 @@
+// What the mission is compared with (issue: "stage 1 alone and the seed's method as
+// written, in the same run"). Coverage is measured as for the mission itself: the share
+// of the true facade area within 5 cm of an acquired point (hw/facade_coverage.hpp).
+#include "mission_baseline.hpp"
+
+#include <chrono>
+
+#include "mission_model.hpp"
+#include "vantage/hw/facade_coverage.hpp"
+#include "vantage/planning/tour.hpp"
+
+namespace vantage::jobs::mission {
+
+namespace {
+
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+void final_pose(const ScanInfo& s, Pose& out) {
+  out = s.registration.status == RegistrationStatus::registered && s.T_world_scan_registered
+            ? *s.T_world_scan_registered
+            : s.meta.T_world_scan;
+}
+
+nlohmann::json stage1_only(Context& ctx) {
+  hw::FacadeCoverage coverage(*ctx.scene), at_truth(*ctx.scene);
+  int views = 0;
+  for (const ScanInfo& s : ctx.store->scans()) {
+    if (s.meta.name.rfind("stage1-", 0) != 0) continue;
+    Pose T;
+    final_pose(s, T);
+    const PointCloud cloud = ctx.store->read_scan(s.id);
+    coverage.add(cloud, T);
+    if (const auto truth = ctx.model->truth(s.id)) at_truth.add(cloud, *truth);
+    ++views;
+  }
+  double distance = 0;
+  for (const auto& v : ctx.state.views)
+    if (v.stage == 1) distance += v.distance_m;
+  return {{"views", views}, {"coverage", coverage.covered_fraction()},
+          {"coverage_true_poses", at_truth.covered_fraction()}, {"distance_m", distance},
+          {"time_s", ctx.state.times.value("stage1", 0.0) + ctx.state.times.value("plan", 0.0)}};
+}
+
+nlohmann::json seed_method(Context& ctx) {
+  const auto t0 = std::chrono::steady_clock::now();
+  planning::InitialViewConfig cfg = stage1_view_config(ctx.request);
+  cfg.targeted_rounds = 0;
+  cfg.improve = false;
+  const planning::InitialViewResult plan = planning::plan_initial_views(ctx.site.map, cfg);
+  std::vector<Point2> views;
+  for (const auto& v : plan.views) views.push_back(v.position);
+  if (views.empty()) return {{"views", 0}, {"coverage", 0.0}, {"distance_m", 0.0}, {"time_s", seconds_since(t0)}};
+  const planning::Roadmap roadmap =
+      planning::Roadmap::build(ctx.site.map, {.robot_radius = ctx.sim->config().robot_radius});
+  const planning::TourResult tour = planning::plan_tour(roadmap, views.front(), views, {});
+  hw::FacadeCoverage coverage(*ctx.scene);
+  hw::SimConfig sim_cfg = ctx.sim->config();
+  sim_cfg.faults = {};
+  std::size_t scanned = 0;
+  for (std::size_t i : tour.order) {
+    hw::Simulator sim(ctx.scene, sim_cfg, views[i].x(), views[i].y(), 0.0);
+    const hw::ScanResult scan = sim.scanner().scan(ctx.request.scan);
+    coverage.add(scan.cloud, sim.true_scanner_pose());
+    ++scanned;
+    if (ctx.cancelled()) break;
+  }
+  return {{"views", scanned},
+          {"coverage", coverage.covered_fraction()},
+          {"distance_m", tour.nearest_neighbour_length_m},  // the greedy tour's
+          {"samples", cfg.samples},
+          {"coverage_true_poses", coverage.covered_fraction()},
+          {"poses", "true (planned positions)"},
+          {"time_s", seconds_since(t0)}};
+}
+
+}  // namespace
+
+nlohmann::json compare_baseline(Context& ctx) {
+  nlohmann::json out;
+  ctx.progress(0, 0, 0, "baseline: stage 1 alone");
+  ctx.engine.execute([&] { out["stage1_only"] = stage1_only(ctx); });
+  ctx.progress(0, 0, 0, "baseline: the seed's method");
+  ctx.engine.execute([&] { out["seed_method"] = seed_method(ctx); });
+  return out;
+}
+
+}  // namespace vantage::jobs::mission

@@ -1,0 +1,69 @@
+// The mission's last registration: after the last scan, all of them in one pose graph.
+// Registering each scan against the scans before it (mission_model.cpp) is what the
+// robot needs while it drives; the graph over all scans, with every overlap as an edge
+// and the GPS-fused poses as priors, spreads the errors over the whole site instead of
+// inheriting the first scans' (seed section 6: "a registration component is needed").
+#include "mission_batch.hpp"
+
+#include <chrono>
+
+#include "mission_model.hpp"
+#include "vantage/registration/batch.hpp"
+
+namespace vantage::jobs::mission {
+
+nlohmann::json register_all_scans(Context& ctx) {
+  const auto t0 = std::chrono::steady_clock::now();
+  ScanStore& store = *ctx.store;
+  std::vector<registration::ScanInput> scans;
+  for (const ScanInfo& info : store.scans()) {
+    registration::ScanInput in;
+    in.id = info.id;
+    in.points = store.read_scan(info.id);
+    in.T_world_scan = info.meta.T_world_scan;
+    in.covariance = info.meta.covariance;
+    scans.push_back(std::move(in));
+  }
+  nlohmann::json out = {{"scans", scans.size()}};
+  registration::BatchResult b;
+  if (scans.size() >= 2) ctx.engine.execute([&] { b = registration::register_batch(scans, {}); });
+  std::vector<std::int64_t> ids;
+  std::vector<const PointCloud*> clouds;
+  std::vector<Pose> poses;
+  std::size_t registered = 0;
+  {
+    ScanStore::Transaction tx(store);
+    for (std::size_t i = 0; i < scans.size(); ++i) {
+      const ScanInfo info = store.scan(scans[i].id);
+      Pose pose = info.registration.status == RegistrationStatus::registered && info.T_world_scan_registered
+                      ? *info.T_world_scan_registered
+                      : info.meta.T_world_scan;
+      if (b.ok && b.quality[i].status == RegistrationStatus::registered) {
+        const RegistrationQuality& q = b.quality[i];
+        store.set_registration(scans[i].id, b.T_world_scan[i], q);
+        pose = b.T_world_scan[i];
+        ++registered;
+        for (auto& v : ctx.state.views) {
+          if (v.scan_id != scans[i].id) continue;
+          v.registration = {{"status", "registered"}, {"rmse", q.rmse},
+                            {"inlier_fraction", q.inlier_fraction}, {"note", q.note}};
+          if (const auto truth = ctx.model->truth(v.scan_id)) v.pose_error = pose_error_json(*truth, pose);
+        }
+      }
+      ids.push_back(scans[i].id);
+      clouds.push_back(&scans[i].points);
+      poses.push_back(pose);
+    }
+    tx.commit();
+  }
+  ctx.engine.execute([&] { ctx.model->rebuild(ids, clouds, poses); });
+  out["registered"] = registered;
+  out["pairs"] = b.pairs.size();
+  out["edges"] = b.edges;
+  out["solved"] = b.ok;
+  out["note"] = b.message;
+  out["time_s"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return out;
+}
+
+}  // namespace vantage::jobs::mission
