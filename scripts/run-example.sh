@@ -1,22 +1,20 @@
 #!/usr/bin/env bash
 # The main job on the bundled example site, with all of the set-up it needs: installs
-# packages and builds (scripts/build.sh), then runs stage 1 of the mission on
-# examples/quad: plans the initial views from the 2-D map and orders them as a tour
-# along the generalized-Voronoi roadmap. Writes out/<site>/: views.geojson, views.svg,
-# tour.geojson, tour.svg, roadmap.svg, views.json and tour.json (the --json summaries).
-# SITE=examples/campus runs it on the 368-building campus, SITE=examples/hallway on the
-# seed's hallway test region.
+# packages and builds (scripts/build.sh), then runs the whole mission on examples/quad
+# with the simulated robot: stage 1 (initial views from the 2-D map, their tour, drive,
+# scan, register, integrate), stage 2 (next-best views from the voxel model), the final
+# pose graph, the merged mesh and cloud, and the comparison with stage 1 alone and with
+# the seed's method. Writes out/<site>/ afresh: site.vantage, voxels.vdb, model.ply,
+# cloud.ply, summary.json, report.html (open it in a browser) and nbv/step-NN.png.
+# SITE=examples/campus or SITE=examples/hallway picks another site; extra arguments go
+# to `vantage mission` (e.g. --max-views 80, --inject block=2).
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build="${VANTAGE_BUILD_DIR:-$root/build}"
 site="${SITE:-examples/quad}"
 "$root/scripts/build.sh"
 out="$root/out/$(basename "$site")"
-mkdir -p "$out"
-vantage="$build/cli/vantage"
-"$vantage" plan-views "$root/$site/site.geojson" --samples 1000 --seed 1 \
-  -o "$out/views.geojson" --svg "$out/views.svg" --json > "$out/views.json"
-"$vantage" tour "$root/$site/site.geojson" "$out/views.geojson" \
-  -o "$out/tour.geojson" --svg "$out/tour.svg" --roadmap-svg "$out/roadmap.svg" --json \
-  > "$out/tour.json"
-echo "wrote $out: views.geojson views.svg tour.geojson tour.svg roadmap.svg views.json tour.json" >&2
+rm -rf "$out"  # the script's own output folder: each run starts a new mission
+mkdir -p "$(dirname "$out")"
+"$build/cli/vantage" mission "$root/$site" -o "$out" --max-views 56 --compare-baseline "$@"
+echo "open $out/report.html" >&2

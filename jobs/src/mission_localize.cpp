@@ -48,10 +48,13 @@ loc::PoseEstimate Localizer::estimate() const { return filter_->estimate(); }
 
 loc::ScanPoseEstimate Localizer::scan_pose() const {
   // The map has no terrain: the ground is taken at z = 0, within the simulator's
-  // undulation (tens of centimetres); registration corrects z.
+  // undulation (tens of centimetres); registration corrects z. The scanner levels
+  // itself (a dual-axis compensator, as survey scanners have; the simulator's is exact),
+  // so roll and pitch are known to 1 mrad: with the ground seen only near the robot,
+  // ICP alone would let the scans tilt by a tenth of a degree.
   return loc::scan_pose(filter_->estimate(),
                         {.mount_height = robot_.scanner().mount_height(), .ground_z = 0,
-                         .z_sigma = 0.3});
+                         .z_sigma = 0.3, .roll_sigma = 1e-3, .pitch_sigma = 1e-3});
 }
 
 void Localizer::mark_scan(std::int64_t scan_id) {

@@ -188,10 +188,11 @@ struct ModelBuilder::Impl {
 ModelBuilder::ModelBuilder(Context& ctx) : impl_(std::make_unique<Impl>(ctx)) {
   // A resumed mission: the scans processed before the stop, in store order, with the
   // poses they were given then (their truth comes back with the simulator's state).
+  // Matched by time: the simulator also records the looks at obstacles (not stored).
   const auto& truth = ctx.sim->scan_truth();
-  std::size_t k = 0;
   for (const ScanInfo& info : ctx.store->scans()) {
-    if (k < truth.size()) impl_->truth[info.id] = truth[k++].T_world_scan;
+    for (const auto& t : truth)
+      if (std::abs(t.time - info.meta.acquired_at) < 1e-6) impl_->truth[info.id] = t.T_world_scan;
     const auto& pending = ctx.state.pending_registration;
     if (std::find(pending.begin(), pending.end(), info.id) != pending.end()) continue;
     const bool registered = info.registration.status == RegistrationStatus::registered;

@@ -19,7 +19,46 @@ void BatchConfig::validate() const {
   if (!(max_pair_distance > 0) || !std::isfinite(max_pair_distance))
     throw bad_input("BatchConfig.max_pair_distance must be > 0 metres, got " + std::to_string(max_pair_distance));
   if (max_neighbors < 1) throw bad_input("BatchConfig.max_neighbors must be >= 1, got " + std::to_string(max_neighbors));
+  if (!(prior_gate >= 0) || !std::isfinite(prior_gate))
+    throw bad_input("BatchConfig.prior_gate must be >= 0, got " + std::to_string(prior_gate));
 }
+
+namespace {
+
+PoseCovariance covariance_of(const ScanInput& s, const PoseGraphConfig& graph) {
+  if (s.covariance) return *s.covariance;
+  PoseCovariance c = PoseCovariance::Zero();
+  for (int k = 0; k < 6; ++k)
+    c(k, k) = std::pow(k < 3 ? graph.default_translation_sigma : graph.default_rotation_sigma, 2);
+  return c;
+}
+
+Eigen::Matrix3d skew(const Eigen::Vector3d& v) {
+  Eigen::Matrix3d m;
+  m << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
+  return m;
+}
+
+/// Squared Mahalanobis distance between the source pose ICP implies (target's initial
+/// pose times T_target_source) and the source's initial pose, in the store's convention
+/// (world translation, left rotation vector).
+double prior_disagreement(const ScanInput& target, const ScanInput& source, const Pose& T_target_source,
+                          const PoseGraphConfig& graph) {
+  using Vector6d = Eigen::Matrix<double, 6, 1>;
+  const Pose implied = target.T_world_scan * T_target_source;
+  Vector6d d;
+  d.head<3>() = implied.translation() - source.T_world_scan.translation();
+  const Eigen::AngleAxisd aa(implied.rotation() * source.T_world_scan.rotation().transpose());
+  d.tail<3>() = aa.angle() * aa.axis();
+  // A left rotation r of the target moves the implied source by r x (t_source - t_target).
+  Eigen::Matrix<double, 6, 6> J = Eigen::Matrix<double, 6, 6>::Identity();
+  J.block<3, 3>(0, 3) = -skew(implied.translation() - target.T_world_scan.translation());
+  Eigen::Matrix<double, 6, 6> S = J * covariance_of(target, graph) * J.transpose() + covariance_of(source, graph);
+  for (int k = 0; k < 6; ++k) S(k, k) += std::pow(k < 3 ? graph.edge_translation_floor : graph.edge_rotation_floor, 2);
+  return d.dot(S.ldlt().solve(d));
+}
+
+}  // namespace
 
 
 std::vector<ScanPair> candidate_pairs(const std::vector<Pose>& T, const std::vector<BoundingBox>& bbox,
@@ -93,10 +132,15 @@ BatchResult solve_batch(const std::vector<ScanInput>& scans, std::vector<PairRes
   std::vector<Stats> stats(scans.size());
   for (const auto& p : res.pairs) {
     if (p.target >= scans.size() || p.source >= scans.size()) throw bad_input("solve_batch: a pair names a scan that does not exist");
+    const bool consistent =
+        !p.icp.converged || config.prior_gate == 0 ||
+        prior_disagreement(scans[p.target], scans[p.source], p.icp.T_target_source, config.graph) <= config.prior_gate;
+    const bool accepted = p.icp.converged && consistent;
+    if (!consistent) ++res.rejected_by_priors;
     for (std::size_t s : {p.target, p.source}) {
       ++stats[s].tried;
-      if (!p.icp.converged) {
-        ++stats[s].failures[to_string(p.icp.status)];
+      if (!accepted) {
+        ++stats[s].failures[consistent ? to_string(p.icp.status) : "far from the initial poses"];
         continue;
       }
       ++stats[s].edges;
@@ -104,7 +148,7 @@ BatchResult solve_batch(const std::vector<ScanInput>& scans, std::vector<PairRes
       stats[s].rmse += p.icp.rmse;
       stats[s].inliers += p.icp.inlier_fraction;
     }
-    if (p.icp.converged) edges.push_back({p.target, p.source, p.icp.T_target_source, p.icp.information});
+    if (accepted) edges.push_back({p.target, p.source, p.icp.T_target_source, p.icp.information});
   }
   res.edges = edges.size();
   res.quality.resize(scans.size());
@@ -142,8 +186,8 @@ BatchResult solve_batch(const std::vector<ScanInput>& scans, std::vector<PairRes
   std::size_t registered = 0;
   for (const auto& q : res.quality) registered += q.status == RegistrationStatus::registered;
   char buf[200];
-  std::snprintf(buf, sizeof buf, "%zu of %zu scans registered; %zu of %zu pairs accepted; %s", registered, scans.size(),
-                edges.size(), res.pairs.size(), res.graph.message.c_str());
+  std::snprintf(buf, sizeof buf, "%zu of %zu scans registered; %zu of %zu pairs accepted (%zu converged far from the initial poses); %s",
+                registered, scans.size(), edges.size(), res.pairs.size(), res.rejected_by_priors, res.graph.message.c_str());
   res.message = buf;
   res.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return res;

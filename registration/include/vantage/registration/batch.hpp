@@ -35,6 +35,13 @@ struct BatchConfig {
   PoseGraphConfig graph;
   double max_pair_distance = 40;  ///< metres between scanner positions of a candidate pair
   int max_neighbors = 6;          ///< candidate partners per scan, nearest first
+  /// A pair whose ICP result disagrees with the two scans' initial poses by more than
+  /// this squared Mahalanobis distance (both estimates' covariances, the target's
+  /// rotation carried over the lever arm to the source) adds no edge: ICP converged
+  /// into a wrong minimum (repeated facades, too little overlap) more often than the
+  /// robot's estimate is that far off. 22.46 is chi-square's 99.9 % quantile for 6
+  /// degrees of freedom; 0 turns the gate off.
+  double prior_gate = 22.46;
   /// Names the bad field; throws a BadInput Error.
   void validate() const;
 };
@@ -52,6 +59,7 @@ struct BatchResult {
   std::vector<RegistrationQuality> quality;  ///< per scan (status registered or failed)
   std::vector<PairResult> pairs;             ///< every candidate pair tried
   std::size_t edges = 0;                     ///< pairs accepted into the graph
+  std::size_t rejected_by_priors = 0;        ///< converged pairs the prior gate turned away
   PoseGraphResult graph;
   std::string message;
   double time_s = 0;

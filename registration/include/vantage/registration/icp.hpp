@@ -59,10 +59,10 @@ struct IcpConfig {
   RobustKernel kernel = RobustKernel::huber;
   /// Kernel width as a fraction of the level's max_distance (Huber's delta, Cauchy's c).
   double kernel_scale = 0.25;
-  double translation_epsilon = 1e-5;  ///< metres: converged when a step moves less ...
-  double rotation_epsilon = 1e-6;     ///< radians: ... and turns less than this
+  double translation_epsilon = 1e-4;  ///< metres: converged when a step moves less ...
+  double rotation_epsilon = 1e-5;     ///< radians: ... and turns less than this
   /// Or when the mean robust error changes by less than this fraction between steps.
-  double error_epsilon = 1e-7;
+  double error_epsilon = 1e-6;
   /// A result whose fraction of source points matched at the finest level is below
   /// this is reported as too little overlap (status too_little_overlap).
   double min_inlier_fraction = 0.05;
