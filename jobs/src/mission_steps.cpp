@@ -57,6 +57,19 @@ planning::Path plan_from(const Context& ctx, const Point2& believed, const Point
   }
 }
 
+/// The part of `path` the robot drove before it stopped at `stop` (`driven` metres).
+std::vector<Point2> driven_part(const std::vector<Point2>& path, double driven, const Point2& stop) {
+  std::vector<Point2> out{path.front()};
+  double run = 0;
+  for (std::size_t i = 1; i < path.size(); ++i) {
+    run += (path[i] - path[i - 1]).norm();
+    if (run >= driven) break;
+    out.push_back(path[i]);
+  }
+  out.push_back(stop);
+  return out;
+}
+
 /// Backs straight away from the obstacle (the way it came is free), so that the robot
 /// stands clear of the obstacle's grown footprint before it replans.
 void back_off(Context& ctx, const hw::FollowResult& blocked, const hw::FollowOptions& follow,
@@ -118,7 +131,7 @@ bool drive_to(Context& ctx, const Point2& target, ViewRecord& view, std::string&
     }
     // Cut the record at the stop, look at the obstacle, put it on the map, back off and
     // replan from there.
-    record.points = {path.points.front(), r.stopped_at};
+    record.points = driven_part(path.points, r.distance, r.stopped_at);
     ctx.state.paths.push_back(std::move(record));
     ctx.state.count_fault("paths_blocked");
     ctx.progress(stage, number, of, "blocked by " + r.obstacle + "; looking at it");
