@@ -16,6 +16,7 @@
 // order of distance from e, z as the run of ones through e's bit in the row's word.
 #include <openvdb/openvdb.h>
 
+#include <algorithm>
 #include <cstdint>
 #include <vector>
 
@@ -51,6 +52,8 @@ class CoveredWindow {
         if (b.occupied[ix]) occupied_ += static_cast<std::uint64_t>(__builtin_popcountll(b.occupied[ix]));
         if (word == 0) continue;
         for (int iy = 0; iy < 8; ++iy) row(bx + ix, by + iy) |= ((word >> (8 * iy)) & 0xFF) << bz;
+        lo_x_ = std::min(lo_x_, bx + ix), hi_x_ = std::max(hi_x_, bx + ix);
+        lo_y_ = std::min(lo_y_, by), hi_y_ = std::max(hi_y_, by + 7);
       }
     }
   }
@@ -61,10 +64,12 @@ class CoveredWindow {
   void close() {
     marks_ = rows_;
     const int ex = e_.x(), ey = e_.y(), ez = e_.z();
+    // Only the rows of the box of marked rows (it holds e) can come out non-zero: a
+    // row outside it has no marks, and the recursion reaches out from e.
     for (int sx : {1, -1})
-      for (int lx = sx > 0 ? ex : ex - 1; lx >= 0 && lx < kSize; lx += sx)
+      for (int lx = sx > 0 ? ex : ex - 1; lx >= lo_x_ && lx <= hi_x_; lx += sx)
         for (int sy : {1, -1})
-          for (int ly = sy > 0 ? ey : ey - 1; ly >= 0 && ly < kSize; ly += sy) {
+          for (int ly = sy > 0 ? ey : ey - 1; ly >= lo_y_ && ly <= hi_y_; ly += sy) {
             std::uint64_t m = row(lx, ly);
             if (lx != ex) m &= row(lx - sx, ly);
             if (ly != ey) m &= row(lx, ly - sy);
@@ -99,6 +104,7 @@ class CoveredWindow {
   }
 
   openvdb::Coord lo_, e_;
+  int lo_x_ = e_.x(), hi_x_ = e_.x(), lo_y_ = e_.y(), hi_y_ = e_.y();  // the box of marked rows, and e
   std::vector<std::uint64_t> rows_, marks_;
   std::uint64_t occupied_ = 0;
 };

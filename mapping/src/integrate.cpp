@@ -164,7 +164,7 @@ struct BlockMarker {
     const unsigned n = VoxelBlocks::offset(x, y, z);
     words[n >> 6] |= std::uint64_t{1} << (n & 63);
   }
-  void mark_occupied(const openvdb::Coord& c) {
+  [[gnu::always_inline]] void mark_occupied(const openvdb::Coord& c) {
     if (first_block >= 0 && c == first) {
       blocks.mark_occupied(first_block, first_bit);
     } else {  // not walked (or cut at max range): the block of the last ray, mostly
@@ -240,11 +240,22 @@ IntegrateStats integrate_scan(VoxelGrid& grid, const PointCloud& points,
       Local& l = locals.local();
       BlockMarker marker(l.blocks);
       auto&& skip_here = skip();
+      // Local copies: the marks are stores through pointers, which the compiler cannot
+      // tell apart from these, so it would load them again for every point.
+      const float *px = points.x.data(), *py = points.y.data(), *pz = points.z.data();
+      const Eigen::Vector3d o = origin;
+      const RayTarget to = target;
+      const double inv_size = inv, range = config.max_range;
+      IntegrateStats st;
       for (std::size_t k = r.begin(); k != r.end(); ++k) {
+        const std::size_t i = point_index(k);
         marker.first_block = -1;
-        integrate_point(point_of(points, point_index(k)), origin, target, inv, config.max_range, l.stats, skip_here,
-                        marker, [&](const openvdb::Coord& c) { marker.mark_occupied(c); });
+        integrate_point(Eigen::Vector3d(px[i], py[i], pz[i]), o, to, inv_size, range, st, skip_here, marker,
+                        [&](const openvdb::Coord& c) { marker.mark_occupied(c); });
       }
+      l.stats.points += st.points;
+      l.stats.truncated += st.truncated;
+      l.stats.skipped += st.skipped;
     });
   };
   const std::size_t n = points.size(), pilots = (n + kPilot - 1) / kPilot;
