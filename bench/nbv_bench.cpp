@@ -4,7 +4,7 @@
 //     frontier (the brute force over all of it would take hours), tallies compared;
 //  2. one full decision (frontier, tally, score) on a procedural 1 km x 1 km campus
 //     (bench/campus_generator.hpp) at 1 m, 60 m high, after 64 simulated street scans.
-// Usage: nbv_bench [threads=2] [campus_candidate_step=4] [campus_max_range_m=60]
+// Usage: nbv_bench [threads=2] [campus_candidate_step_m=4] [campus_max_range_m=60]
 #include <tbb/task_arena.h>
 
 #include <chrono>
@@ -98,7 +98,7 @@ PointCloud campus_scan(const HeightField& f, const Eigen::Vector3d& o, double ma
   return pc;
 }
 
-void campus_decision(int threads, int step, double range) {
+void campus_decision(int threads, double step, double range) {
   const SiteMap map = fixtures::make_campus({.cols = 25, .rows = 25, .cell = 40.0});
   HeightField f;
   f.n = 1030;
@@ -130,7 +130,7 @@ void campus_decision(int threads, int step, double range) {
   cfg.max_range = range;
   cfg.candidate_step = step;
   std::vector<planning::Index3> cands;
-  tbb::task_arena(threads).execute([&] { cands = planning::nbv_candidates(scene, vol, 1, step); });
+  tbb::task_arena(threads).execute([&] { cands = planning::nbv_candidates(scene, vol, 1, cfg.candidate_cells(vol.voxel_size)); });
   const double t_prep = since(t0);
   t0 = Clock::now();
   // Process CPU time too: on the shared VM other jobs take cores, and wall time alone
@@ -142,7 +142,7 @@ void campus_decision(int threads, int step, double range) {
   const double t_nbv = since(t0);
   const double cpu_nbv = static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
   std::printf("campus 1 km x 1 km x 60 m at 1 m: 64 scans (%zu points, simulated + integrated in %.1f s), %llu seen voxels; "
-              "dense volume + %zu candidates (every %d m) in %.2f s; decision (frontier %zu, tally to %.0f m, score) "
+              "dense volume + %zu candidates (every %.2g m) in %.2f s; decision (frontier %zu, tally to %.0f m, score) "
               "%.2f s on %d threads (%.2f s of CPU) -> best (%.1f, %.1f) gain %lld\n",
               points, t_scan, static_cast<unsigned long long>(grid.seen_count()), cands.size(), step, t_prep, r.frontier,
               range, t_nbv, threads, cpu_nbv, r.best_position.x(), r.best_position.y(), static_cast<long long>(r.gain));
@@ -152,7 +152,7 @@ void campus_decision(int threads, int step, double range) {
 
 int main(int argc, char** argv) {
   const int threads = argc > 1 ? std::atoi(argv[1]) : 2;
-  const int step = argc > 2 ? std::atoi(argv[2]) : 4;
+  const double step = argc > 2 ? std::atof(argv[2]) : 4.0;
   const double range = argc > 3 ? std::atof(argv[3]) : 60.0;
   tally_vs_brute(threads);
   campus_decision(threads, step, range);

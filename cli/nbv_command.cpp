@@ -90,7 +90,8 @@ void register_nbv_command(CLI::App& app, const GlobalOptions& globals) {
       ->check(CLI::NonNegativeNumber);
   cmd->add_option("--min-gain", a->req.config.min_gain, "Done when no candidate resolves this many frontier voxels (count)")
       ->check(CLI::NonNegativeNumber)->capture_default_str();
-  cmd->add_option("--candidate-step", a->req.config.candidate_step, "Use every n-th ground cell as a candidate (count)")
+  cmd->add_option("--candidate-step", a->req.config.candidate_step,
+                  "Distance between candidate positions in x and y (metres, rounded to whole voxels, at least one)")
       ->check(CLI::PositiveNumber)->capture_default_str();
   cmd->add_option("--png", a->req.png_path, "Write the seed's Fig. 14 (ground-plane projection) as a PNG file");
   cmd->add_flag("--json", a->json, "Print one JSON summary object on stdout");

@@ -264,9 +264,8 @@ NbvChoice ModelBuilder::next_best_view(const Point2& from, int step) {
   int layer = 0;
   const mapping::DenseVolume volume = m.decision_volume(layer);
   const double vs = volume.voxel_size;
-  const int cstep = std::max(1, static_cast<int>(std::lround(1.0 / vs)));  // 1 m apart
   std::vector<mapping::Index3> candidates =
-      planning::nbv_candidates(*m.ctx.planning_scene, volume, layer, cstep);
+      planning::nbv_candidates(*m.ctx.planning_scene, volume, layer, cfg.candidate_cells(vs));
   // Views already given up (unreachable, scanner failures) are not proposed again.
   std::erase_if(candidates, [&](const mapping::Index3& c) {
     const Point2 p = ((c.head<2>().cast<double>().array() + 0.5) * vs).matrix();

@@ -49,7 +49,7 @@ NbvJobResult next_best_view(Engine& engine, const NbvRequest& req, const RunOpti
     lo.z() = std::min(seen ? bmin.z() : 0, std::min(0, layer));
     hi.z() = req.height > 0 ? static_cast<int>(std::ceil(req.height / vs)) : std::max(seen ? bmax.z() : 0, layer + 1);
     volume = grid.to_dense(lo, hi);
-    candidates = planning::nbv_candidates(*scene, volume, layer, req.config.candidate_step);
+    candidates = planning::nbv_candidates(*scene, volume, layer, req.config.candidate_cells(vs));
   });
   const JobId tally = g.add("tally", ResourceClass::cpu, {cands}, [&](JobContext& ctx) {
     planning::CoverageMap loc;

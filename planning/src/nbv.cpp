@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <string>
 
 #include "vantage/engine/error.hpp"
 #include "vantage/planning/nbv.hpp"
@@ -23,10 +24,17 @@ void NbvConfig::validate() const {
       !std::isfinite(overlap_weight + travel_weight + localization_weight))
     fail("overlap_weight, travel_weight and localization_weight must be finite and >= 0");
   if (min_gain < 0) fail("min_gain must be >= 0");
-  if (candidate_step < 1) fail("candidate_step must be >= 1");
+  if (!(candidate_step > 0) || !std::isfinite(candidate_step)) fail("candidate_step must be a finite length > 0 (metres)");
+}
+
+int NbvConfig::candidate_cells(double voxel_size) const {
+  if (!(voxel_size > 0) || !std::isfinite(voxel_size)) throw bad_input("voxel size must be > 0 metres");
+  const double cells = std::round(candidate_step / voxel_size);
+  return cells < 1 ? 1 : cells > 1e6 ? 1000000 : static_cast<int>(cells);
 }
 
 std::vector<Index3> nbv_candidates(const PlanningScene& scene, const DenseVolume& v, int layer, int step) {
+  if (step < 1) throw bad_input("candidate step must be >= 1 ground cell, got " + std::to_string(step));
   if (!v.contains({v.origin.x(), v.origin.y(), layer}))
     throw bad_input("the scanner height lies outside the voxel volume");
   const int nx = v.dims.x(), ny = v.dims.y();

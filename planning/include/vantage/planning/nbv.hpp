@@ -52,9 +52,14 @@ struct NbvConfig {
   double localization_weight = 0;  ///< >= 0
   std::optional<Point2> from;    ///< current position (world, metres) for the travel term
   std::int64_t min_gain = 10;    ///< terminate below this many targets
-  int candidate_step = 1;        ///< use every n-th ground cell in x and y
+  /// Metres between candidates in x and y, rounded to whole ground cells (at least one):
+  /// a length, so that finer voxels do not multiply the candidates (and the tally's
+  /// time) by the square of the refinement.
+  double candidate_step = 1.0;
   /// Names the bad field; throws a BadInput Error.
   void validate() const;
+  /// candidate_step in ground cells of `voxel_size` metres: the nearest whole number, >= 1.
+  int candidate_cells(double voxel_size) const;
   bool grazing_on() const noexcept { return grazing_weight || max_grazing < 1.5707963267948966; }
 };
 
@@ -68,7 +73,9 @@ struct Tally {
 /// The candidate layer index of `config.scanner_height`.
 int candidate_layer(const DenseVolume& volume, const NbvConfig& config);
 
-/// Free-space ground cells of the volume's x-y box at `layer` (parallel over rows).
+/// Free-space ground cells of the volume's x-y box at `layer`, every `step`-th cell in
+/// x and y (indices that are multiples of step; parallel over rows). Callers with an
+/// NbvConfig pass config.candidate_cells(volume.voxel_size).
 std::vector<Index3> nbv_candidates(const PlanningScene& scene, const DenseVolume& volume, int layer,
                                    int step = 1);
 
