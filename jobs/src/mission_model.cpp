@@ -131,6 +131,7 @@ struct ModelBuilder::Impl {
     cfg.travel_weight = 0.1;            // prefer near views among equal gains
     cfg.from = from;
     cfg.min_gain = min_gain;
+    cfg.candidate_step = kCandidateSpacing;
     return cfg;
   }
 
@@ -287,9 +288,8 @@ NbvChoice ModelBuilder::next_best_view(const Point2& from, int step) {
   int layer = 0;
   const mapping::DenseVolume volume = m.decision_volume(layer);
   const double vs = volume.voxel_size;
-  const int cstep = std::max(1, static_cast<int>(std::lround(kCandidateSpacing / vs)));
   std::vector<mapping::Index3> candidates =
-      planning::nbv_candidates(*m.ctx.planning_scene, volume, layer, cstep);
+      planning::nbv_candidates(*m.ctx.planning_scene, volume, layer, cfg.candidate_cells(vs));
   // Views already given up (unreachable, scanner failures) are not proposed again.
   std::erase_if(candidates, [&](const mapping::Index3& c) {
     const Point2 p = ((c.head<2>().cast<double>().array() + 0.5) * vs).matrix();
