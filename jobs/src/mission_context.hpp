@@ -21,6 +21,7 @@ namespace vantage::jobs::mission {
 
 class Localizer;
 class ModelBuilder;
+class RegionCheck;
 
 /// Injected faults beyond the simulator's own (FaultModel): block=N.
 struct MissionFaults {
@@ -51,6 +52,7 @@ struct Context {
   std::unique_ptr<mapping::VoxelGrid> voxels;
   std::unique_ptr<Localizer> localizer;
   std::unique_ptr<ModelBuilder> model;
+  std::unique_ptr<RegionCheck> regions;  ///< null when the site has no regions
   MissionState state;
   std::chrono::steady_clock::time_point started = std::chrono::steady_clock::now();
 

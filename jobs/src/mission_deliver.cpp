@@ -8,6 +8,7 @@
 #include "mission_baseline.hpp"
 #include "mission_batch.hpp"
 #include "mission_localize.hpp"
+#include "mission_regions.hpp"
 #include "mission_model.hpp"
 #include "vantage/hw/pose_error.hpp"
 #include "vantage/hw/surface_distance.hpp"
@@ -111,6 +112,12 @@ json summary_json(const Context& ctx) {
       errors.push_back({v.pose_error.at("translation_m").get<double>(),
                         v.pose_error.at("rotation_deg").get<double>() * M_PI / 180});
   }
+  int regions_checked = 0, regions_correct = 0;
+  for (const auto& v : s.views)
+    if (v.region.is_object() && !v.region.at("true").is_null()) {
+      ++regions_checked;
+      regions_correct += v.region.at("correct").get<bool>();
+    }
   for (const auto& p : s.paths) paths.push_back(path_json(p));
   for (const auto& o : s.obstacles) obstacles.push_back(obstacle_json(o));
   const hw::PoseErrorStats e = hw::summarize_pose_errors(errors);
@@ -145,11 +152,16 @@ json summary_json(const Context& ctx) {
            {{"scans", e.count}, {"mean_translation_m", e.mean_translation},
             {"p95_translation_m", e.p95_translation}, {"max_translation_m", e.max_translation},
             {"mean_rotation_deg", e.mean_rotation * 180 / M_PI}}},
+          {"regions",
+           {{"checked", regions_checked}, {"correct", regions_correct},
+            {"accuracy", regions_checked ? json(static_cast<double>(regions_correct) / regions_checked) : json(nullptr)},
+            {"time_of_day_h", kMissionTimeOfDay}, {"reference_time_of_day_h", 12.0}}},
           {"distance_m", s.distance_m},
           {"time_s", times},
           {"faults", s.faults},
           {"outputs", {{"store", "site.vantage"}, {"voxels", "voxels.vdb"}, {"mesh", "model.ply"},
-                       {"points", "cloud.ply"}, {"report", "report.html"}, {"summary", "summary.json"}}},
+                       {"points", "cloud.ply"}, {"report", "report.html"}, {"summary", "summary.json"},
+                       {"regions", "regions.db"}}},
           {"baseline", baseline}};
 }
 

@@ -7,7 +7,9 @@
 #include "mission_context.hpp"
 #include "mission_localize.hpp"
 #include "mission_model.hpp"
+#include "mission_regions.hpp"
 #include "vantage/engine/error.hpp"
+#include "vantage/jobs/localize_job.hpp"
 #include "vantage/planning/tour.hpp"
 #include "vantage/planning/view_planner.hpp"
 
@@ -165,6 +167,10 @@ void build_world(Context& ctx) {
   hw::SimConfig sim;
   sim.seed = ctx.request.seed;
   sim.faults = ctx.faults.sim;
+  const LocalizeDbRequest references;  // the region check's panoramas match the references'
+  sim.camera.width = references.image_width;
+  sim.camera.height = references.image_height;
+  sim.camera.time_of_day = kMissionTimeOfDay;
   const Point2 start = ctx.state.tour.front();
   ctx.sim = std::make_unique<hw::Simulator>(ctx.scene, sim, start.x(), start.y(), 0.0);
   ctx.localizer = std::make_unique<Localizer>(*ctx.sim, localization::PlanarPose{start.x(), start.y(), 0},
@@ -228,6 +234,7 @@ void set_up(Context& ctx) {
     save_checkpoint(ctx);
   }
   ctx.model = std::make_unique<ModelBuilder>(ctx);
+  ctx.regions = RegionCheck::open(ctx);
 }
 
 }  // namespace vantage::jobs::mission

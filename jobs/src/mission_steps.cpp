@@ -8,6 +8,7 @@
 #include "mission_context.hpp"
 #include "mission_localize.hpp"
 #include "mission_obstacle.hpp"
+#include "mission_regions.hpp"
 #include "vantage/engine/error.hpp"
 
 namespace vantage::jobs::mission {
@@ -176,6 +177,7 @@ bool scan_and_store(Context& ctx, ViewRecord& view) {
     }
   }
   ctx.localizer->read_absolute_sensors();
+  if (ctx.regions) view.region = ctx.regions->check(ctx);
   const auto est = ctx.localizer->estimate();
   view.position_true = ctx.sim->true_pose().translation().head<2>();
   view.position_estimated = Point2(est.x, est.y);

@@ -83,6 +83,13 @@ TEST(Mission, RunsBothStagesAndDeliversEveryOutput) {
   // Registered poses are close to the truth (metres, degrees).
   EXPECT_LT(s.at("pose_errors").at("mean_translation_m").get<double>(), 0.1);
   EXPECT_LT(s.at("pose_errors").at("mean_rotation_deg").get<double>(), 0.5);
+  // Every scanned view asked which region it is in (images + WiFi, at 15 h against
+  // noon references) and mostly got it right.
+  for (const auto& v : s.at("views"))
+    if (v.at("status") == "scanned") EXPECT_TRUE(v.at("region").is_object()) << v.dump();
+  EXPECT_GT(s.at("regions").at("checked").get<int>(), 0);
+  EXPECT_GE(s.at("regions").at("accuracy").get<double>(), 0.7);
+  EXPECT_TRUE(fs::exists(dir.file("out/regions.db")));
   // The mesh against the true surfaces (the seed's goal: centimetres).
   EXPECT_LT(s.at("model").at("error_mean_m").get<double>(), 0.03);
   EXPECT_GT(s.at("model").at("batch_registration").at("edges").get<int>(), 0);
