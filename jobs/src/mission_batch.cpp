@@ -26,7 +26,11 @@ nlohmann::json register_all_scans(Context& ctx) {
   }
   nlohmann::json out = {{"scans", scans.size()}};
   registration::BatchResult b;
-  if (scans.size() >= 2) ctx.engine.execute([&] { b = registration::register_batch(scans, {}); });
+  registration::BatchConfig cfg;
+  // Stage-1 views are planned to overlap little; the gate on the priors keeps the wider
+  // search from adding wrong edges.
+  cfg.max_pair_distance = 60;
+  if (scans.size() >= 2) ctx.engine.execute([&] { b = registration::register_batch(scans, cfg); });
   std::vector<std::int64_t> ids;
   std::vector<const PointCloud*> clouds;
   std::vector<Pose> poses;

@@ -49,7 +49,7 @@ struct IcpLevel {
 struct IcpConfig {
   /// Coarse to fine. The defaults suit outdoor laser scans (metres) whose initial
   /// guess is off by up to about 0.5 m and 3 degrees (the robot's estimate).
-  std::vector<IcpLevel> levels{{0.8, 2.5, 25}, {0.25, 0.75, 25}, {0.08, 0.2, 30}};
+  std::vector<IcpLevel> levels{{0.8, 2.5, 25}, {0.25, 0.75, 25}, {0.08, 0.2, 60}};
   int normal_neighbors = 10;  ///< k of the PCA normals (including the point itself)
   /// Target points whose neighbourhood's second principal spread is below this fraction
   /// of the first get no normal (see preprocess.hpp). Off by default: on simulated street
