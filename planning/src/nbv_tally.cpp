@@ -9,7 +9,6 @@
 #include <cmath>
 
 #include "nbv_ray.hpp"
-#include "nbv_tiles.hpp"
 #include "vantage/engine/error.hpp"
 #include "vantage/planning/nbv.hpp"
 
@@ -224,11 +223,6 @@ Tally tally_fast(const DenseVolume& v, const std::vector<Index3>& targets, const
     if (fz >= 0) reachable[2] |= 1u << f;
   }
   const std::vector<std::uint8_t> room = detail::empty_room(v, layer);
-  const int nx = v.dims.x(), lz = layer - v.origin.z();
-  constexpr int kLeaf = 8;  // cells per side of the quadtree's smallest tiles
-  detail::CellCounts counts(nx, ny);
-  for (const Index3& c : cands) counts.add(c.x() - v.origin.x(), c.y() - v.origin.y());
-  counts.close();
   struct Local {
     std::vector<std::int64_t> count, weighted;
   };
@@ -253,57 +247,31 @@ Tally tally_fast(const DenseVolume& v, const std::vector<Index3>& targets, const
       const Eigen::Vector3d n = rule.grazing ? target_normal(v, t) : Eigen::Vector3d::Zero();
       const std::ptrdiff_t ot = static_cast<std::ptrdiff_t>(v.offset(t));
       const Index3 lt = t - v.origin;
-      // The candidates of the cells [x0, x1) x [y0, y1) of the layer inside the range
-      // disk, each through the first-step tables and then the walk.
-      auto visit_cells = [&](int x0, int x1, int y0, int y1) {
-        for (int y = y0; y < y1; ++y) {
-          const int dy = y - lt.y();
-          const double rem = r2 - static_cast<double>(dz) * dz - static_cast<double>(dy) * dy;
-          if (rem < 0) continue;
-          const int xr = static_cast<int>(std::floor(std::sqrt(rem))) + 1;
-          const int xa = std::max(x0, lt.x() - xr), xb = std::min(x1 - 1, lt.x() + xr);
-          const auto row_end = row_cands.begin() + row_start[static_cast<std::size_t>(y) + 1];
-          auto it = std::lower_bound(row_cands.begin() + row_start[static_cast<std::size_t>(y)], row_end,
-                                     std::pair<int, std::int32_t>{xa, -1});
-          for (; it != row_end && it->first <= xb; ++it) {
-            const std::int32_t c = it->second;
-            const Index3 d(it->first - lt.x(), dy, dz);
-            const std::int64_t q = d.cast<std::int64_t>().squaredNorm();
-            if (!rule.in_range(q)) continue;
-            int m = 0;
-            const int f = dominant_code(d, m);
-            if (tblocked.blocked(f, m) || cblocked[static_cast<std::size_t>(c)].blocked(26 - f, m)) continue;
-            const std::int64_t w = rule.weight_of(n, d, q);
-            if (w < 0) continue;
-            const Index3& b = cands[static_cast<std::size_t>(c)];
-            if (!detail::segment_clear_skip(v.states.data(), room.data(), st.s, t, b, ot,
-                                            static_cast<std::ptrdiff_t>(v.offset(b))))
-              continue;
-            ++l.count[static_cast<std::size_t>(c)];
-            l.weighted[static_cast<std::size_t>(c)] += w;
-          }
+      for (int dy = std::max(-reach, -lt.y()); dy <= std::min(reach, ny - 1 - lt.y()); ++dy) {
+        const double rem = r2 - static_cast<double>(dz) * dz - static_cast<double>(dy) * dy;
+        if (rem < 0) continue;
+        const int xr = static_cast<int>(std::floor(std::sqrt(rem))) + 1;
+        const auto row_end = row_cands.begin() + row_start[static_cast<std::size_t>(lt.y() + dy) + 1];
+        auto it = std::lower_bound(row_cands.begin() + row_start[static_cast<std::size_t>(lt.y() + dy)], row_end,
+                                   std::pair<int, std::int32_t>{lt.x() - xr, -1});
+        for (; it != row_end && it->first <= lt.x() + xr; ++it) {
+          const std::int32_t c = it->second;
+          const Index3 d(it->first - lt.x(), dy, dz);
+          const std::int64_t q = d.cast<std::int64_t>().squaredNorm();
+          if (!rule.in_range(q)) continue;
+          int m = 0;
+          const int f = dominant_code(d, m);
+          if (tblocked.blocked(f, m) || cblocked[static_cast<std::size_t>(c)].blocked(26 - f, m)) continue;
+          const std::int64_t w = rule.weight_of(n, d, q);
+          if (w < 0) continue;
+          const Index3& b = cands[static_cast<std::size_t>(c)];
+          if (!detail::segment_clear_skip(v.states.data(), room.data(), st.s, t, b, ot,
+                                          static_cast<std::ptrdiff_t>(v.offset(b))))
+            continue;
+          ++l.count[static_cast<std::size_t>(c)];
+          l.weighted[static_cast<std::size_t>(c)] += w;
         }
-      };
-      // A quadtree over the range disk's square: tiles without candidates, out of
-      // range or blocked near the target (nbv_tiles.hpp) are dropped whole.
-      auto visit_tile = [&](auto& self, int x0, int x1, int y0, int y1) -> void {
-        if (counts.count(x0, x1, y0, y1) == 0) return;
-        const double ex = std::max({0, x0 - lt.x(), lt.x() - (x1 - 1)}), ey = std::max({0, y0 - lt.y(), lt.y() - (y1 - 1)});
-        if (static_cast<double>(dz) * dz + ex * ex + ey * ey > r2) return;
-        if (detail::tile_blocked(v, lt, lz, x0, x1, y0, y1)) return;
-        if (x1 - x0 <= kLeaf && y1 - y0 <= kLeaf) return visit_cells(x0, x1, y0, y1);
-        if (x1 - x0 >= y1 - y0) {
-          const int xm = (x0 + x1) / 2;
-          self(self, x0, xm, y0, y1);
-          self(self, xm, x1, y0, y1);
-        } else {
-          const int ym = (y0 + y1) / 2;
-          self(self, x0, x1, y0, ym);
-          self(self, x0, x1, ym, y1);
-        }
-      };
-      visit_tile(visit_tile, std::max(0, lt.x() - reach), std::min(nx, lt.x() + reach + 1), std::max(0, lt.y() - reach),
-                 std::min(ny, lt.y() + reach + 1));
+      }
     }
   });
   if (stop) throw Error(ErrorKind::Cancelled, "next-best-view tally cancelled");
