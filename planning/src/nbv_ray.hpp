@@ -10,6 +10,7 @@
 // touches every voxel sharing it (a closed "supercover"); those are tested too. Since
 // the endpoints are centres, no segment lies in a face plane, so this set is well
 // defined and independent of any traversal order.
+#include <algorithm>
 #include <cstddef>
 #include <cstdint>
 #include <cstdlib>
@@ -88,6 +89,19 @@ inline bool segment_clear_skip(const VoxelState* s, const std::uint8_t* room, co
     len[i] = left[i] = std::abs(d);
     st[i] = d > 0 ? stride[i] : -stride[i];
   }
+  // The single steps compare crossing times num_i / len_i over a common denominator:
+  // T_i = num_i * w_i with w_i the product of the other non-zero lengths orders and
+  // ties the crossings exactly as num_i * len_j against num_j * len_i does, and a
+  // crossing adds 2 w_i: additions instead of six products per step. (At most
+  // 2 len^3: no overflow for any volume that fits in memory.)
+  constexpr std::int64_t kNever = INT64_MAX;
+  std::int64_t w[3], T[3];
+  for (int i = 0; i < 3; ++i) {
+    w[i] = 1;
+    for (int j = 0; j < 3; ++j)
+      if (j != i && len[j] > 0) w[i] *= len[j];
+    T[i] = left[i] > 0 ? w[i] : kNever;
+  }
   std::ptrdiff_t cur = oa;
   while (cur != ob) {
     const std::int64_t D = room[cur];
@@ -113,20 +127,13 @@ inline bool segment_clear_skip(const VoxelState* s, const std::uint8_t* room, co
         cur += m * st[i];
         left[i] -= m;
         num[i] += 2 * m;
+        T[i] = left[i] > 0 ? num[i] * w[i] : kNever;
       }
       continue;
     }
-    bool any = false;
-    std::int64_t bn = 0, bl = 1;  // num and len of the earliest axis
-    for (int i = 0; i < 3; ++i)
-      if (left[i] > 0 && (!any || num[i] * bl < bn * len[i])) {
-        any = true;
-        bn = num[i];
-        bl = len[i];
-      }
-    int mask = 0;
-    for (int i = 0; i < 3; ++i)
-      if (left[i] > 0 && num[i] * bl == bn * len[i]) mask |= 1 << i;
+    // The earliest crossing(s); some axis has crossings left while cur != ob.
+    const std::int64_t t = std::min(T[0], std::min(T[1], T[2]));
+    const int mask = static_cast<int>(T[0] == t) | static_cast<int>(T[1] == t) << 1 | static_cast<int>(T[2] == t) << 2;
     if ((mask & (mask - 1)) != 0) {
       for (int sub = 1; sub < mask; ++sub) {
         if ((sub & mask) != sub) continue;
@@ -141,6 +148,7 @@ inline bool segment_clear_skip(const VoxelState* s, const std::uint8_t* room, co
         cur += st[i];
         --left[i];
         num[i] += 2;
+        T[i] = left[i] > 0 ? T[i] + 2 * w[i] : kNever;
       }
     if (cur != ob && s[cur] != VoxelState::empty) return false;
   }
