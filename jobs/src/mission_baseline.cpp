@@ -13,23 +13,12 @@ namespace vantage::jobs::mission {
 
 namespace {
 
-double seconds_since(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
-
-void final_pose(const ScanInfo& s, Pose& out) {
-  out = s.registration.status == RegistrationStatus::registered && s.T_world_scan_registered
-            ? *s.T_world_scan_registered
-            : s.meta.T_world_scan;
-}
-
 nlohmann::json stage1_only(Context& ctx) {
   hw::FacadeCoverage coverage(*ctx.scene), at_truth(*ctx.scene);
   int views = 0;
   for (const ScanInfo& s : ctx.store->scans()) {
     if (s.meta.name.rfind("stage1-", 0) != 0) continue;
-    Pose T;
-    final_pose(s, T);
+    const Pose T = final_pose(s);
     const PointCloud cloud = ctx.store->read_scan(s.id);
     coverage.add(cloud, T);
     if (const auto truth = ctx.model->truth(s.id)) at_truth.add(cloud, *truth);

@@ -39,9 +39,7 @@ nlohmann::json register_all_scans(Context& ctx) {
     ScanStore::Transaction tx(store);
     for (std::size_t i = 0; i < scans.size(); ++i) {
       const ScanInfo info = store.scan(scans[i].id);
-      Pose pose = info.registration.status == RegistrationStatus::registered && info.T_world_scan_registered
-                      ? *info.T_world_scan_registered
-                      : info.meta.T_world_scan;
+      Pose pose = final_pose(info);
       if (b.ok && b.quality[i].status == RegistrationStatus::registered) {
         const RegistrationQuality& q = b.quality[i];
         store.set_registration(scans[i].id, b.T_world_scan[i], q);
@@ -66,7 +64,7 @@ nlohmann::json register_all_scans(Context& ctx) {
   out["edges"] = b.edges;
   out["solved"] = b.ok;
   out["note"] = b.message;
-  out["time_s"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  out["time_s"] = seconds_since(t0);
   return out;
 }
 

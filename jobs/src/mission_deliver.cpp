@@ -25,16 +25,6 @@ namespace {
 
 constexpr double kMeshVoxel = 0.1;  ///< metres: the merged mesh's TSDF voxel
 
-double seconds_since(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
-
-Pose final_pose(const ScanInfo& s) {
-  return s.registration.status == RegistrationStatus::registered && s.T_world_scan_registered
-             ? *s.T_world_scan_registered
-             : s.meta.T_world_scan;
-}
-
 json mesh_and_cloud(Context& ctx) {
   mapping::TsdfVolume tsdf({.voxel_size = kMeshVoxel, .max_range = ctx.request.scan.max_range});
   for (const ScanInfo& s : ctx.store->scans()) {

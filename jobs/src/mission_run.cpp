@@ -14,10 +14,6 @@ namespace vantage::jobs::mission {
 
 namespace {
 
-double seconds_since(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
-
 /// Runs `graph`; a failure is rethrown, a cancellation is not an error here (the mission
 /// stops after the step, see the callers).
 void run_graph(Context& ctx, JobGraph& graph) {

@@ -138,6 +138,16 @@ double AddedObstacle::radius() const {
   return r;
 }
 
+Pose final_pose(const ScanInfo& s) {
+  return s.registration.status == RegistrationStatus::registered && s.T_world_scan_registered
+             ? *s.T_world_scan_registered
+             : s.meta.T_world_scan;
+}
+
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
 json pose_error_json(const Pose& truth, const Pose& estimate) {
   const hw::PoseError e = hw::pose_error(truth, estimate);
   return {{"translation_m", e.translation}, {"rotation_deg", e.rotation_deg()}};

@@ -4,12 +4,14 @@
 // transaction as the scan of the step, so the two never disagree).
 #include <nlohmann/json.hpp>
 
+#include <chrono>
 #include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "vantage/hw/simulator.hpp"
+#include "vantage/storage/scan_store.hpp"
 #include "vantage/storage/site_map.hpp"
 
 namespace vantage::jobs::mission {
@@ -94,6 +96,9 @@ nlohmann::json path_json(const PathRecord& p);
 nlohmann::json point_json(const Point2& p);
 /// {"at": centre, "radius", "outline": [[x, y], ...], "what"[, "note"]}
 nlohmann::json obstacle_json(const AddedObstacle& o);
+/// A scan's pose as registered, else its initial (fused) estimate.
+Pose final_pose(const ScanInfo& s);
+double seconds_since(std::chrono::steady_clock::time_point t0);
 /// {"translation_m", "rotation_deg"} of `estimate` against `truth`.
 nlohmann::json pose_error_json(const Pose& truth, const Pose& estimate);
 
