@@ -16,5 +16,6 @@ site="${SITE:-examples/quad}"
 out="$root/out/$(basename "$site")"
 rm -rf "$out"  # the script's own output folder: each run starts a new mission
 mkdir -p "$(dirname "$out")"
-"$build/cli/vantage" mission "$root/$site" -o "$out" --max-views 56 --compare-baseline "$@"
+cd "$root"  # the report names the site as given
+"$build/cli/vantage" mission "$site" -o "$out" --max-views 56 --compare-baseline "$@"
 echo "open $out/report.html" >&2

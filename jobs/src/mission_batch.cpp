@@ -58,7 +58,15 @@ nlohmann::json register_all_scans(Context& ctx) {
     }
     tx.commit();
   }
-  ctx.engine.execute([&] { ctx.model->rebuild(ids, clouds, poses); });
+  std::vector<double> after;
+  ctx.engine.execute([&] { after = ctx.model->rebuild(ids, clouds, poses); });
+  // The coverage curve and stage 1's share, now at the final poses.
+  for (std::size_t i = 0; i < ids.size() && i < after.size(); ++i)
+    for (auto& v : ctx.state.views)
+      if (v.scan_id == ids[i]) {
+        v.coverage_after = after[i];
+        if (v.stage == 1) ctx.state.stage1_coverage = after[i];
+      }
   out["registered"] = registered;
   out["pairs"] = b.pairs.size();
   out["edges"] = b.edges;

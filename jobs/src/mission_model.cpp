@@ -213,8 +213,9 @@ std::optional<Pose> ModelBuilder::truth(std::int64_t id) const {
   return it == impl_->truth.end() ? std::nullopt : std::optional<Pose>(it->second);
 }
 
-void ModelBuilder::rebuild(const std::vector<std::int64_t>& ids, const std::vector<const PointCloud*>& clouds,
-                           const std::vector<Pose>& poses) {
+std::vector<double> ModelBuilder::rebuild(const std::vector<std::int64_t>& ids,
+                                          const std::vector<const PointCloud*>& clouds,
+                                          const std::vector<Pose>& poses) {
   Impl& m = *impl_;
   hw::FacadeCoverage at_truth(*m.ctx.scene);
   for (std::size_t i = 0; i < clouds.size() && i < ids.size(); ++i)
@@ -225,7 +226,9 @@ void ModelBuilder::rebuild(const std::vector<std::int64_t>& ids, const std::vect
   m.model = PointCloud{};
   m.cells.clear();
   m.positions.clear();
-  for (std::size_t i = 0; i < clouds.size() && i < poses.size(); ++i) m.integrate(*clouds[i], poses[i], true);
+  std::vector<double> after;
+  for (std::size_t i = 0; i < clouds.size() && i < poses.size(); ++i) after.push_back(m.integrate(*clouds[i], poses[i], true));
+  return after;
 }
 
 ScanOutcome ModelBuilder::process(std::int64_t id) {

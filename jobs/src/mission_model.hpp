@@ -47,8 +47,8 @@ class ModelBuilder {
   std::optional<Pose> truth(std::int64_t id) const;
   /// Rebuilds the voxel grid, the facade coverage and the merged cloud from these scans
   /// (scanner frame) at these poses, in order (after the final pose graph), and the
-  /// coverage the same scans give at their true poses.
-  void rebuild(const std::vector<std::int64_t>& ids, const std::vector<const PointCloud*>& clouds,
+  /// coverage the same scans give at their true poses. Returns the coverage after each scan.
+  std::vector<double> rebuild(const std::vector<std::int64_t>& ids, const std::vector<const PointCloud*>& clouds,
                const std::vector<Pose>& poses);
   /// The next-best view from the voxel grid, from the robot's position; writes the
   /// seed's Fig. 14 as nbv/step-NN.png.

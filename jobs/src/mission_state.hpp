@@ -76,7 +76,7 @@ struct MissionState {
   nlohmann::json injected = nlohmann::json::array();
   std::vector<std::int64_t> pending_registration;  ///< scans stored, not yet registered
   double distance_m = 0;
-  double stage1_coverage = -1;  ///< coverage when stage 1 ended; -1 before
+  double stage1_coverage = -1;  ///< of the stage-1 scans (at their final poses once delivered); -1 before
   std::string stop_reason;
   hw::SimState sim;
   FilterState filter;
