@@ -230,37 +230,53 @@ IntegrateStats integrate_scan(VoxelGrid& grid, const PointCloud& points,
   // (covered_window.hpp), and those starting in a cell of points whose cone is
   // (ray_cones.hpp). Both are exact: a skipped ray's marks would change nothing.
   constexpr std::size_t kPilot = 16;
+  // One task's points [r.begin(), r.end()) of a pass.
+  auto run = [&](const tbb::blocked_range<std::size_t>& r, auto&& point_index, auto&& skip) {
+    if (stop.load(std::memory_order_relaxed)) return;
+    if (cancelled && cancelled()) {
+      stop = true;
+      return;
+    }
+    Local& l = locals.local();
+    BlockMarker marker(l.blocks);
+    auto&& skip_here = skip();
+    // Local copies: the marks are stores through pointers, which the compiler cannot
+    // tell apart from these, so it would load them again for every point.
+    const float *px = points.x.data(), *py = points.y.data(), *pz = points.z.data();
+    const Eigen::Vector3d o = origin;
+    const RayTarget to = target;
+    const double inv_size = inv, range = config.max_range;
+    IntegrateStats st;
+    for (std::size_t k = r.begin(); k != r.end(); ++k) {
+      const std::size_t i = point_index(k);
+      marker.first_block = -1;
+      integrate_point(Eigen::Vector3d(px[i], py[i], pz[i]), o, to, inv_size, range, st, skip_here, marker,
+                      [&](const openvdb::Coord& c) { marker.mark_occupied(c); });
+    }
+    l.stats.points += st.points;
+    l.stats.truncated += st.truncated;
+    l.stats.skipped += st.skipped;
+  };
   auto pass = [&](std::size_t n, auto&& point_index, auto&& skip) {
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, config.grain), [&](const tbb::blocked_range<std::size_t>& r) {
-      if (stop.load(std::memory_order_relaxed)) return;
-      if (cancelled && cancelled()) {
-        stop = true;
-        return;
-      }
-      Local& l = locals.local();
-      BlockMarker marker(l.blocks);
-      auto&& skip_here = skip();
-      // Local copies: the marks are stores through pointers, which the compiler cannot
-      // tell apart from these, so it would load them again for every point.
-      const float *px = points.x.data(), *py = points.y.data(), *pz = points.z.data();
-      const Eigen::Vector3d o = origin;
-      const RayTarget to = target;
-      const double inv_size = inv, range = config.max_range;
-      IntegrateStats st;
-      for (std::size_t k = r.begin(); k != r.end(); ++k) {
-        const std::size_t i = point_index(k);
-        marker.first_block = -1;
-        integrate_point(Eigen::Vector3d(px[i], py[i], pz[i]), o, to, inv_size, range, st, skip_here, marker,
-                        [&](const openvdb::Coord& c) { marker.mark_occupied(c); });
-      }
-      l.stats.points += st.points;
-      l.stats.truncated += st.truncated;
-      l.stats.skipped += st.skipped;
-    });
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, config.grain),
+                      [&](const tbb::blocked_range<std::size_t>& r) { run(r, point_index, skip); });
   };
   const std::size_t n = points.size(), pilots = (n + kPilot - 1) / kPilot;
-  pass(pilots, [](std::size_t k) { return k * kPilot; },
-       [] { return [](const Eigen::Vector3d&, const int*) { return false; }; });
+  // A small pilot (a few hundred rays), split, would wait for a second worker to wake
+  // up: this thread walks it in one piece (a grain at a time, so cancellation is still
+  // polled) while another worker, if one is free, makes its own set, so that pass 2
+  // starts on warm workers. (parallel_invoke spawns its first function and runs the
+  // last one on this thread.) A large one is split as pass 2 is.
+  auto pilot_index = [](std::size_t k) { return k * kPilot; };
+  auto no_skip = [] { return [](const Eigen::Vector3d&, const int*) { return false; }; };
+  if (pilots <= 4 * config.grain)
+    tbb::parallel_invoke([&] { locals.local(); },
+                         [&] {
+                           for (std::size_t b = 0; b < pilots && !stop; b += config.grain)
+                             run(tbb::blocked_range<std::size_t>(b, std::min(pilots, b + config.grain)), pilot_index, no_skip);
+                         });
+  else
+    pass(pilots, pilot_index, no_skip);
   if (!stop) {
     CoveredWindow window(VoxelBlocks::core_origin_for(scanner_voxel), scanner_voxel);
     for (const Local& l : locals) window.add(l.blocks);
