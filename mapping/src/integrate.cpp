@@ -281,13 +281,15 @@ IntegrateStats integrate_scan(VoxelGrid& grid, const PointCloud& points,
     CoveredWindow window(VoxelBlocks::core_origin_for(scanner_voxel), scanner_voxel);
     for (const Local& l : locals) window.add(l.blocks);
     window.close();
-    // Cells per voxel and axis for the cones: rays per cell should be a few (surfaces
-    // are 2-D, so cells hold about rays per occupied voxel / S^2), or the cones cost
-    // more than the walks they save.
+    // Cells per voxel and axis for the cones: surfaces are 2-D, so cells hold about
+    // rays per occupied voxel / S^2, and a cone (tens of ns) pays only when its cell
+    // holds tens of rays: at fewer, walking them is cheaper (measured on
+    // spherical_scan.graph: 0.25 m 5.0x -> 6.4-7.0x OctoMap on 1 thread without cones,
+    // 1 m about 9 % faster at S = 2 than at S = 8, the old threshold of 3 rays).
     const double per_voxel = window.occupied_voxels() ? double(kPilot) * double(pilots) / double(window.occupied_voxels()) : 0;
     int cells = 0;
     for (int s = 8; s >= 1 && cells == 0; s /= 2)
-      if (per_voxel >= 3.0 * s * s) cells = s;
+      if (per_voxel >= 40.0 * s * s) cells = s;
     tbb::enumerable_thread_specific<std::optional<RayCones>> cones;
     // Meanwhile, the grid's nodes for the blocks marked so far (every one of them ends
     // up in the grid) are made on another worker: on a fresh grid, OpenVDB's internal
