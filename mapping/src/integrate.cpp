@@ -10,6 +10,7 @@
 #include <atomic>
 #include <cmath>
 #include <limits>
+#include <mutex>
 #include <optional>
 
 #include "covered_window.hpp"
@@ -183,6 +184,29 @@ void mark_max(Acc& acc, const openvdb::Coord& c, int state) {
   if (!acc.probeValue(c, v) || v < state) acc.setValueOn(c, state);
 }
 
+// Sets kept between integrations (take_blocks, give_blocks).
+std::mutex blocks_pool_mutex;
+std::vector<VoxelBlocks> blocks_pool;
+
+VoxelBlocks take_blocks(const openvdb::Coord& centre) {
+  {
+    std::lock_guard<std::mutex> lock(blocks_pool_mutex);
+    if (!blocks_pool.empty()) {
+      VoxelBlocks b = std::move(blocks_pool.back());
+      blocks_pool.pop_back();
+      b.reset(centre);
+      return b;
+    }
+  }
+  return VoxelBlocks(centre);
+}
+
+void give_blocks(VoxelBlocks&& b) {
+  std::lock_guard<std::mutex> lock(blocks_pool_mutex);
+  // Small sets only (a large scan's may hold megabytes): a few workers' worth.
+  if (b.capacity() <= 4096 && blocks_pool.size() < 16) blocks_pool.push_back(std::move(b));
+}
+
 Eigen::Vector3d point_of(const PointCloud& pc, std::size_t i) {
   return {pc.x[i], pc.y[i], pc.z[i]};
 }
@@ -222,7 +246,15 @@ IntegrateStats integrate_scan(VoxelGrid& grid, const PointCloud& points,
   const double inv = 1.0 / grid.voxel_size();
   const RayTarget target(origin, inv);
   const openvdb::Coord scanner_voxel(target.cb[0], target.cb[1], target.cb[2]);
-  tbb::enumerable_thread_specific<Local> locals([&] { return Local{VoxelBlocks(scanner_voxel), {}}; });
+  // The sets' storage is reused across calls (a pool; a fresh 70 KB set per worker and
+  // call cost page faults comparable to a small scan's rays).
+  tbb::enumerable_thread_specific<Local> locals([&] { return Local{take_blocks(scanner_voxel), {}}; });
+  struct GiveBack {
+    tbb::enumerable_thread_specific<Local>& locals;
+    ~GiveBack() {
+      for (Local& l : locals) give_blocks(std::move(l.blocks));
+    }
+  } give_back{locals};
   std::atomic<bool> stop{false};
   // Two passes over the points. The first walks every kPilot-th ray in full; its marks
   // around the scanner, where all rays converge, make a CoveredWindow. The second skips
@@ -279,7 +311,10 @@ IntegrateStats integrate_scan(VoxelGrid& grid, const PointCloud& points,
     pass(pilots, pilot_index, no_skip);
   if (!stop) {
     CoveredWindow window(VoxelBlocks::core_origin_for(scanner_voxel), scanner_voxel);
-    for (const Local& l : locals) window.add(l.blocks);
+    // (A set that took no points, e.g. one only warmed up during the pilot, is empty.)
+    auto took_points = [](const Local& l) { return l.stats.points + l.stats.skipped > 0; };
+    for (const Local& l : locals)
+      if (took_points(l)) window.add(l.blocks);
     window.close();
     // Cells per voxel and axis for the cones: surfaces are 2-D, so cells hold about
     // rays per occupied voxel / S^2, and a cone (tens of ns) pays only when its cell
@@ -296,7 +331,8 @@ IntegrateStats integrate_scan(VoxelGrid& grid, const PointCloud& points,
     // nodes (32^3 and 16^3 children each, all initialised) are a fixed cost as large as
     // the rays of a small scan. Leaves are made inactive: states do not change yet.
     std::vector<openvdb::Coord> leaves;
-    for (const Local& l : locals) l.blocks.marked_origins(leaves);
+    for (const Local& l : locals)
+      if (took_points(l)) l.blocks.marked_origins(leaves);
     tbb::parallel_invoke(
         [&] {
           pass(

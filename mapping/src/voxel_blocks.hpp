@@ -35,7 +35,14 @@ class VoxelBlocks {
   };
 
   /// The core is centred on the block of `centre` (a voxel, e.g. the scanner's).
-  explicit VoxelBlocks(const openvdb::Coord& centre) : core_lo_(core_origin_for(centre)), slots_(kInitialSlots, -1) {
+  explicit VoxelBlocks(const openvdb::Coord& centre) { reset(centre); }
+
+  /// Empties the set and centres its core on the block of `centre`, keeping its storage
+  /// (a set reused across integrations touches no fresh pages).
+  void reset(const openvdb::Coord& centre) {
+    core_lo_ = core_origin_for(centre);
+    slots_.assign(kInitialSlots, -1);
+    blocks_.clear();
     blocks_.reserve(kCoreBlocks + kInitialSlots / 2);
     for (int i = 0; i < kCore; ++i)
       for (int j = 0; j < kCore; ++j)
@@ -43,6 +50,7 @@ class VoxelBlocks {
   }
 
   std::size_t size() const noexcept { return blocks_.size(); }
+  std::size_t capacity() const noexcept { return blocks_.capacity(); }
   const std::vector<Block>& blocks() const noexcept { return blocks_; }
   /// The first voxel of the core; core block (i, j, k) has index (i * kCore + j) * kCore + k.
   const openvdb::Coord& core_origin() const noexcept { return core_lo_; }
