@@ -10,6 +10,7 @@
 #include <atomic>
 #include <cmath>
 #include <limits>
+#include <mutex>
 #include <optional>
 
 #include "covered_window.hpp"
@@ -183,6 +184,29 @@ void mark_max(Acc& acc, const openvdb::Coord& c, int state) {
   if (!acc.probeValue(c, v) || v < state) acc.setValueOn(c, state);
 }
 
+// Sets kept between integrations (take_blocks, give_blocks).
+std::mutex blocks_pool_mutex;
+std::vector<VoxelBlocks> blocks_pool;
+
+VoxelBlocks take_blocks(const openvdb::Coord& centre) {
+  {
+    std::lock_guard<std::mutex> lock(blocks_pool_mutex);
+    if (!blocks_pool.empty()) {
+      VoxelBlocks b = std::move(blocks_pool.back());
+      blocks_pool.pop_back();
+      b.reset(centre);
+      return b;
+    }
+  }
+  return VoxelBlocks(centre);
+}
+
+void give_blocks(VoxelBlocks&& b) {
+  std::lock_guard<std::mutex> lock(blocks_pool_mutex);
+  // Small sets only (a large scan's may hold megabytes): a few workers' worth.
+  if (b.capacity() <= 4096 && blocks_pool.size() < 16) blocks_pool.push_back(std::move(b));
+}
+
 Eigen::Vector3d point_of(const PointCloud& pc, std::size_t i) {
   return {pc.x[i], pc.y[i], pc.z[i]};
 }
@@ -222,7 +246,15 @@ IntegrateStats integrate_scan(VoxelGrid& grid, const PointCloud& points,
   const double inv = 1.0 / grid.voxel_size();
   const RayTarget target(origin, inv);
   const openvdb::Coord scanner_voxel(target.cb[0], target.cb[1], target.cb[2]);
-  tbb::enumerable_thread_specific<Local> locals([&] { return Local{VoxelBlocks(scanner_voxel), {}}; });
+  // The sets' storage is reused across calls (a pool; a fresh 70 KB set per worker and
+  // call cost page faults comparable to a small scan's rays).
+  tbb::enumerable_thread_specific<Local> locals([&] { return Local{take_blocks(scanner_voxel), {}}; });
+  struct GiveBack {
+    tbb::enumerable_thread_specific<Local>& locals;
+    ~GiveBack() {
+      for (Local& l : locals) give_blocks(std::move(l.blocks));
+    }
+  } give_back{locals};
   std::atomic<bool> stop{false};
   // Two passes over the points. The first walks every kPilot-th ray in full; its marks
   // around the scanner, where all rays converge, make a CoveredWindow. The second skips
@@ -230,55 +262,77 @@ IntegrateStats integrate_scan(VoxelGrid& grid, const PointCloud& points,
   // (covered_window.hpp), and those starting in a cell of points whose cone is
   // (ray_cones.hpp). Both are exact: a skipped ray's marks would change nothing.
   constexpr std::size_t kPilot = 16;
+  // One task's points [r.begin(), r.end()) of a pass.
+  auto run = [&](const tbb::blocked_range<std::size_t>& r, auto&& point_index, auto&& skip) {
+    if (stop.load(std::memory_order_relaxed)) return;
+    if (cancelled && cancelled()) {
+      stop = true;
+      return;
+    }
+    Local& l = locals.local();
+    BlockMarker marker(l.blocks);
+    auto&& skip_here = skip();
+    // Local copies: the marks are stores through pointers, which the compiler cannot
+    // tell apart from these, so it would load them again for every point.
+    const float *px = points.x.data(), *py = points.y.data(), *pz = points.z.data();
+    const Eigen::Vector3d o = origin;
+    const RayTarget to = target;
+    const double inv_size = inv, range = config.max_range;
+    IntegrateStats st;
+    for (std::size_t k = r.begin(); k != r.end(); ++k) {
+      const std::size_t i = point_index(k);
+      marker.first_block = -1;
+      integrate_point(Eigen::Vector3d(px[i], py[i], pz[i]), o, to, inv_size, range, st, skip_here, marker,
+                      [&](const openvdb::Coord& c) { marker.mark_occupied(c); });
+    }
+    l.stats.points += st.points;
+    l.stats.truncated += st.truncated;
+    l.stats.skipped += st.skipped;
+  };
   auto pass = [&](std::size_t n, auto&& point_index, auto&& skip) {
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, config.grain), [&](const tbb::blocked_range<std::size_t>& r) {
-      if (stop.load(std::memory_order_relaxed)) return;
-      if (cancelled && cancelled()) {
-        stop = true;
-        return;
-      }
-      Local& l = locals.local();
-      BlockMarker marker(l.blocks);
-      auto&& skip_here = skip();
-      // Local copies: the marks are stores through pointers, which the compiler cannot
-      // tell apart from these, so it would load them again for every point.
-      const float *px = points.x.data(), *py = points.y.data(), *pz = points.z.data();
-      const Eigen::Vector3d o = origin;
-      const RayTarget to = target;
-      const double inv_size = inv, range = config.max_range;
-      IntegrateStats st;
-      for (std::size_t k = r.begin(); k != r.end(); ++k) {
-        const std::size_t i = point_index(k);
-        marker.first_block = -1;
-        integrate_point(Eigen::Vector3d(px[i], py[i], pz[i]), o, to, inv_size, range, st, skip_here, marker,
-                        [&](const openvdb::Coord& c) { marker.mark_occupied(c); });
-      }
-      l.stats.points += st.points;
-      l.stats.truncated += st.truncated;
-      l.stats.skipped += st.skipped;
-    });
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, config.grain),
+                      [&](const tbb::blocked_range<std::size_t>& r) { run(r, point_index, skip); });
   };
   const std::size_t n = points.size(), pilots = (n + kPilot - 1) / kPilot;
-  pass(pilots, [](std::size_t k) { return k * kPilot; },
-       [] { return [](const Eigen::Vector3d&, const int*) { return false; }; });
+  // A small pilot (a few hundred rays), split, would wait for a second worker to wake
+  // up: this thread walks it in one piece (a grain at a time, so cancellation is still
+  // polled) while another worker, if one is free, makes its own set, so that pass 2
+  // starts on warm workers. (parallel_invoke spawns its first function and runs the
+  // last one on this thread.) A large one is split as pass 2 is.
+  auto pilot_index = [](std::size_t k) { return k * kPilot; };
+  auto no_skip = [] { return [](const Eigen::Vector3d&, const int*) { return false; }; };
+  if (pilots <= 4 * config.grain)
+    tbb::parallel_invoke([&] { locals.local(); },
+                         [&] {
+                           for (std::size_t b = 0; b < pilots && !stop; b += config.grain)
+                             run(tbb::blocked_range<std::size_t>(b, std::min(pilots, b + config.grain)), pilot_index, no_skip);
+                         });
+  else
+    pass(pilots, pilot_index, no_skip);
   if (!stop) {
     CoveredWindow window(VoxelBlocks::core_origin_for(scanner_voxel), scanner_voxel);
-    for (const Local& l : locals) window.add(l.blocks);
+    // (A set that took no points, e.g. one only warmed up during the pilot, is empty.)
+    auto took_points = [](const Local& l) { return l.stats.points + l.stats.skipped > 0; };
+    for (const Local& l : locals)
+      if (took_points(l)) window.add(l.blocks);
     window.close();
-    // Cells per voxel and axis for the cones: rays per cell should be a few (surfaces
-    // are 2-D, so cells hold about rays per occupied voxel / S^2), or the cones cost
-    // more than the walks they save.
+    // Cells per voxel and axis for the cones: surfaces are 2-D, so cells hold about
+    // rays per occupied voxel / S^2, and a cone (tens of ns) pays only when its cell
+    // holds tens of rays: at fewer, walking them is cheaper (measured on
+    // spherical_scan.graph: 0.25 m 5.0x -> 6.4-7.0x OctoMap on 1 thread without cones,
+    // 1 m about 9 % faster at S = 2 than at S = 8, the old threshold of 3 rays).
     const double per_voxel = window.occupied_voxels() ? double(kPilot) * double(pilots) / double(window.occupied_voxels()) : 0;
     int cells = 0;
     for (int s = 8; s >= 1 && cells == 0; s /= 2)
-      if (per_voxel >= 3.0 * s * s) cells = s;
+      if (per_voxel >= 40.0 * s * s) cells = s;
     tbb::enumerable_thread_specific<std::optional<RayCones>> cones;
     // Meanwhile, the grid's nodes for the blocks marked so far (every one of them ends
     // up in the grid) are made on another worker: on a fresh grid, OpenVDB's internal
     // nodes (32^3 and 16^3 children each, all initialised) are a fixed cost as large as
     // the rays of a small scan. Leaves are made inactive: states do not change yet.
     std::vector<openvdb::Coord> leaves;
-    for (const Local& l : locals) l.blocks.marked_origins(leaves);
+    for (const Local& l : locals)
+      if (took_points(l)) l.blocks.marked_origins(leaves);
     tbb::parallel_invoke(
         [&] {
           pass(
