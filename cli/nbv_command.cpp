@@ -19,6 +19,8 @@ struct NbvArgs {
   double max_grazing_deg = 90;
   double min_range = planning::NbvConfig{}.min_range, max_range = planning::NbvConfig{}.max_range;
   std::string from;
+  double wifi_weight = 0;
+  std::string site;
   bool json = false;
 };
 
@@ -88,6 +90,10 @@ void register_nbv_command(CLI::App& app, const GlobalOptions& globals) {
   cmd->add_option("--gps", a->req.config.localization_weight,
                   "Weight of the GPS sky view from building heights (localization preference, >= 0; default 0)")
       ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--wifi", a->wifi_weight,
+                  "Weight of the WiFi coverage of --site (strongest access point; localization preference, >= 0; default 0)")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--site", a->site, "Simulated site folder (site.geojson + scene.json with access points) for --wifi");
   cmd->add_option("--min-gain", a->req.config.min_gain, "Done when no candidate resolves this many frontier voxels (count)")
       ->check(CLI::NonNegativeNumber)->capture_default_str();
   cmd->add_option("--candidate-step", a->req.config.candidate_step,
@@ -97,6 +103,12 @@ void register_nbv_command(CLI::App& app, const GlobalOptions& globals) {
   cmd->add_flag("--json", a->json, "Print one JSON summary object on stdout");
   add_command(cmd, [a, &globals] {
     a->req.gps_preference = a->req.config.localization_weight > 0;
+    if (a->wifi_weight > 0) {
+      if (a->req.gps_preference) throw bad_input("--gps and --wifi are exclusive: the localization term has one source");
+      if (a->site.empty()) throw bad_input("--wifi needs --site SITE: the site whose scene places the access points");
+      a->req.config.localization_weight = a->wifi_weight;
+      a->req.wifi_site = a->site;
+    }
     return run_nbv(*a, globals);
   });
 }

@@ -4,7 +4,9 @@
 #include <filesystem>
 
 #include "vantage/engine/error.hpp"
+#include "vantage/hw/site_scene.hpp"
 #include "vantage/jobs/integrate_job.hpp"
+#include "vantage/jobs/localize_coverage_job.hpp"
 #include "vantage/planning/planning_scene.hpp"
 #include "vantage/storage/site_map_io.hpp"
 
@@ -27,6 +29,8 @@ NbvJobResult next_best_view(Engine& engine, const NbvRequest& req, const RunOpti
   DenseVolume volume;
   std::vector<Index3> candidates;
   int layer = 0;
+  if (req.gps_preference && !req.wifi_site.empty())
+    throw bad_input("nbv: the localization term comes from GPS or from WiFi, not both");
   JobGraph g;
   const JobId read_map = g.add("read map", ResourceClass::io, {}, [&](JobContext&) {
     map = read_site_map(req.map_path, {.site_margin = req.config.max_range});
@@ -54,6 +58,11 @@ NbvJobResult next_best_view(Engine& engine, const NbvRequest& req, const RunOpti
   const JobId tally = g.add("tally", ResourceClass::cpu, {cands}, [&](JobContext& ctx) {
     planning::CoverageMap loc;
     if (req.gps_preference) loc = planning::gps_sky_view(map, req.config.scanner_height);
+    if (!req.wifi_site.empty()) {
+      const hw::SiteInput site = hw::load_site(req.wifi_site);
+      const hw::Scene wifi_scene(hw::build_scene_mesh(site.map, site.scene));
+      loc = coverage_map(wifi_coverage_map(wifi_scene, site.map));
+    }
     result.nbv = planning::next_best_view(volume, candidates, req.config, loc, false, [&ctx] { return ctx.cancelled(); });
   });
   if (!req.png_path.empty())

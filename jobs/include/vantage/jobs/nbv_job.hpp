@@ -20,6 +20,10 @@ struct NbvRequest {
   double robot_radius = 0.3; ///< metres kept from obstacles by candidates
   double height = 0;         ///< top of the volume in metres; 0 = the grid's top
   bool gps_preference = false;  ///< localization term: GPS sky view from building heights
+  /// Localization term from the WiFi coverage (strongest access point, 2 m cells) of
+  /// this simulated site: a folder with site.geojson and the scene.json that places its
+  /// access points. Exclusive with gps_preference (BadInput when both are set).
+  std::string wifi_site;
   planning::NbvConfig config;
   std::string png_path;      ///< Fig. 14 output (optional)
 };
