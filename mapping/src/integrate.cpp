@@ -279,10 +279,25 @@ IntegrateStats integrate_scan(VoxelGrid& grid, const PointCloud& points,
     const RayTarget to = target;
     const double inv_size = inv, range = config.max_range;
     IntegrateStats st;
+    // The box (voxel units, [lo, hi) per axis) of the last skip: a point in it needs
+    // nothing more (see skip's contract below), so most points cost a few compares.
+    constexpr double inf = std::numeric_limits<double>::infinity();
+    double lo[3] = {inf, inf, inf}, hi[3] = {-inf, -inf, -inf};
+    auto skip_boxed = [&](const Eigen::Vector3d& a, const int* ca) { return skip_here(a, ca, lo, hi); };
     for (std::size_t k = r.begin(); k != r.end(); ++k) {
       const std::size_t i = point_index(k);
+      if (range == 0) {
+        // The same a as integrate_point's (end == p when the range is unlimited). A NaN
+        // fails every compare, so non-finite points take the full path.
+        const Eigen::Vector3d a = Eigen::Vector3d(px[i], py[i], pz[i]) * inv_size;
+        if ((a.x() >= lo[0]) & (a.x() < hi[0]) & (a.y() >= lo[1]) & (a.y() < hi[1]) & (a.z() >= lo[2]) &
+            (a.z() < hi[2])) {
+          ++st.points;
+          continue;
+        }
+      }
       marker.first_block = -1;
-      integrate_point(Eigen::Vector3d(px[i], py[i], pz[i]), o, to, inv_size, range, st, skip_here, marker,
+      integrate_point(Eigen::Vector3d(px[i], py[i], pz[i]), o, to, inv_size, range, st, skip_boxed, marker,
                       [&](const openvdb::Coord& c) { marker.mark_occupied(c); });
     }
     l.stats.points += st.points;
@@ -300,7 +315,11 @@ IntegrateStats integrate_scan(VoxelGrid& grid, const PointCloud& points,
   // starts on warm workers. (parallel_invoke spawns its first function and runs the
   // last one on this thread.) A large one is split as pass 2 is.
   auto pilot_index = [](std::size_t k) { return k * kPilot; };
-  auto no_skip = [] { return [](const Eigen::Vector3d&, const int*) { return false; }; };
+  // skip(a, ca, lo, hi): true when the ray from a (in voxel ca) needs no walk. It may then
+  // set the box [lo, hi) (voxel units) to one inside voxel ca every point of which needs
+  // no walk either: such a point's occupied voxel is ca too, already marked, so the
+  // point may be passed over whole (used when the range is unlimited, so that end == p).
+  auto no_skip = [] { return [](const Eigen::Vector3d&, const int*, double*, double*) { return false; }; };
   if (pilots <= 4 * config.grain)
     tbb::parallel_invoke([&] { locals.local(); },
                          [&] {
@@ -341,8 +360,20 @@ IntegrateStats integrate_scan(VoxelGrid& grid, const PointCloud& points,
               [&] {
                 std::optional<RayCones>& c = cones.local();
                 if (!c && cells > 0) c.emplace(window, target.b, cells);
-                return [&window, cone = c ? &*c : nullptr](const Eigen::Vector3d& a, const int* ca) {
-                  return window.ok(ca[0], ca[1], ca[2]) || (cone && cone->covered(a, ca));
+                return [&window, cone = c ? &*c : nullptr](const Eigen::Vector3d& a, const int* ca, double* lo,
+                                                            double* hi) {
+                  // The window's test holds for the whole voxel ca, a cone's for a's cell.
+                  if (window.ok(ca[0], ca[1], ca[2])) {
+                    for (int q = 0; q < 3; ++q) lo[q] = ca[q], hi[q] = ca[q] + 1.0;
+                    return true;
+                  }
+                  double cell[3];
+                  if (cone && cone->covered(a, ca, cell)) {
+                    const double w = cone->cell_width();
+                    for (int q = 0; q < 3; ++q) lo[q] = cell[q], hi[q] = cell[q] + w;
+                    return true;
+                  }
+                  return false;
                 };
               });
         },

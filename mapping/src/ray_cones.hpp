@@ -40,8 +40,9 @@ class RayCones {
       : w_(window), b_(b), s_(cells), slots_(kInitialSlots, kEmptySlot) {}
 
   /// True when no voxel a walk from `a` (voxel units, in voxel ca) to b can visit is
-  /// unmarked: the walk may be skipped.
-  bool covered(const Eigen::Vector3d& a, const int ca[3]) {
+  /// unmarked: the walk may be skipped. Then `cell_lo` (when given) gets the low corner
+  /// of a's cell (width cell_width()): every ray from a point in it is covered too.
+  bool covered(const Eigen::Vector3d& a, const int ca[3], double* cell_lo = nullptr) {
     const int l[3] = {ca[0] - w_.origin().x(), ca[1] - w_.origin().y(), ca[2] - w_.origin().z()};
     if ((static_cast<unsigned>(l[0]) | static_cast<unsigned>(l[1]) | static_cast<unsigned>(l[2])) >=
         static_cast<unsigned>(CoveredWindow::kSize))
@@ -52,17 +53,22 @@ class RayCones {
                                 static_cast<std::uint32_t>(l[2]))
                                << 9) |
                               static_cast<std::uint32_t>((sc[0] * 8 + sc[1]) * 8 + sc[2]);
+    const double w = 1.0 / s_;
+    const Eigen::Vector3d lo(ca[0] + sc[0] * w, ca[1] + sc[1] * w, ca[2] + sc[2] * w);
+    if (cell_lo)
+      for (int i = 0; i < 3; ++i) cell_lo[i] = lo[i];
     if (key == last_key_) return last_ok_;  // rays come in scan order: neighbours share cells
     last_key_ = key;
     std::uint32_t& slot = find(key);
     if ((slot >> 1) == key + 1) return last_ok_ = slot & 1u;
-    const double w = 1.0 / s_;
-    const Eigen::Vector3d lo(ca[0] + sc[0] * w, ca[1] + sc[1] * w, ca[2] + sc[2] * w);
     const bool ok = cone_marked(l, lo, w);
     slot = ((key + 1) << 1) | static_cast<std::uint32_t>(ok);
     if (2 * ++used_ > slots_.size()) rehash();
     return last_ok_ = ok;
   }
+
+  /// The cells' width in voxels (1 / S, a power of two: cell corners are exact).
+  double cell_width() const noexcept { return 1.0 / s_; }
 
  private:
   static constexpr std::size_t kInitialSlots = 4096;
