@@ -60,7 +60,7 @@ class VoxelBlocks {
   }
 
   /// The index of the block with that origin (multiples of 8), added if new.
-  std::int32_t find_or_add(const openvdb::Coord& o) {
+  [[gnu::always_inline]] std::int32_t find_or_add(const openvdb::Coord& o) {
     const auto i = static_cast<unsigned>(o.x() - core_lo_.x()) >> kLog2,
                j = static_cast<unsigned>(o.y() - core_lo_.y()) >> kLog2,
                k = static_cast<unsigned>(o.z() - core_lo_.z()) >> kLog2;
@@ -153,7 +153,7 @@ class VoxelBlocks {
   }
 
   // Blocks outside the core; the table holds their indices (>= kCoreBlocks).
-  std::int32_t find_or_add_hashed(const openvdb::Coord& o) {
+  [[gnu::noinline]] std::int32_t find_or_add_hashed(const openvdb::Coord& o) {
     const std::size_t mask = slots_.size() - 1;
     for (std::size_t i = hash(o) & mask;; i = (i + 1) & mask) {
       const std::int32_t k = slots_[i];
