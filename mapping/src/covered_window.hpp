@@ -42,10 +42,8 @@ class CoveredWindow {
 
   /// ORs the voxels marked in the core of `blocks` (empty or occupied) into the window.
   void add(const VoxelBlocks& blocks) {
-    blocks.for_each_touched([&](std::size_t kk) {
-      if (kk >= static_cast<std::size_t>(VoxelBlocks::kCoreBlocks)) return;
-      const int k = static_cast<int>(kk);
-      const VoxelBlocks::Block& b = blocks.blocks()[kk];
+    for (int k = 0; k < VoxelBlocks::kCoreBlocks; ++k) {
+      const VoxelBlocks::Block& b = blocks.blocks()[static_cast<std::size_t>(k)];
       const int bx = 8 * (k / (VoxelBlocks::kCore * VoxelBlocks::kCore)), by = 8 * (k / VoxelBlocks::kCore % VoxelBlocks::kCore),
                 bz = 8 * (k % VoxelBlocks::kCore);
       for (int ix = 0; ix < 8; ++ix) {
@@ -57,7 +55,7 @@ class CoveredWindow {
         lo_x_ = std::min(lo_x_, bx + ix), hi_x_ = std::max(hi_x_, bx + ix);
         lo_y_ = std::min(lo_y_, by), hi_y_ = std::max(hi_y_, by + 7);
       }
-    });
+    }
   }
 
   /// Marks -> "box [v, e] fully marked" (the marks stay readable: marked()). Call once,

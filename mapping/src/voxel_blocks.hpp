@@ -40,21 +40,8 @@ class VoxelBlocks {
   /// Empties the set and centres its core on the block of `centre`, keeping its storage
   /// (a set reused across integrations touches no fresh pages).
   void reset(const openvdb::Coord& centre) {
-    const openvdb::Coord lo = core_origin_for(centre);
+    core_lo_ = core_origin_for(centre);
     slots_.assign(kInitialSlots, -1);
-    if (lo == core_lo_ && blocks_.size() >= static_cast<std::size_t>(kCoreBlocks)) {
-      // Same core: clear only the core blocks marked since (most of the 70 KB is never
-      // touched by a small scan), drop the others.
-      for_each_touched([&](std::size_t k) {
-        Block& b = blocks_[k];
-        for (int w = 0; w < 8; ++w) b.empty[w] = b.occupied[w] = 0;
-      });
-      for (std::uint64_t& t : touched_) t = 0;
-      blocks_.resize(kCoreBlocks, Block{});
-      return;
-    }
-    core_lo_ = lo;
-    for (std::uint64_t& t : touched_) t = 0;
     blocks_.clear();
     blocks_.reserve(kCoreBlocks + kInitialSlots / 2);
     for (int i = 0; i < kCore; ++i)
@@ -77,11 +64,7 @@ class VoxelBlocks {
     const auto i = static_cast<unsigned>(o.x() - core_lo_.x()) >> kLog2,
                j = static_cast<unsigned>(o.y() - core_lo_.y()) >> kLog2,
                k = static_cast<unsigned>(o.z() - core_lo_.z()) >> kLog2;
-    if ((i | j | k) < static_cast<unsigned>(kCore)) {
-      const unsigned n = (i * kCore + j) * kCore + k;
-      touched_[n >> 6] |= std::uint64_t{1} << (n & 63);
-      return static_cast<std::int32_t>(n);
-    }
+    if ((i | j | k) < static_cast<unsigned>(kCore)) return static_cast<std::int32_t>((i * kCore + j) * kCore + k);
     return find_or_add_hashed(o);
   }
   std::uint64_t* empty_words(std::int32_t k) noexcept { return blocks_[static_cast<std::size_t>(k)].empty; }
@@ -102,38 +85,22 @@ class VoxelBlocks {
     return (static_cast<unsigned>(x & 7) << 6) | (static_cast<unsigned>(y & 7) << 3) | static_cast<unsigned>(z & 7);
   }
 
-  /// f(k) for each block k that may hold a mark: the core blocks looked up since the
-  /// last reset (an untouched core block holds none), then every block past the core.
-  template <class F>
-  void for_each_touched(F&& f) const {
-    for (int w = 0; w < kCoreBlocks / 64; ++w)
-      for (std::uint64_t bits = touched_[w]; bits; bits &= bits - 1)
-        f(static_cast<std::size_t>(w * 64 + __builtin_ctzll(bits)));
-    for (std::size_t k = kCoreBlocks; k < blocks_.size(); ++k) f(k);
-  }
-
   /// Appends the origins of the blocks holding any mark.
   void marked_origins(std::vector<openvdb::Coord>& out) const {
-    for_each_touched([&](std::size_t k) {
-      if (any(blocks_[k])) out.push_back(blocks_[k].origin);
-    });
+    for (const Block& b : blocks_)
+      if (any(b)) out.push_back(b.origin);
   }
 
   /// this |= other, block by block (the cores must match: same centre block).
   void merge(const VoxelBlocks& other) {
-    other.for_each_touched([&](std::size_t k) {
+    for (std::size_t k = 0; k < other.blocks_.size(); ++k) {
       const Block& ob = other.blocks_[k];
-      std::size_t kk = k;
-      if (k < kCoreBlocks)
-        touched_[k >> 6] |= std::uint64_t{1} << (k & 63);
-      else
-        kk = static_cast<std::size_t>(find_or_add(ob.origin));
-      Block& b = blocks_[kk];
+      Block& b = blocks_[k < kCoreBlocks ? k : static_cast<std::size_t>(find_or_add(ob.origin))];
       for (int w = 0; w < 8; ++w) {
         b.empty[w] |= ob.empty[w];
         b.occupied[w] |= ob.occupied[w];
       }
-    });
+    }
   }
 
   /// tree = max(tree, marks): occupied wins over empty wins over unseen (inactive);
@@ -145,9 +112,8 @@ class VoxelBlocks {
     std::vector<Leaf*> leaves(blocks_.size(), nullptr);
     {
       openvdb::tree::ValueAccessor<openvdb::Int32Tree> acc(tree);
-      for_each_touched([&](std::size_t k) {
+      for (std::size_t k = 0; k < blocks_.size(); ++k)
         if (any(blocks_[k])) leaves[k] = acc.touchLeaf(blocks_[k].origin.offsetBy(offset));  // untouched core blocks stay out
-      });
     }
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, blocks_.size(), 256), [&](const tbb::blocked_range<std::size_t>& r) {
       for (std::size_t k = r.begin(); k != r.end(); ++k) {
@@ -216,7 +182,6 @@ class VoxelBlocks {
   }
 
   openvdb::Coord core_lo_;
-  std::uint64_t touched_[kCoreBlocks / 64] = {};  // core blocks looked up since reset (bit k)
   std::vector<Block> blocks_;
   std::vector<std::int32_t> slots_;
 };
