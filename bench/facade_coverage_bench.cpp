@@ -29,6 +29,7 @@
 #include "vantage/hw/site_scene.hpp"
 #include "vantage/planning/view_planner.hpp"
 #include "vantage/storage/point_io.hpp"
+#include "vantage/storage/polygon2.hpp"
 
 namespace {
 
@@ -101,18 +102,6 @@ std::string reason(const Quad& q, const hw::FacadePatch& p) {
     why = h.hit() ? "blocked by " + q.scene->mesh().objects[h.object].kind : "grid gap";
   }
   return facing ? why : "no view in range and grazing";
-}
-
-bool in_ring(const Ring2& ring, const Point2& p) {
-  bool in = false;
-  for (std::size_t i = 0, j = ring.size() - 1; i < ring.size(); j = i++) {
-    const Point2 &a = ring[i], &b = ring[j];
-    if ((a.y() > p.y()) != (b.y() > p.y()) &&
-        p.x() < (b.x() - a.x()) * (p.y() - a.y()) / (b.y() - a.y()) + a.x()) {
-      in = !in;
-    }
-  }
-  return in;
 }
 
 bool in_courtyard(const SiteMap& map, const Point2& p) {

@@ -5,34 +5,11 @@
 
 #include "vantage/engine/error.hpp"
 #include "vantage/hw/site_scene.hpp"
+#include "vantage/storage/polygon2.hpp"
 
 namespace vantage::hw {
 
 namespace {
-
-bool in_ring(const Ring2& ring, const Point2& p) {
-  bool in = false;
-  for (std::size_t i = 0, j = ring.size() - 1; i < ring.size(); j = i++) {
-    const Point2 &a = ring[i], &b = ring[j];
-    if ((a.y() > p.y()) != (b.y() > p.y()) &&
-        p.x() < (b.x() - a.x()) * (p.y() - a.y()) / (b.y() - a.y()) + a.x()) {
-      in = !in;
-    }
-  }
-  return in;
-}
-
-double ring_distance(const Ring2& ring, const Point2& p) {
-  double best = 1e300;
-  for (std::size_t i = 0; i < ring.size(); ++i) {
-    const Point2& a = ring[i];
-    const Point2& b = ring[(i + 1) % ring.size()];
-    const Point2 ab = b - a;
-    const double t = std::clamp((p - a).dot(ab) / std::max(ab.squaredNorm(), 1e-12), 0.0, 1.0);
-    best = std::min(best, (a + t * ab - p).norm());
-  }
-  return best;
-}
 
 struct Placer {
   const SiteMap& map;

@@ -56,7 +56,7 @@ WifiCoverageGrid wifi_coverage_map(const hw::Scene& scene, const SiteMap& map, c
     for (int ix = 0; ix < g.nx; ++ix) {
       const Point2 p = lo + Point2((ix + 0.5) * cell, (iy + 0.5) * cell);
       bool inside = false;
-      for (const Polygon2& f : free) inside = inside || localize_detail::in_polygon(f, p);
+      for (const Polygon2& f : free) inside = inside || in_polygon(f, p);
       if (!inside) continue;
       const double z = scene.ground_height(p.x(), p.y()) + model.antenna_height;
       const auto heard = hw::simulate_wifi(scene, {p.x(), p.y(), z}, mean, 0);

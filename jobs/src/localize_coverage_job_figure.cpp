@@ -81,7 +81,7 @@ mapping::RgbImage coverage_figure(const WifiCoverageGrid& g, const SiteMap& map,
   const std::vector<const MapFeature*> obstacles = map.obstacles();
   const auto inside_any = [](const std::vector<const MapFeature*>& fs, const Point2& p) {
     for (const MapFeature* f : fs)
-      if (localize_detail::in_polygon(f->polygon, p)) return true;
+      if (in_polygon(f->polygon, p)) return true;
     return false;
   };
   for (int iy = 0; iy < g.ny; ++iy) {

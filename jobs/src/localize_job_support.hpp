@@ -16,13 +16,12 @@
 #include "vantage/localization/localization_db.hpp"
 #include "vantage/localization/region_fusion.hpp"
 #include "vantage/localization/wifi_fingerprint.hpp"
+#include "vantage/storage/polygon2.hpp"
 
 namespace vantage::jobs::localize_detail {
 
 /// splitmix64 of (seed, tag, k): independent streams for every pose and sensor.
 std::uint64_t stream(std::uint64_t seed, std::uint64_t tag, std::uint64_t k);
-
-bool in_polygon(const Polygon2& polygon, const Point2& p);
 
 /// The site's named regions and its free space.
 struct SiteRegions {

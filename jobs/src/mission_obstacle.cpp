@@ -40,12 +40,12 @@ std::vector<Point2> cluster_around(const std::vector<Point2>& pts, const Point2&
     if ((pts[i] - seed).squaredNorm() < (pts[first] - seed).squaredNorm()) first = i;
   if ((pts[first] - seed).norm() > 2 * kLinkDistance) return {};
   std::vector<char> taken(pts.size(), 0);
-  std::vector<std::size_t> todo{first};
+  std::vector<std::size_t> stack{first};
   taken[first] = 1;
   std::vector<Point2> out;
-  while (!todo.empty()) {
-    const Point2 p = pts[todo.back()];
-    todo.pop_back();
+  while (!stack.empty()) {
+    const Point2 p = pts[stack.back()];
+    stack.pop_back();
     out.push_back(p);
     for (int dx = -1; dx <= 1; ++dx)
       for (int dy = -1; dy <= 1; ++dy) {
@@ -54,7 +54,7 @@ std::vector<Point2> cluster_around(const std::vector<Point2>& pts, const Point2&
         for (std::size_t j : it->second)
           if (!taken[j] && (pts[j] - p).norm() <= kLinkDistance) {
             taken[j] = 1;
-            todo.push_back(j);
+            stack.push_back(j);
           }
       }
   }

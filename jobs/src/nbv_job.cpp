@@ -55,14 +55,20 @@ NbvJobResult next_best_view(Engine& engine, const NbvRequest& req, const RunOpti
     volume = grid.to_dense(lo, hi);
     candidates = planning::nbv_candidates(*scene, volume, layer, req.config.candidate_cells(vs));
   });
-  const JobId tally = g.add("tally", ResourceClass::cpu, {cands}, [&](JobContext& ctx) {
-    planning::CoverageMap loc;
-    if (req.gps_preference) loc = planning::gps_sky_view(map, req.config.scanner_height);
-    if (!req.wifi_site.empty()) {
+  // The WiFi coverage (a simulated site's scene and a grid of WiFi readings) does not
+  // depend on the voxel model: it is made beside it.
+  std::optional<planning::CoverageMap> wifi;
+  std::vector<JobId> tally_after{cands};
+  if (!req.wifi_site.empty())
+    tally_after.push_back(g.add("wifi coverage", ResourceClass::cpu, {}, [&](JobContext&) {
       const hw::SiteInput site = hw::load_site(req.wifi_site);
       const hw::Scene wifi_scene(hw::build_scene_mesh(site.map, site.scene));
-      loc = coverage_map(wifi_coverage_map(wifi_scene, site.map));
-    }
+      wifi = coverage_map(wifi_coverage_map(wifi_scene, site.map));
+    }));
+  const JobId tally = g.add("tally", ResourceClass::cpu, tally_after, [&](JobContext& ctx) {
+    planning::CoverageMap loc;
+    if (req.gps_preference) loc = planning::gps_sky_view(map, req.config.scanner_height);
+    if (wifi) loc = *wifi;
     result.nbv = planning::next_best_view(volume, candidates, req.config, loc, false, [&ctx] { return ctx.cancelled(); });
   });
   if (!req.png_path.empty())

@@ -110,17 +110,17 @@ IncrementalJobResult register_new_scans(Engine& engine, const IncrementalRequest
     ScanStore store(req.store_path);
     const auto infos = store.scans();
     registration::IncrementalRegistrar reg(req.config);
-    std::vector<const ScanInfo*> todo;
+    std::vector<const ScanInfo*> unregistered;
     for (const auto& info : infos) {
       if (info.registration.status == RegistrationStatus::registered && info.T_world_scan_registered) {
         reg.add_registered(info.id, store.read_scan(info.id), *info.T_world_scan_registered);
         ++result.already;
       } else {
-        todo.push_back(&info);
+        unregistered.push_back(&info);
       }
     }
-    ctx.set_total(todo.size());
-    for (const ScanInfo* info : todo) {
+    ctx.set_total(unregistered.size());
+    for (const ScanInfo* info : unregistered) {
       ctx.throw_if_cancelled();
       auto outcome = reg.add(info->id, store.read_scan(info->id), info->meta.T_world_scan);
       std::optional<Pose> pose;

@@ -3,27 +3,15 @@
 #include <cmath>
 
 #include "vantage/planning/nbv.hpp"
+#include "vantage/storage/polygon2.hpp"
 
 namespace vantage::planning {
 
 namespace {
 
-bool in_ring(const Ring2& ring, const Point2& p) {
-  bool in = false;
-  for (std::size_t i = 0, j = ring.size() - 1; i < ring.size(); j = i++) {
-    const Point2 &a = ring[i], &b = ring[j];
-    if ((a.y() > p.y()) != (b.y() > p.y()) && p.x() < (b.x() - a.x()) * (p.y() - a.y()) / (b.y() - a.y()) + a.x())
-      in = !in;
-  }
-  return in;
-}
-
 bool in_footprint(const SiteMap& map, const Point2& p) {
-  for (const MapFeature& f : map.features) {
-    if (f.kind != FeatureKind::building || !in_ring(f.polygon.outer, p)) continue;
-    if (std::none_of(f.polygon.holes.begin(), f.polygon.holes.end(), [&](const Ring2& h) { return in_ring(h, p); }))
-      return true;
-  }
+  for (const MapFeature& f : map.features)
+    if (f.kind == FeatureKind::building && in_polygon(f.polygon, p)) return true;
   return false;
 }
 

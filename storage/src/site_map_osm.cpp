@@ -11,6 +11,7 @@
 #include <unordered_set>
 
 #include "site_map_internal.hpp"
+#include "vantage/storage/polygon2.hpp"
 
 namespace vantage::site_map_detail {
 
@@ -32,18 +33,6 @@ bool is_building(const pugi::xml_node& element) {
 bool is_barrier(const pugi::xml_node& element) {
   const std::string b = tag(element, "barrier");
   return b == "wall" || b == "fence";
-}
-
-// Ray-crossing test, in lon/lat: enough to tell which outer ring holds a hole.
-bool inside(const Ring2& ring, const Point2& p) {
-  bool in = false;
-  for (std::size_t i = 0, j = ring.size() - 1; i < ring.size(); j = i++) {
-    const Point2 &a = ring[i], &b = ring[j];
-    if ((a.y() > p.y()) != (b.y() > p.y()) &&
-        p.x() < (b.x() - a.x()) * (p.y() - a.y()) / (b.y() - a.y()) + a.x())
-      in = !in;
-  }
-  return in;
 }
 
 class OsmReader {
@@ -201,8 +190,9 @@ class OsmReader {
     for (const NodeIds& ids : *inners) {
       auto ring = resolve(ids, proto);
       if (!ring) return;
+      // Ray crossing in lon/lat: enough to tell which outer ring holds a hole.
       auto holder = std::find_if(polygons.begin(), polygons.end(),
-                                 [&](const Polygon2& p) { return inside(p.outer, ring->front()); });
+                                 [&](const Polygon2& p) { return in_ring(p.outer, ring->front()); });
       if (holder == polygons.end()) {
         warn(proto, "inner ring lies in no outer ring; ignored");
         continue;
