@@ -16,7 +16,8 @@ nlohmann::json register_all_scans(Context& ctx) {
   const auto t0 = std::chrono::steady_clock::now();
   ScanStore& store = *ctx.store;
   std::vector<registration::ScanInput> scans;
-  for (const ScanInfo& info : store.scans()) {
+  const std::vector<ScanInfo> infos = store.scans();
+  for (const ScanInfo& info : infos) {
     registration::ScanInput in;
     in.id = info.id;
     in.points = store.read_scan(info.id);
@@ -38,8 +39,7 @@ nlohmann::json register_all_scans(Context& ctx) {
   {
     ScanStore::Transaction tx(store);
     for (std::size_t i = 0; i < scans.size(); ++i) {
-      const ScanInfo info = store.scan(scans[i].id);
-      Pose pose = final_pose(info);
+      Pose pose = final_pose(infos[i]);  // the incremental result, unless the graph does better
       if (b.ok && b.quality[i].status == RegistrationStatus::registered) {
         const RegistrationQuality& q = b.quality[i];
         store.set_registration(scans[i].id, b.T_world_scan[i], q);
