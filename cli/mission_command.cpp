@@ -64,7 +64,7 @@ void register_mission_command(CLI::App& app, const GlobalOptions& globals) {
   auto& q = a->req;
   CLI::App* cmd = app.add_subcommand(
       "mission", "Model a site autonomously: plan, drive, scan, register, integrate, next-best views");
-  cmd->add_option("SITE", q.site, "Site: a folder with site.geojson [+ scene.json], or a GeoJSON file")->required();
+  cmd->add_option("SITE", q.site, "Site: a folder with site.geojson [+ scene.json], or a map file (.geojson, .osm; scene.json beside it is used)")->required();
   cmd->add_option("-o,--output", q.out_dir, "Output folder (site.vantage, voxels.vdb, model.ply, cloud.ply, summary.json, report.html)")
       ->required();
   cmd->add_option("--seed", q.seed, "Random seed of the plan, the scene's noise and every choice")->capture_default_str();
@@ -77,6 +77,16 @@ void register_mission_command(CLI::App& app, const GlobalOptions& globals) {
   cmd->add_option("--voxel", q.voxel_size, "Voxel size of the stage-2 model (metres)")->capture_default_str();
   cmd->add_option("--min-gain", q.min_gain, "Stage 2 stops when the best view resolves fewer frontier voxels (count; 0 = 10 m^2 worth)")
       ->check(CLI::NonNegativeNumber)->capture_default_str();
+  cmd->add_option("--stop-unscanned", q.max_unscanned_in_row,
+                  "Stage 2 stops after this many views in a row that could not be scanned (count)")
+      ->check(CLI::PositiveNumber)->capture_default_str();
+  cmd->add_option("--stall-views", q.stall_views,
+                  "Stage 2 stops when its last N scans together add less than --stall-gain (count; 0 = off)")
+      ->check(CLI::NonNegativeNumber)->capture_default_str();
+  cmd->add_option_function<double>(
+         "--stall-gain", [&q](double points) { q.stall_gain = points / 100; },
+         "Surface coverage the last --stall-views scans must add (percentage points; default 0.1)")
+      ->check(CLI::Range(0.0, 100.0));
   cmd->add_option("--samples", q.samples, "Stage-1 candidate samples (count)")->capture_default_str();
   cmd->add_option_function<double>(
          "--scan-resolution",

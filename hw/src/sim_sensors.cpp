@@ -129,6 +129,7 @@ void SimConfig::validate() const {
   require(scanner_height >= 0 && robot_radius > 0 && body_height > clearance && safety >= 0,
           "simulator:", "scanner_height >= 0, robot_radius > 0, body_height > clearance, safety >= 0");
   require(control_dt > 0 && control_dt <= 10, "simulator: control_dt", "must be in (0, 10] s");
+  require(pose_margin >= 0 && std::isfinite(pose_margin), "simulator: pose_margin", "must be a finite distance >= 0 m");
   odometry.validate();
   gps.validate();
   compass.validate();

@@ -63,6 +63,9 @@ struct Context {
   bool cancelled() const { return options.cancel.cancelled(); }
   void progress(int stage, int view, int of, const std::string& doing) const;
   /// The roadmap and planning scene of the current map (after an obstacle is added).
+  /// Free space for views and candidates is where the robot can drive: the roadmap
+  /// component that the robot's estimated position joins, or before the robot is put
+  /// down (or when it joins none) the main one.
   void rebuild_navigation();
   /// Views taken in both stages (scanned or skipped).
   int views_attempted() const;

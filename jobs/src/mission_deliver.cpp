@@ -132,6 +132,7 @@ json summary_json(const Context& ctx) {
           {"views", views},
           {"paths", paths},
           {"obstacles_added", obstacles},
+          {"relocalizations", s.relocalizations},
           {"coverage",
            {{"surface", cov.covered_fraction()},
             {"surface_true_poses", ctx.model->coverage_at_truth() ? json(*ctx.model->coverage_at_truth()) : json(nullptr)},

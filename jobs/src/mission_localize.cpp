@@ -88,6 +88,12 @@ bool Localizer::add_registration(std::int64_t scan_id, const Pose& T_world_scan,
   return filter_->update_pose(m).accepted;
 }
 
+bool Localizer::add_pose_fix(const loc::PlanarPose& pose, const Eigen::Matrix3d& covariance) {
+  const loc::OdometrySample now = sample_of(robot_.odometry().read());
+  filter_->add_odometry(now);
+  return filter_->update_pose({pose, covariance, now.time}).accepted;
+}
+
 FilterState Localizer::save() const {
   const loc::PoseFilter::Snapshot snap = filter_->snapshot();
   FilterState f;

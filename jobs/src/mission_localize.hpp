@@ -36,6 +36,10 @@ class Localizer {
   bool add_registration(std::int64_t scan_id, const Pose& T_world_scan,
                         const PoseCovariance& covariance);
 
+  /// A planar pose of the robot measured now (a scan-to-map match), as a pose
+  /// measurement; returns whether the filter's gate accepted it.
+  bool add_pose_fix(const localization::PlanarPose& pose, const Eigen::Matrix3d& covariance);
+
   FilterState save() const;
   void load(const FilterState& state);
 

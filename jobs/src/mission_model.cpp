@@ -293,11 +293,12 @@ NbvChoice ModelBuilder::next_best_view(const Point2& from, int step) {
   const double vs = volume.voxel_size;
   std::vector<mapping::Index3> candidates =
       planning::nbv_candidates(*m.ctx.planning_scene, volume, layer, cfg.candidate_cells(vs));
-  // Views already given up (unreachable, scanner failures) are not proposed again.
+  // Views already given up in either stage (unreachable, blocked, scanner failures) are
+  // not proposed again: a skipped stage-1 view is re-planned once, from the voxel model.
   std::erase_if(candidates, [&](const mapping::Index3& c) {
     const Point2 p = ((c.head<2>().cast<double>().array() + 0.5) * vs).matrix();
     for (const auto& v : m.ctx.state.views)
-      if (v.stage == 2 && v.status == "skipped" && (v.target - p).norm() < 1.5) return true;
+      if (v.status == "skipped" && (v.target - p).norm() < 1.5) return true;
     return false;
   });
   NbvChoice out;

@@ -19,6 +19,12 @@ constexpr double kSenseRange = 10.0;    ///< metres: how far the look reaches
 constexpr double kLinkDistance = 0.6;   ///< metres: returns closer than this are one object
 constexpr double kMapMargin = 0.1;      ///< metres: returns this near the map's boundary are mapped already
 constexpr double kFallbackHalf = 1.5;   ///< metres: the square put down when the look sees nothing
+/// Metres: a stop this near the map's edges (in the estimate's frame) with nothing
+/// unmapped around it is the map itself; the pose margin of drive_clearance and some.
+constexpr double kOnMapDistance = 0.6;
+/// Metres: the footprint holds the cluster's returns this near the point that blocked,
+/// so that an unmapped wall or hedge does not become a huge obstacle.
+constexpr double kMaxObstacleReach = 6.0;
 
 double cross(const Point2& o, const Point2& a, const Point2& b) {
   return (a.x() - o.x()) * (b.y() - o.y()) - (a.y() - o.y()) * (b.x() - o.x());
@@ -115,8 +121,12 @@ SensedObstacle sense_obstacle(Context& ctx, const hw::FollowResult& blocked) {
       const double h = p.z() - ground;
       if (h < cfg.clearance + 0.05 || h > cfg.body_height) continue;
       const Point2 q = p.head<2>();
-      // Returns on what the map already shows (buildings, mapped obstacles) are not news.
-      if (!ctx.roadmap->in_free_space(q) || ctx.roadmap->clearance(q) < kMapMargin) continue;
+      // Returns on what the map already shows (buildings, mapped obstacles) are not news,
+      // but they are what re-localizes the robot against the map.
+      if (!ctx.roadmap->in_free_space(q) || ctx.roadmap->clearance(q) < kMapMargin) {
+        out.on_map.push_back(q);
+        continue;
+      }
       low.push_back(q);
     }
     out.returns = low.size();
@@ -128,9 +138,14 @@ SensedObstacle sense_obstacle(Context& ctx, const hw::FollowResult& blocked) {
   const Point2 shift = Point2(est.x, est.y) - blocked.stopped_at;
   const Point2 touched = blocked.obstacle_at + shift;
   std::vector<Point2> cluster = cluster_around(low, touched);
+  std::erase_if(cluster, [&](const Point2& p) { return (p - touched).norm() > kMaxObstacleReach; });
   cluster.push_back(touched);
   out.cluster = cluster.size() - 1;
-  if (out.cluster >= 3) {
+  const bool near_map = !ctx.roadmap->in_free_space(touched) || ctx.roadmap->clearance(touched) < kOnMapDistance;
+  if (out.cluster < 3 && near_map) {
+    out.map_itself = true;
+    out.note = "the map's own edge (the pose estimate was off)";
+  } else if (out.cluster >= 3) {
     out.outline = grow_convex(convex_hull(std::move(cluster)), margin);
   } else {
     const Point2 c = touched + dir * (kFallbackHalf - 0.25);

@@ -7,15 +7,23 @@
 namespace vantage::jobs::mission {
 
 struct SensedObstacle {
+  /// What stopped the robot is on its map (a building or obstacle it shows): not news,
+  /// but a pose estimate that is off; `outline` is then empty (issue 14, item 4).
+  bool map_itself = false;
   Ring2 outline;            ///< footprint grown by the stopping distance, counter-clockwise
   std::size_t returns = 0;  ///< returns of the look at body height, off the map
   std::size_t cluster = 0;  ///< of those, the ones that make up the obstacle
   std::string note;         ///< why a fallback square was used, else empty
+  /// The look's returns at body height on the map's edges (world frame of the estimate),
+  /// what a scan-to-map match aligns.
+  std::vector<Point2> on_map;
 };
 
 /// Looks at what blocked the robot (a coarse sweep of its scanner, from where it stands)
 /// and returns the obstacle's footprint in the map frame of the pose estimate. When the
-/// look fails or sees nothing there, a square beyond the point that blocked it.
+/// look fails or sees nothing there, a square beyond the point that blocked it. The
+/// footprint is bounded: the part of a large cluster within kMaxObstacleReach of the
+/// point that blocked.
 SensedObstacle sense_obstacle(Context& ctx, const hw::FollowResult& blocked);
 
 /// Andrew's monotone chain: counter-clockwise, no repeated point, no collinear vertex.

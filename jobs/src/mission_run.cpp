@@ -3,6 +3,7 @@
 // jobs, registration and integration as `cpu` jobs, overlapping the drive in stage 1.
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include "mission_context.hpp"
 #include "mission_deliver.hpp"
@@ -128,7 +129,37 @@ bool run_stage1(Context& ctx) {
   return true;
 }
 
-/// Stage 2: next-best views until the gain is too small or a budget is spent.
+/// A stage 2 that makes no progress: views in a row not scanned, or scans that add no
+/// coverage (issue 14, item 5). The stop reason, else empty. Needs every stage-2 scan
+/// processed (coverage_after set), as at the top of the loop.
+std::string stage2_stalled(const Context& ctx) {
+  const MissionState& s = ctx.state;
+  const MissionRequest& r = ctx.request;
+  int unscanned = 0;
+  std::vector<double> after;  // coverage after each stage-2 scan, in order
+  for (const auto& v : s.views) {
+    if (v.stage != 2 || v.index < 0) continue;
+    unscanned = v.status == "scanned" ? 0 : unscanned + 1;
+    if (v.status == "scanned") after.push_back(v.coverage_after);
+  }
+  if (unscanned >= r.max_unscanned_in_row)
+    return std::to_string(unscanned) + " views in a row not scanned (unreachable, blocked or scanner failures)";
+  const auto n = static_cast<std::size_t>(r.stall_views);
+  if (n > 0 && after.size() >= n) {
+    const double before = after.size() > n ? after[after.size() - n - 1] : std::max(s.stage1_coverage, 0.0);
+    const double gain = after.back() - before;
+    if (gain < r.stall_gain) {
+      char buf[160];
+      std::snprintf(buf, sizeof buf, "the last %zu views added %.3f points of coverage (< %.3f)", n, 100 * gain,
+                    100 * r.stall_gain);
+      return buf;
+    }
+  }
+  return {};
+}
+
+/// Stage 2: next-best views until the gain is too small, the stage stalls or a budget is
+/// spent.
 bool run_stage2(Context& ctx) {
   auto& s = ctx.state;
   while (true) {
@@ -139,6 +170,11 @@ bool run_stage2(Context& ctx) {
       break;
     }
     step_graph(ctx, "", {});
+    if (const std::string stall = stage2_stalled(ctx); !stall.empty()) {
+      s.stop_reason = stall;
+      s.add_time("stage2", seconds_since(t0));
+      break;
+    }
     ViewRecord v;
     v.stage = 2;
     v.index = stage_views(s, 2);
@@ -154,7 +190,7 @@ bool run_stage2(Context& ctx) {
     if (!nbv.found || nbv.done) {
       s.stop_reason = nbv.found ? "best gain " + std::to_string(nbv.gain) + " < min gain " +
                                       std::to_string(ctx.model->min_gain())
-                                : "no candidate position left";
+                                : "no reachable candidate position left";
       s.add_time("stage2", seconds_since(t0));
       break;
     }
@@ -203,6 +239,9 @@ void MissionRequest::validate() const {
   if (!(voxel_size >= 0.05 && voxel_size <= 10)) throw bad_input("mission: --voxel must be in 0.05..10 metres");
   if (scan_attempts < 1) throw bad_input("mission: scan_attempts must be >= 1");
   if (min_gain < 0) throw bad_input("mission: --min-gain must be >= 0");
+  if (max_unscanned_in_row < 1) throw bad_input("mission: --stop-unscanned must be >= 1 view");
+  if (stall_views < 0) throw bad_input("mission: --stall-views must be >= 0 views");
+  if (!(stall_gain >= 0 && stall_gain <= 1)) throw bad_input("mission: --stall-gain must be in 0..100 points");
   if (samples < 10) throw bad_input("mission: --samples must be >= 10");
   if (!(speed > 0)) throw bad_input("mission: speed must be > 0 m/s");
   scan.validate();

@@ -62,10 +62,21 @@ void Context::progress(int stage, int view, int of, const std::string& doing) co
 }
 
 void Context::rebuild_navigation() {
-  const double radius = sim ? sim->config().robot_radius : hw::SimConfig{}.robot_radius;
-  roadmap = std::make_unique<planning::Roadmap>(
-      planning::Roadmap::build(map, {.robot_radius = radius}));
-  planning_scene = std::make_unique<planning::PlanningScene>(map, radius, request.scan.max_range);
+  const double radius = (sim ? sim->config() : hw::SimConfig{}).drive_clearance();
+  roadmap = std::make_unique<planning::Roadmap>(planning::Roadmap::build(map, {.robot_radius = radius}));
+  std::uint32_t component = roadmap->main_component();
+  if (localizer) {
+    const auto est = localizer->estimate();
+    try {
+      const auto at = roadmap->attach("from", Point2(est.x, est.y));
+      if (at.vertex != planning::Roadmap::kNoVertex) component = roadmap->components()[at.vertex];
+    } catch (const Error&) {
+      // too near an obstacle just put down: the main component it is
+    }
+  }
+  const planning::Roadmap* rm = roadmap.get();
+  planning_scene = std::make_unique<planning::PlanningScene>(
+      map, radius, request.scan.max_range, [rm, component](const Point2& p) { return rm->reaches(p, component); });
 }
 
 int Context::views_attempted() const {
@@ -103,7 +114,7 @@ planning::InitialViewConfig stage1_view_config(const MissionRequest& request) {
   cfg.seed = request.seed;
   cfg.scanner.max_range = std::min(request.scan.max_range, kPlannerRange);
   cfg.scanner.min_range = request.scan.min_range;
-  cfg.robot_radius = hw::SimConfig{}.robot_radius;
+  cfg.robot_radius = hw::SimConfig{}.drive_clearance();
   return cfg;
 }
 
@@ -114,7 +125,8 @@ void plan_stage1(Context& ctx) {
   const auto t0 = std::chrono::steady_clock::now();
   const planning::InitialViewConfig cfg = stage1_view_config(ctx.request);
   planning::InitialViewResult plan;
-  ctx.engine.execute([&] { plan = planning::plan_initial_views(ctx.map, cfg); });
+  // On the planning scene: only where the robot can drive (Context::rebuild_navigation).
+  ctx.engine.execute([&] { plan = planning::plan_initial_views(*ctx.planning_scene, cfg); });
   std::vector<Point2> views;
   for (const auto& v : plan.views) views.push_back(v.position);
   if (views.empty()) throw bad_input("the site has nothing to scan: no initial view", {.file = ctx.site.map.source_path});
@@ -193,6 +205,8 @@ void set_up(Context& ctx) {
                     {.file = req.out_dir});
   }
   ctx.site = hw::load_site(req.site);
+  // One geometry for the planner and the simulated scene, cleaned once (issue 14).
+  dissolve_footprints(ctx.site.map, hw::SimConfig{}.width());
   ctx.map = ctx.site.map;
   std::error_code ec;
   fs::create_directories(ctx.paths.nbv_dir, ec);

@@ -175,6 +175,7 @@ json to_json(const MissionState& s) {
           {"paths", paths},
           {"obstacles", obstacles},
           {"injected", s.injected},
+          {"relocalizations", s.relocalizations},
           {"pending_registration", s.pending_registration},
           {"distance_m", s.distance_m},
           {"stage1_coverage", s.stage1_coverage},
@@ -207,6 +208,7 @@ MissionState state_from_json(const json& j) {
     for (const auto& o : j.at("obstacles"))
       s.obstacles.push_back({points_from(o.at("outline")), o.at("what"), o.value("note", "")});
     s.injected = j.at("injected");
+    s.relocalizations = j.value("relocalizations", nlohmann::json::array());
     s.pending_registration = j.at("pending_registration").get<std::vector<std::int64_t>>();
     s.distance_m = j.at("distance_m");
     s.stage1_coverage = j.at("stage1_coverage");

@@ -71,6 +71,9 @@ struct MissionState {
   std::vector<ViewRecord> views;
   std::vector<PathRecord> paths;
   std::vector<AddedObstacle> obstacles;
+  /// Stops at the map's own edge and the scan-to-map match that followed each
+  /// (mission_steps.cpp): [{"view", "what", "inliers", "correction", "accepted", ...}].
+  nlohmann::json relocalizations = nlohmann::json::array();
   /// Injected unmapped obstacles (block=N): [{"at": [x, y], "heading": rad}], part of
   /// the simulated scene, so a resume rebuilds the same scene.
   nlohmann::json injected = nlohmann::json::array();

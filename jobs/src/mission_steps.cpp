@@ -7,6 +7,7 @@
 
 #include "mission_context.hpp"
 #include "mission_localize.hpp"
+#include "mission_map_match.hpp"
 #include "mission_obstacle.hpp"
 #include "mission_regions.hpp"
 #include "vantage/engine/error.hpp"
@@ -17,6 +18,10 @@ namespace {
 
 constexpr int kMaxReplans = 4;
 constexpr double kBackOff = 1.0;  ///< metres the robot backs away from what blocked it
+/// Unmapped obstacles a mission puts on its map at most: past that, what blocks the robot
+/// is more likely a map that is wrong than a site full of parked vans, and paving the
+/// map would clog the roadmap (issue 14, item 4).
+constexpr std::size_t kMaxObstacles = 40;
 
 std::string format_m(double v) {
   char buf[32];
@@ -89,6 +94,30 @@ void back_off(Context& ctx, const hw::FollowResult& blocked, const hw::FollowOpt
   view.distance_m += r.distance;
 }
 
+/// Re-localization after a stop at the map's own edge: the look's returns on the map
+/// matched to it (mission_map_match.hpp), the correction a pose fix of the filter.
+void relocalize(Context& ctx, const ViewRecord& view, const hw::FollowResult& blocked,
+                const SensedObstacle& seen) {
+  ctx.state.count_fault("blocked_by_map");
+  const auto est = ctx.localizer->estimate();
+  const Point2 pivot(est.x, est.y);
+  const MapMatch m = match_to_map(*ctx.planning_scene, seen.on_map, pivot);
+  bool accepted = false;
+  if (m.success) {
+    accepted = ctx.localizer->add_pose_fix(
+        {est.x + m.correction.x(), est.y + m.correction.y(), est.heading + m.correction.z()}, m.covariance);
+  }
+  ctx.state.count_fault(accepted ? "relocalized" : "relocalization_failed");
+  const Point2 truth = ctx.sim->true_pose().translation().head<2>();
+  ctx.state.relocalizations.push_back(
+      {{"view", view.index + 1}, {"stage", view.stage}, {"what", blocked.obstacle},
+       {"returns", seen.on_map.size()}, {"inliers", m.inliers}, {"rmse_m", m.rmse},
+       {"correction", {m.correction.x(), m.correction.y(), m.correction.z()}},
+       {"accepted", accepted}, {"note", m.note},
+       {"error_before_m", (pivot - truth).norm()},
+       {"error_after_m", (Point2(ctx.localizer->estimate().x, ctx.localizer->estimate().y) - truth).norm()}});
+}
+
 }  // namespace
 
 bool drive_to(Context& ctx, const Point2& target, ViewRecord& view, std::string& why) {
@@ -137,6 +166,17 @@ bool drive_to(Context& ctx, const Point2& target, ViewRecord& view, std::string&
     ctx.state.count_fault("paths_blocked");
     ctx.progress(stage, number, of, "blocked by " + r.obstacle + "; looking at it");
     SensedObstacle seen = sense_obstacle(ctx, r);
+    if (seen.map_itself) {
+      // The map is right and the estimate is off: re-localize, put nothing down.
+      relocalize(ctx, view, r, seen);
+      back_off(ctx, r, follow, view);
+      continue;
+    }
+    if (ctx.state.obstacles.size() >= kMaxObstacles) {
+      why = "blocked by " + r.obstacle + ", and " + std::to_string(kMaxObstacles) +
+            " obstacles are on the map already (no more are added)";
+      return false;
+    }
     AddedObstacle added;
     added.outline = seen.outline;
     added.what = r.obstacle;

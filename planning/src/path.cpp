@@ -88,6 +88,32 @@ Roadmap::Attachment Roadmap::attach(const char* end, const Point2& p) const {
   return a;
 }
 
+std::uint32_t Roadmap::main_component() const {
+  std::vector<double> length(component_size_.size(), 0.0);
+  for (const RoadmapEdge& e : edges_) length[component_[e.a]] += e.length;
+  if (length.empty() || edges_.empty()) return kNoVertex;
+  return static_cast<std::uint32_t>(std::max_element(length.begin(), length.end()) - length.begin());
+}
+
+bool Roadmap::reaches(const Point2& p, std::uint32_t component) const {
+  const Index& ix = *index_;
+  const double r = config_.robot_radius;
+  if (!p.allFinite() || ix.classify(p, nullptr) != Region::free || ix.clearance(p) < r) return false;
+  // attach() without its errors, and giving up after the nearest vertices: a point that
+  // joins none of the nearest 64 by a clear straight line is not where the robot goes.
+  constexpr int kTries = 64;
+  int tried = 0;
+  bool joined = false;
+  ix.nearest_vertices(p, [&](std::uint32_t v) {
+    if (ix.segment_clear(p, vertices_[v], r)) {
+      joined = component_[v] == component;
+      return true;
+    }
+    return ++tried >= kTries;
+  });
+  return joined;
+}
+
 std::vector<double> Roadmap::distances_from(std::uint32_t vertex) const {
   std::vector<double> dist(vertices_.size(), std::numeric_limits<double>::infinity());
   using Item = std::pair<double, std::uint32_t>;

@@ -214,6 +214,12 @@ PlanningScene::PlanningScene(const SiteMap& map, double robot_radius, double sit
   ix.regions = Tree(values.begin(), values.end());
 }
 
+PlanningScene::PlanningScene(const SiteMap& map, double robot_radius, double site_margin,
+                             std::function<bool(const Point2&)> reachable)
+    : PlanningScene(map, robot_radius, site_margin) {
+  reachable_ = std::move(reachable);
+}
+
 PlanningScene::~PlanningScene() = default;
 PlanningScene::PlanningScene(PlanningScene&&) noexcept = default;
 PlanningScene& PlanningScene::operator=(PlanningScene&&) noexcept = default;
@@ -236,7 +242,7 @@ bool PlanningScene::is_free(const Point2& p) const {
         return !blocked && point_segment_dist2(p, s.first, s.second) < r2;
       }),
       boost::make_function_output_iterator([&](const Value&) { blocked = true; }));
-  return !blocked;
+  return !blocked && (!reachable_ || reachable_(p));
 }
 
 bool PlanningScene::line_of_sight(const Point2& p, const Point2& q) const {

@@ -6,10 +6,12 @@
 #include <tbb/parallel_for.h>
 
 #include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 
 #include "kdtree.hpp"
 #include "vantage/engine/error.hpp"
@@ -171,6 +173,33 @@ Eigen::Matrix3d exp_so3(const Eigen::Vector3d& w) {
   return Eigen::AngleAxisd(a, w / a).toRotationMatrix();
 }
 
+/// The Gauss-Newton step -H^-1 g restricted to the directions the geometry constrains
+/// (Zhang, Kaess and Singh, "On degeneracy of optimization-based state estimation
+/// problems", ICRA 2016, solution remapping). Along a street canyon's axis, or in a
+/// plane, H's eigenvalue is tiny and the full step follows noise: the scan slides, ICP
+/// does not converge, or converges metres off. Eigenvalues are compared with rotations
+/// scaled by the mean lever arm, so that metres and radians weigh alike; directions below
+/// `ratio` of the largest get no step (the estimate keeps its initial value there).
+Vector6d constrained_step(const Matrix6d& H, const Vector6d& g, double ratio) {
+  const double tt = H.topLeftCorner<3, 3>().trace(), rr = H.bottomRightCorner<3, 3>().trace();
+  const double lever = tt > 0 && rr > 0 ? std::sqrt(rr / tt) : 1.0;
+  Vector6d scale = Vector6d::Ones();
+  scale.tail<3>().setConstant(1 / lever);
+  const Matrix6d Hs = scale.asDiagonal() * H * scale.asDiagonal();
+  const Eigen::SelfAdjointEigenSolver<Matrix6d> eig(Hs);
+  if (eig.info() != Eigen::Success) return Vector6d::Constant(std::numeric_limits<double>::quiet_NaN());
+  const double top = eig.eigenvalues().maxCoeff();
+  const Vector6d gs = scale.cwiseProduct(g);
+  Vector6d step_s = Vector6d::Zero();
+  for (int k = 0; k < 6; ++k) {
+    const double l = eig.eigenvalues()[k];
+    if (!(l > ratio * top) || !(l > 0)) continue;
+    const Vector6d v = eig.eigenvectors().col(k);
+    step_s -= v * (v.dot(gs) / l);
+  }
+  return scale.cwiseProduct(step_s);
+}
+
 const PreparedCloud::Impl::Level& level_of(const PreparedCloud& c, std::size_t k) { return *c.impl().levels[k]; }
 
 void check_prepared(const PreparedCloud& cloud, const IcpConfig& config, const char* role) {
@@ -227,11 +256,7 @@ IcpResult align(const PreparedCloud& target, const PreparedCloud& source, const 
                       overlap ? "too little overlap: " : "", acc.count, src.size(), lv.max_distance, k);
         return finish(overlap ? IcpStatus::too_little_overlap : IcpStatus::failed, buf);
       }
-      // A tiny ridge keeps the solve defined along directions the geometry does not
-      // constrain (a corridor, a plane); the step there is then ~0 instead of arbitrary.
-      Matrix6d H = acc.H;
-      H.diagonal().array() += 1e-9 * std::max(1e-12, H.trace() / 6);
-      const Vector6d step = H.ldlt().solve(-acc.g);
+      const Vector6d step = constrained_step(acc.H, acc.g, config.degeneracy_ratio);
       if (!step.allFinite()) return finish(IcpStatus::failed, "the normal equations are singular");
       t += step.head<3>();
       R = exp_so3(step.tail<3>()) * R;

@@ -1,57 +1,19 @@
 // The site map's polygon geometry on Boost.Geometry: validity with a reason and a
-// location, orientation, merging of overlapping obstacles, free space. This is the
-// only storage translation unit that includes Boost.Geometry (it compiles slowly).
-// Without rescaling to integers, as newer Boost.Geometry releases do by default (and
-// its 1.74 rescaler trips -Wmaybe-uninitialized).
-#define BOOST_GEOMETRY_NO_ROBUSTNESS
-#include <boost/geometry.hpp>
-#include <boost/geometry/index/rtree.hpp>
-
+// location, orientation, merging of overlapping obstacles, free space. With
+// site_map_dissolve.cpp the only storage translation units that include Boost.Geometry
+// (site_map_bg.hpp; it compiles slowly).
 #include <algorithm>
 #include <cmath>
 #include <numeric>
 
+#include "site_map_bg.hpp"
 #include "site_map_internal.hpp"
 
 namespace vantage {
 
 namespace {
 
-namespace bg = boost::geometry;
-using BPoint = bg::model::d2::point_xy<double>;
-using BPolygon = bg::model::polygon<BPoint, /*ClockWise=*/false, /*Closed=*/true>;
-using BRing = BPolygon::ring_type;
-using BMulti = bg::model::multi_polygon<BPolygon>;
-using BBox = bg::model::box<BPoint>;
-
-BRing to_bg(const Ring2& ring) {
-  BRing out;
-  for (const Point2& p : ring) out.emplace_back(p.x(), p.y());
-  if (!ring.empty()) out.emplace_back(ring.front().x(), ring.front().y());
-  return out;
-}
-
-Ring2 from_bg(const BRing& ring) {
-  Ring2 out;
-  for (const BPoint& p : ring) out.emplace_back(p.x(), p.y());
-  if (out.size() > 1 && out.front() == out.back()) out.pop_back();
-  return out;
-}
-
-BPolygon to_bg(const Polygon2& polygon) {
-  BPolygon out;
-  out.outer() = to_bg(polygon.outer);
-  for (const Ring2& hole : polygon.holes) out.inners().push_back(to_bg(hole));
-  bg::correct(out);  // orientation: outer counter-clockwise, holes clockwise
-  return out;
-}
-
-Polygon2 from_bg(const BPolygon& polygon) {
-  Polygon2 out;
-  out.outer = from_bg(polygon.outer());
-  for (const BRing& hole : polygon.inners()) out.holes.push_back(from_bg(hole));
-  return out;
-}
+using namespace site_map_detail;
 
 double cross(const Point2& a, const Point2& b) { return a.x() * b.y() - a.y() * b.x(); }
 
@@ -235,10 +197,12 @@ void merge_overlaps(std::vector<MapFeature>& features, const std::string& path,
       continue;
     }
     MapFeature merged = features[i];
+    merged.parts = parts_of(features[i]);
     BMulti shape{shapes[i]};
     std::string others;
     for (std::size_t k = 1; k < group.size(); ++k) {
       const MapFeature& f = features[group[k]];
+      for (FootprintPart& part : parts_of(f)) merged.parts.push_back(std::move(part));
       if (f.kind == FeatureKind::building) merged.kind = FeatureKind::building;
       if (f.height && (!merged.height || *f.height > *merged.height)) merged.height = f.height;
       BMulti next;
@@ -257,6 +221,8 @@ void merge_overlaps(std::vector<MapFeature>& features, const std::string& path,
     for (const BPolygon& piece : shape) {
       MapFeature part = merged;
       part.polygon = from_bg(piece);
+      if (shape.size() > 1)  // each piece keeps the footprints it is made of
+        std::erase_if(part.parts, [&](const FootprintPart& p) { return !bg::intersects(to_bg(p.polygon), piece); });
       out.push_back(std::move(part));
     }
   }
@@ -265,23 +231,6 @@ void merge_overlaps(std::vector<MapFeature>& features, const std::string& path,
 
 }  // namespace site_map_detail
 
-namespace {
-// Union of many polygons, pairwise so that each step joins pieces of similar size.
-BMulti union_all(std::vector<BMulti> parts) {
-  if (parts.empty()) return {};
-  while (parts.size() > 1) {
-    std::vector<BMulti> next;
-    for (std::size_t i = 0; i + 1 < parts.size(); i += 2) {
-      BMulti u;
-      bg::union_(parts[i], parts[i + 1], u);
-      next.push_back(std::move(u));
-    }
-    if (parts.size() % 2) next.push_back(std::move(parts.back()));
-    parts = std::move(next);
-  }
-  return std::move(parts.front());
-}
-}  // namespace
 
 std::vector<Polygon2> free_space(const SiteMap& map) {
   std::vector<BMulti> sites, blocked;

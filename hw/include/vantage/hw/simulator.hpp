@@ -26,6 +26,9 @@ struct SimConfig {
   double safety = 0.5;          ///< stop this far in front of an obstacle, metres
   double control_dt = 0.1;      ///< seconds per control step
   double clearance = 0.15;      ///< ground bumps lower than this do not block, metres
+  /// Metres a planner adds for the error of the robot's pose estimate near buildings
+  /// (GPS + odometry), on top of radius and safety: see drive_clearance().
+  double pose_margin = 0.2;
   OdometryModel odometry;
   GpsModel gps;
   CompassModel compass;
@@ -33,6 +36,15 @@ struct SimConfig {
   CameraModel camera;
   FaultModel faults;
   void validate() const;  ///< BadInput naming the field
+
+  /// The clearance (metres) that paths and views keep from everything mapped so that
+  /// the safety stop never fires on the map itself: radius + safety + pose_margin. A
+  /// path that keeps it has nothing within `safety` ahead of the robot's front, even
+  /// where it turns (issue 14: the robot was stopped by mapped buildings).
+  double drive_clearance() const { return robot_radius + safety + pose_margin; }
+  /// The robot's width (metres): narrower gaps between footprints are closed
+  /// (dissolve_footprints) rather than planned into.
+  double width() const { return 2 * robot_radius; }
 };
 
 /// A true pose of the robot at a time (T_world_robot, robot on the ground).

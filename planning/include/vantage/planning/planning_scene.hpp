@@ -12,11 +12,15 @@
 //
 // Free space: inside the site, outside obstacles and keep-outs, and at least the robot
 // radius from every obstacle, keep-out and site edge (a clearance test on an R-tree,
-// equivalent to shrinking the free space by the radius).
+// equivalent to shrinking the free space by the radius), and, when the scene is given a
+// reachability test, where the robot can drive from its start (Roadmap::reaches): a
+// courtyard closed on all sides or a yard behind a gap narrower than the robot is free
+// but not reachable, so no view or next-best-view candidate is ever placed there.
 //
 // Thread-safety: immutable after construction; every const method may be called from
 // many threads at once.
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <vector>
 
@@ -49,6 +53,10 @@ class PlanningScene {
   /// explicit site). `site_margin` grows the bounding box of all features into the site
   /// when the map has no `site` feature (the seed's scanner range).
   PlanningScene(const SiteMap& map, double robot_radius, double site_margin);
+  /// The same, with free space restricted to the points where `reachable` holds (it must
+  /// be safe to call from many threads at once).
+  PlanningScene(const SiteMap& map, double robot_radius, double site_margin,
+                std::function<bool(const Point2&)> reachable);
   ~PlanningScene();
   PlanningScene(PlanningScene&&) noexcept;
   PlanningScene& operator=(PlanningScene&&) noexcept;
@@ -61,7 +69,8 @@ class PlanningScene {
   const Point2& site_min() const noexcept { return site_min_; }
   const Point2& site_max() const noexcept { return site_max_; }
 
-  /// True when a robot centred at p fits in free space.
+  /// True when a robot centred at p fits in free space (and can get there, with a
+  /// reachability test).
   bool is_free(const Point2& p) const;
   /// Whether the open segment p-q crosses no blocking segment (q may lie on one: the
   /// test stops a hair short of it).
@@ -78,6 +87,7 @@ class PlanningScene {
   double robot_radius_ = 0;
   Point2 site_min_ = Point2::Zero(), site_max_ = Point2::Zero();
   std::unique_ptr<Index> index_;
+  std::function<bool(const Point2&)> reachable_;
 };
 
 }  // namespace vantage::planning

@@ -112,6 +112,13 @@ class Roadmap {
   /// Throws BadInput naming `end` when p is outside the site, inside an obstacle or
   /// keep-out, or closer to the boundary than the robot radius.
   Attachment attach(const char* end, const Point2& p) const;
+  /// The component a robot on this site drives in: the one with the most edge length
+  /// (the street network; courtyards and yards behind narrow gaps have small ones of their
+  /// own or none). kNoVertex when the roadmap has no edge.
+  std::uint32_t main_component() const;
+  /// Whether a robot at p can drive onto `component`: p is free, keeps the clearance and
+  /// joins a vertex of that component (attach()). Never throws for a bad p.
+  bool reaches(const Point2& p, std::uint32_t component) const;
   /// Graph distances (metres) from a vertex to every vertex (Dijkstra; +inf when not
   /// connected). With attach(), the path length of shortest_path(a, b) without smoothing
   /// is attach(a).length + distances_from(attach(a).vertex)[attach(b).vertex] +

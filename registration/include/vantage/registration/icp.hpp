@@ -67,6 +67,10 @@ struct IcpConfig {
   /// this is reported as too little overlap (status too_little_overlap).
   double min_inlier_fraction = 0.05;
   std::size_t min_inliers = 30;  ///< fewer matches at any step: failed
+  /// Directions of the 6-D step whose eigenvalue of J^T W J (rotations scaled by the mean
+  /// lever arm) is below this fraction of the largest are not constrained by the
+  /// geometry and get no step (icp.cpp, constrained_step); 0: the full Gauss-Newton step.
+  double degeneracy_ratio = 1e-3;
   /// Residual sigma floor of the information matrix (metres), see IcpResult.
   double information_sigma_floor = 0.002;
   std::size_t chunk_points = 2048;  ///< points per parallel chunk (fixed: determinism)

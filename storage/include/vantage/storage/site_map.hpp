@@ -28,6 +28,15 @@ enum class FeatureKind {
 };
 const char* to_string(FeatureKind kind) noexcept;
 
+/// One of the footprints a building or obstacle was dissolved from (dissolve_footprints,
+/// or the reader's merge of overlapping ones): what the simulated scene extrudes, each
+/// to its own height.
+struct FootprintPart {
+  Polygon2 polygon;
+  std::optional<double> height;  ///< metres
+  std::string id;
+};
+
 struct MapFeature {
   FeatureKind kind = FeatureKind::building;
   Polygon2 polygon;               ///< a MultiPolygon becomes one feature per polygon
@@ -40,6 +49,9 @@ struct MapFeature {
   /// True for a feature the reader made rather than read: the automatic site
   /// (id "auto-site", source_index -1) when the map has no `site` feature.
   bool generated = false;
+  /// The footprints merged into this one, in file order; empty when it is one footprint.
+  /// Their union lies inside `polygon` (equal to it unless gaps were closed).
+  std::vector<FootprintPart> parts;
 };
 
 /// How the map's local metric frame relates to the input's coordinates.
@@ -77,6 +89,16 @@ std::vector<Polygon2> free_space(const SiteMap& map);
 /// obstacles it overlaps (a warning in map.warnings). BadInput for an invalid polygon or
 /// a feature that is not a building or obstacle.
 void add_obstacle(SiteMap& map, MapFeature feature);
+/// The one geometry that the planner and the simulated scene share (issue 14): buildings
+/// and obstacles that overlap, touch or stand closer than `min_gap` metres (the robot's
+/// width) are dissolved into one block, a morphological closing of their union by
+/// min_gap / 2, so that shared walls and gaps no robot enters are neither free space nor
+/// boundary to cover. A block keeps its members as `parts` (with their heights), the
+/// first member's id and kind (building when any member is), the largest height. Isolated
+/// footprints are left exactly as they are. Returns the number of blocks made from more
+/// than one footprint; adds one warning saying how many footprints went into them.
+/// BadInput when min_gap is not a finite distance >= 0.
+std::size_t dissolve_footprints(SiteMap& map, double min_gap);
 /// Total area (m²) of free_space(map).
 double free_area(const SiteMap& map);
 

@@ -1,0 +1,131 @@
+// dissolve_footprints (site_map.hpp): the footprints as a robot of width min_gap meets
+// them. Real maps (OpenStreetMap above all) draw terraced houses as touching footprints,
+// building parts beside their buildings, and sheds a few centimetres from a wall; the
+// walls they share or the slits between them are neither boundary anyone can scan nor
+// free space anyone can stand in. Clusters of footprints closer than min_gap are closed
+// morphologically (grown by min_gap / 2, united, shrunk back), so that both the planner
+// and the simulated scene see one block.
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+#include "site_map_bg.hpp"
+#include "site_map_internal.hpp"
+
+namespace vantage {
+
+using namespace site_map_detail;
+
+namespace {
+
+bool blocks(const MapFeature& f) {
+  return f.kind == FeatureKind::building || f.kind == FeatureKind::obstacle;
+}
+
+BMulti buffered(const BMulti& shape, double distance) {
+  namespace bs = bg::strategy::buffer;
+  BMulti out;
+  // Mitred joins keep the corners of buildings square through the grow and the shrink.
+  bg::buffer(shape, out, bs::distance_symmetric<double>(distance), bs::side_straight(),
+             bs::join_miter(4.0), bs::end_flat(), bs::point_square());
+  return out;
+}
+
+/// The closing of a cluster's union, or the plain union when the buffer's result is
+/// not a valid polygon set (Boost's buffer is not robust on every input).
+BMulti closed_union(const std::vector<BPolygon>& members, double min_gap) {
+  std::vector<BMulti> parts;
+  for (const BPolygon& p : members) parts.push_back(BMulti{p});
+  const BMulti united = union_all(parts);
+  if (min_gap <= 0) return united;
+  std::vector<BMulti> grown;
+  for (const BMulti& p : parts) grown.push_back(buffered(p, min_gap / 2));
+  BMulti closed = buffered(union_all(std::move(grown)), -min_gap / 2);
+  // The closing must hold every member: the shrink can cut a mitre a hair short.
+  BMulti with_members;
+  bg::union_(closed, united, with_members);
+  if (with_members.empty() || !bg::is_valid(with_members)) return united;
+  return with_members;
+}
+
+}  // namespace
+
+std::size_t dissolve_footprints(SiteMap& map, double min_gap) {
+  if (!std::isfinite(min_gap) || min_gap < 0)
+    throw bad_input("dissolve_footprints: min_gap must be a finite distance >= 0 m, got " +
+                    std::to_string(min_gap));
+  namespace bgi = bg::index;
+  std::vector<MapFeature>& features = map.features;
+  std::vector<BPolygon> shapes(features.size());
+  std::vector<std::pair<BBox, std::size_t>> boxes;
+  for (std::size_t i = 0; i < features.size(); ++i) {
+    if (!blocks(features[i])) continue;
+    shapes[i] = to_bg(features[i].polygon);
+    boxes.emplace_back(bg::return_envelope<BBox>(shapes[i]), i);
+  }
+  const bgi::rtree<std::pair<BBox, std::size_t>, bgi::rstar<16>> tree(boxes.begin(), boxes.end());
+
+  // Union-find over pairs closer than min_gap (touching and overlapping ones: distance 0).
+  std::vector<std::size_t> parent(features.size());
+  std::iota(parent.begin(), parent.end(), 0);
+  auto root = [&](std::size_t i) {
+    while (parent[i] != i) i = parent[i] = parent[parent[i]];
+    return i;
+  };
+  const double reach = std::max(min_gap, 1e-6);
+  for (const auto& [box, i] : boxes) {
+    BBox grown(BPoint(box.min_corner().x() - reach, box.min_corner().y() - reach),
+               BPoint(box.max_corner().x() + reach, box.max_corner().y() + reach));
+    for (auto it = tree.qbegin(bgi::intersects(grown)); it != tree.qend(); ++it) {
+      const std::size_t j = it->second;
+      if (j <= i || root(i) == root(j)) continue;
+      if (bg::distance(shapes[i], shapes[j]) < reach) parent[std::max(root(i), root(j))] = std::min(root(i), root(j));
+    }
+  }
+  std::vector<std::vector<std::size_t>> groups(features.size());
+  for (const auto& [box, i] : boxes) groups[root(i)].push_back(i);
+
+  std::vector<MapFeature> out;
+  std::size_t blocks_made = 0, footprints_in = 0;
+  for (std::size_t i = 0; i < features.size(); ++i) {
+    const std::vector<std::size_t>& group = groups[i];
+    if (!blocks(features[i]) || group.size() == 1) {
+      out.push_back(std::move(features[i]));
+      continue;
+    }
+    if (group.empty()) continue;  // dissolved into its group's first feature
+    MapFeature block = features[i];
+    block.parts.clear();
+    std::vector<BPolygon> members;
+    for (std::size_t k : group) {
+      const MapFeature& f = features[k];
+      members.push_back(shapes[k]);
+      if (f.kind == FeatureKind::building) block.kind = FeatureKind::building;
+      if (f.height && (!block.height || *f.height > *block.height)) block.height = f.height;
+      for (FootprintPart& part : parts_of(f)) block.parts.push_back(std::move(part));
+    }
+    const BMulti shape = closed_union(members, min_gap);
+    ++blocks_made;
+    footprints_in += block.parts.size();
+    for (const BPolygon& piece : shape) {
+      MapFeature b = block;
+      b.polygon = from_bg(piece);
+      if (shape.size() > 1)
+        std::erase_if(b.parts, [&](const FootprintPart& p) { return !bg::intersects(to_bg(p.polygon), piece); });
+      if (check_and_orient(b.polygon)) continue;  // a degenerate sliver of the buffer
+      out.push_back(std::move(b));
+    }
+  }
+  features = std::move(out);
+  if (blocks_made > 0) {
+    char gap[32];
+    std::snprintf(gap, sizeof gap, "%.2f", min_gap);
+    map.warnings.push_back(located({.file = map.source_path},
+                                   std::to_string(footprints_in) +
+                                       " footprints that touch, overlap or stand closer than " + gap +
+                                       " m dissolved into " + std::to_string(blocks_made) + " blocks"));
+  }
+  return blocks_made;
+}
+
+}  // namespace vantage
