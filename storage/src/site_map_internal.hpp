@@ -11,6 +11,7 @@
 
 #include "vantage/engine/error.hpp"
 #include "vantage/storage/site_map.hpp"
+#include "vantage/storage/site_map_io.hpp"
 
 namespace vantage::site_map_detail {
 
@@ -27,6 +28,14 @@ struct ParsedMap {
   bool always_wgs84 = false;
   bool lenient_geometry = false;
 };
+
+/// The whole file; BadInput naming it when it cannot be read (or is a folder).
+std::string read_map_file(const std::string& path);
+/// OSM XML (the first non-blank character is '<') rather than GeoJSON.
+bool looks_like_xml(const std::string& text);
+/// read_site_map() on a text already in memory; `path` names it in errors.
+SiteMap read_site_map_text(const std::string& text, const std::string& path,
+                           const SiteMapReadOptions& options);
 
 ParsedMap parse_geojson(const std::string& text, const std::string& path);
 ParsedMap parse_osm(const std::string& text, const std::string& path);

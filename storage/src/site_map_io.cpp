@@ -96,9 +96,7 @@ void SiteMapReadOptions::validate() const {
                     "got " + std::to_string(site_margin));
 }
 
-namespace {
-
-std::string read_file(const std::string& path) {
+std::string site_map_detail::read_map_file(const std::string& path) {
   std::error_code ec;
   if (std::filesystem::is_directory(path, ec))
     throw bad_input("cannot read site map: it is a directory", {.file = path});
@@ -111,11 +109,13 @@ std::string read_file(const std::string& path) {
   return text.str();
 }
 
-bool looks_like_xml(const std::string& text) {
+bool site_map_detail::looks_like_xml(const std::string& text) {
   std::size_t i = text.compare(0, 3, "\xEF\xBB\xBF") == 0 ? 3 : 0;  // UTF-8 BOM
   while (i < text.size() && std::isspace(static_cast<unsigned char>(text[i]))) ++i;
   return i < text.size() && text[i] == '<';
 }
+
+namespace {
 
 struct Bounds {
   Point2 lo{std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity()};
@@ -201,7 +201,14 @@ MapFeature auto_site(const std::vector<MapFeature>& features, double margin) {
 
 SiteMap read_site_map(const std::string& path, const SiteMapReadOptions& options) {
   options.validate();
-  const std::string text = read_file(path);
+  return read_site_map_text(read_map_file(path), path, options);
+}
+
+namespace site_map_detail {
+
+SiteMap read_site_map_text(const std::string& text, const std::string& path,
+                           const SiteMapReadOptions& options) {
+  options.validate();
   ParsedMap parsed = looks_like_xml(text) ? parse_osm(text, path) : parse_geojson(text, path);
   if (parsed.features.empty())
     throw bad_input("the map has no Polygon or MultiPolygon features (in OSM XML: no closed "
@@ -246,5 +253,7 @@ SiteMap read_site_map(const std::string& path, const SiteMapReadOptions& options
     map.features.push_back(auto_site(map.features, options.site_margin));
   return map;
 }
+
+}  // namespace site_map_detail
 
 }  // namespace vantage
