@@ -21,7 +21,7 @@ function(vantage_module_tests module)
 endfunction()
 
 vantage_module_tests(engine vantage::engine nlohmann_json::nlohmann_json)
-vantage_module_tests(storage vantage::storage PkgConfig::SQLITE3)
+vantage_module_tests(storage vantage::storage PkgConfig::SQLITE3 nlohmann_json::nlohmann_json)
 vantage_module_tests(hw vantage::hw TBB::tbb nlohmann_json::nlohmann_json)
 vantage_module_tests(mapping vantage::mapping TBB::tbb)
 target_link_libraries(mapping_tests PRIVATE vantage::hw)  # TSDF tests: simulator scans, surface truth
