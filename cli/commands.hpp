@@ -40,6 +40,8 @@ void register_register_command(CLI::App& app, const GlobalOptions& globals);
 void register_model_command(CLI::App& app, const GlobalOptions& globals);
 void register_mission_command(CLI::App& app, const GlobalOptions& globals);
 void register_localize_command(CLI::App& app, const GlobalOptions& globals);
+/// `map crop` (cli/map_crop_command.cpp), added to the `map` group.
+void add_map_crop_command(CLI::App& map);
 /// `localize wifi-eval` (cli/localize_wifi_eval.cpp), added to the `localize` group.
 void add_localize_wifi_eval_command(CLI::App& localize, const GlobalOptions& globals);
 

@@ -1,5 +1,5 @@
 // vantage map info: read a site map (GeoJSON or OSM XML) and summarise it, so that a
-// user can check a map before planning on it.
+// user can check a map before planning on it. `map crop` is in map_crop_command.cpp.
 #include <nlohmann/json.hpp>
 
 #include <cstdio>
@@ -98,7 +98,8 @@ int run_info(const MapInfoArgs& a) {
 
 void register_map_command(CLI::App& app, const GlobalOptions& globals) {
   (void)globals;
-  CLI::App* map = app.add_subcommand("map", "Inspect site maps (GeoJSON, OpenStreetMap XML)");
+  CLI::App* map =
+      app.add_subcommand("map", "Inspect and crop site maps (GeoJSON, OpenStreetMap XML)");
   map->require_subcommand(1);
 
   auto args = std::make_shared<MapInfoArgs>();
@@ -117,6 +118,7 @@ void register_map_command(CLI::App& app, const GlobalOptions& globals) {
       ->capture_default_str();
   info->add_flag("--json", args->json, "Print one JSON summary object on stdout");
   add_command(info, [args] { return run_info(*args); });
+  add_map_crop_command(*map);
 }
 
 }  // namespace vantage::cli
