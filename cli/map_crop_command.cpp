@@ -70,8 +70,7 @@ void add_map_crop_command(CLI::App& map) {
   crop->add_option("--bbox", args->bbox,
                    "Box to keep, LON0,LAT0,LON1,LAT1 (west,south,east,north, degrees) for OSM "
                    "and lon/lat GeoJSON; for a GeoJSON map in local metres x0,y0,x1,y1 in "
-                   "the map's metres. Inclusive. A negative first value may follow '=' "
-                   "(--bbox=-8.63,41.15,-8.62,41.16)")
+                   "the map's metres. Inclusive: a vertex on an edge is inside")
       ->required();
   crop->add_option("-o,--output", args->output,
                    "Cropped map to write (same format as MAP; not MAP itself; its folder must "
