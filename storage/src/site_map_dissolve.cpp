@@ -31,21 +31,38 @@ BMulti buffered(const BMulti& shape, double distance) {
   return out;
 }
 
-/// The closing of a cluster's union, or the plain union when the buffer's result is
-/// not a valid polygon set (Boost's buffer is not robust on every input).
+/// Whether `shape` is a valid polygon set whose pieces each pass the reader's checks and
+/// that holds every member (a footprint may not stick out of its block).
+bool sound(const BMulti& shape, const std::vector<BPolygon>& members) {
+  if (shape.empty() || !bg::is_valid(shape)) return false;
+  for (const BPolygon& piece : shape) {
+    Polygon2 p = from_bg(piece);
+    if (check_and_orient(p)) return false;
+  }
+  for (const BPolygon& m : members) {
+    BMulti outside;
+    bg::difference(m, shape, outside);
+    if (bg::area(outside) > 1e-6 * std::max(1.0, bg::area(m))) return false;
+  }
+  return true;
+}
+
+/// The closing of a cluster's union; the plain union when the closing is not sound
+/// (Boost's buffer is not robust on every input); empty when neither is.
 BMulti closed_union(const std::vector<BPolygon>& members, double min_gap) {
   std::vector<BMulti> parts;
   for (const BPolygon& p : members) parts.push_back(BMulti{p});
   const BMulti united = union_all(parts);
-  if (min_gap <= 0) return united;
-  std::vector<BMulti> grown;
-  for (const BMulti& p : parts) grown.push_back(buffered(p, min_gap / 2));
-  BMulti closed = buffered(union_all(std::move(grown)), -min_gap / 2);
-  // The closing must hold every member: the shrink can cut a mitre a hair short.
-  BMulti with_members;
-  bg::union_(closed, united, with_members);
-  if (with_members.empty() || !bg::is_valid(with_members)) return united;
-  return with_members;
+  if (min_gap > 0) {
+    std::vector<BMulti> grown;
+    for (const BMulti& p : parts) grown.push_back(buffered(p, min_gap / 2));
+    const BMulti closed = buffered(union_all(std::move(grown)), -min_gap / 2);
+    // The closing must hold every member: the shrink can cut a mitre a hair short.
+    BMulti with_members;
+    bg::union_(closed, united, with_members);
+    if (sound(with_members, members)) return with_members;
+  }
+  return sound(united, members) ? united : BMulti{};
 }
 
 }  // namespace
@@ -105,14 +122,22 @@ std::size_t dissolve_footprints(SiteMap& map, double min_gap) {
       for (FootprintPart& part : parts_of(f)) block.parts.push_back(std::move(part));
     }
     const BMulti shape = closed_union(members, min_gap);
+    if (shape.empty()) {  // no sound union: the footprints stay as they were
+      for (std::size_t k : group) out.push_back(std::move(features[k]));
+      continue;
+    }
     ++blocks_made;
     footprints_in += block.parts.size();
     for (const BPolygon& piece : shape) {
       MapFeature b = block;
       b.polygon = from_bg(piece);
-      if (shape.size() > 1)
-        std::erase_if(b.parts, [&](const FootprintPart& p) { return !bg::intersects(to_bg(p.polygon), piece); });
-      if (check_and_orient(b.polygon)) continue;  // a degenerate sliver of the buffer
+      if (shape.size() > 1)  // each piece keeps the footprints inside it
+        std::erase_if(b.parts, [&](const FootprintPart& p) {
+          BMulti common;
+          bg::intersection(to_bg(p.polygon), piece, common);
+          return bg::area(common) < 0.5 * area(p.polygon);
+        });
+      check_and_orient(b.polygon);  // orientation only: sound() checked the rest
       out.push_back(std::move(b));
     }
   }
