@@ -2,6 +2,7 @@
 #include <unistd.h>
 
 #include <cmath>
+#include <csignal>
 #include <cstdio>
 #include <iostream>
 
@@ -48,7 +49,9 @@ int run_mission_command(MissionArgs& a, const GlobalOptions& globals) {
     std::cerr << "vantage: mission stopped after its current step; continue it with "
                  "'vantage mission --resume "
               << a.req.site << " -o " << a.req.out_dir << "'\n";
-    return 130;
+    // 128 + the signal, as a shell reports a process the signal ended: 130 for SIGINT,
+    // 143 for SIGTERM.
+    return 128 + (runner.stop_signal() ? runner.stop_signal() : SIGINT);
   }
   std::fprintf(stderr,
                "mission: %d + %d views, %.0f m driven, surface coverage %.1f %% (%s); wrote %s\n",

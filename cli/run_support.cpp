@@ -9,9 +9,13 @@
 namespace vantage::cli {
 
 namespace {
+// Set by the JobRunner alive (one at a time); the handler only stores, which is
+// async-signal-safe (a lock-free atomic and a sig_atomic_t).
 std::atomic<bool>* g_cancel_flag = nullptr;
+volatile std::sig_atomic_t g_stop_signal = 0;
 
-extern "C" void on_sigint(int) {
+extern "C" void on_stop_signal(int signal) {
+  g_stop_signal = signal;
   if (g_cancel_flag) g_cancel_flag->store(true);
 }
 
@@ -41,7 +45,16 @@ JobRunner::JobRunner(const GlobalOptions& globals, std::string label) : label_(s
   engine_ = std::make_unique<Engine>(config);
   options_.trace_path = globals.trace;
   g_cancel_flag = options_.cancel.flag();
-  std::signal(SIGINT, on_sigint);
+  g_stop_signal = 0;
+  // SIGINT (Ctrl-C) and SIGTERM (kill, a service manager) both ask to stop: the running
+  // graph is cancelled, a mission stops after its current step. SA_RESTART: reads and
+  // writes in progress are not cut short by the signal.
+  struct sigaction sa {};
+  sa.sa_handler = on_stop_signal;
+  sigemptyset(&sa.sa_mask);
+  sa.sa_flags = SA_RESTART;
+  ::sigaction(SIGINT, &sa, &old_sigint_);
+  ::sigaction(SIGTERM, &sa, &old_sigterm_);
   if (::isatty(STDERR_FILENO)) {
     options_.on_progress = [this](const ProgressSnapshot& s) {
       if (s.elapsed_s < 1.0) return;  // bars only for work longer than a second
@@ -53,9 +66,12 @@ JobRunner::JobRunner(const GlobalOptions& globals, std::string label) : label_(s
 
 JobRunner::~JobRunner() {
   if (bar_shown_) std::cerr << "\r\033[K" << std::flush;
-  std::signal(SIGINT, SIG_DFL);
+  ::sigaction(SIGINT, &old_sigint_, nullptr);  // as they were before this runner
+  ::sigaction(SIGTERM, &old_sigterm_, nullptr);
   g_cancel_flag = nullptr;
 }
+
+int JobRunner::stop_signal() const { return g_stop_signal; }
 
 void warn(const std::string& message) { std::cerr << "vantage: warning: " << message << "\n"; }
 

@@ -10,6 +10,7 @@
 #include "mission_localize.hpp"
 #include "mission_regions.hpp"
 #include "mission_model.hpp"
+#include "vantage/engine/error.hpp"
 #include "vantage/hw/pose_error.hpp"
 #include "vantage/hw/surface_distance.hpp"
 #include "vantage/jobs/mission_report.hpp"
@@ -51,6 +52,13 @@ json mesh_and_cloud(Context& ctx) {
           {"voxel_m", kMeshVoxel}, {"error_mean_m", err.mean}, {"error_p95_m", err.p95}};
 }
 
+/// A stop requested during the delivery: the checkpoint stays at phase "model" (what
+/// the pose graph wrote to the store is what it writes again), and --resume redoes the
+/// delivery. run_mission takes the Cancelled Error for the stop.
+void stop_if_cancelled(const Context& ctx) {
+  if (ctx.cancelled()) throw Error(ErrorKind::Cancelled, "the delivery was stopped on request");
+}
+
 }  // namespace
 
 void deliver(Context& ctx) {
@@ -58,6 +66,7 @@ void deliver(Context& ctx) {
   ctx.progress(0, 0, 0, "registering all scans (pose graph)");
   const json batch = register_all_scans(ctx);
   ctx.state.add_time("batch registration", seconds_since(t0));
+  stop_if_cancelled(ctx);
   const auto t1 = std::chrono::steady_clock::now();
   ctx.progress(0, 0, 0, "merging the model");
   ctx.model->voxels().save(ctx.paths.voxels);
@@ -70,6 +79,7 @@ void deliver(Context& ctx) {
     const auto t2 = std::chrono::steady_clock::now();
     baseline = compare_baseline(ctx);
     ctx.state.add_time("baseline", seconds_since(t2));
+    stop_if_cancelled(ctx);  // it returns early when stopped (the mesh's TSDF throws by itself)
   }
   ctx.state.phase = "done";
   {
@@ -98,16 +108,18 @@ json summary_json(const Context& ctx) {
     (v.stage == 1 ? s1 : s2) += 1;
     (v.stage == 1 ? d1 : d2) += v.distance_m;
     if (v.stage == 1) (v.status == "scanned" ? s1_scanned : s1_skipped) += 1;
-    if (v.pose_error.is_object())
-      errors.push_back({v.pose_error.at("translation_m").get<double>(),
-                        v.pose_error.at("rotation_deg").get<double>() * M_PI / 180});
+    // null, or NaN (a pose that was not finite): no error to count
+    const double t = number_in(v.pose_error, "translation_m"), r = number_in(v.pose_error, "rotation_deg");
+    if (std::isfinite(t) && std::isfinite(r)) errors.push_back({t, r * M_PI / 180});
   }
   int regions_checked = 0, regions_correct = 0;
-  for (const auto& v : s.views)
-    if (v.region.is_object() && !v.region.at("true").is_null()) {
-      ++regions_checked;
-      regions_correct += v.region.at("correct").get<bool>();
-    }
+  for (const auto& v : s.views) {
+    if (!v.region.is_object()) continue;  // null: the map has no regions
+    const auto truth = v.region.find("true"), correct = v.region.find("correct");
+    if (truth == v.region.end() || truth->is_null()) continue;  // outside every region
+    ++regions_checked;
+    regions_correct += correct != v.region.end() && correct->is_boolean() && correct->get<bool>();
+  }
   for (const auto& p : s.paths) paths.push_back(path_json(p));
   for (const auto& o : s.obstacles) obstacles.push_back(obstacle_json(o));
   const hw::PoseErrorStats e = hw::summarize_pose_errors(errors);
@@ -116,7 +128,8 @@ json summary_json(const Context& ctx) {
   if (const auto m = ctx.store->checkpoint("mission_model")) model = json::parse(*m);
   if (const auto b = ctx.store->checkpoint("mission_baseline")) baseline = json::parse(*b);
   double total = 0;
-  for (const auto& [k, t] : s.times.items()) total += t.get<double>();
+  for (const auto& [k, t] : s.times.items())
+    if (t.is_number()) total += t.get<double>();
   json times = s.times;
   times["total"] = total;
   return {{"site", ctx.request.site},

@@ -105,9 +105,22 @@ FilterState Localizer::save() const {
 }
 
 void Localizer::load(const FilterState& f) {
-  filter_->restore(loc::snapshot_from_numbers(f.extra.at("snapshot").get<std::vector<double>>()));
-  last_absolute_ = f.extra.at("last_absolute");
-  marks_ = f.extra.at("marks");
+  // Read by the checkpoint's convention (mission_state.hpp): null is NaN, and a damaged
+  // value is a BadInput naming it. The marks are kept with NaN for null, as written.
+  const CheckpointValue extra(f.extra, "filter.extra");
+  std::vector<double> snapshot;
+  for (const CheckpointValue& x : extra["snapshot"].elements()) snapshot.push_back(x.number());
+  filter_->restore(loc::snapshot_from_numbers(snapshot));
+  last_absolute_ = extra["last_absolute"].number();
+  const CheckpointValue marks = extra["marks"];
+  marks.require_object();
+  marks_ = nlohmann::json::object();
+  for (const auto& [id, m] : marks.json().items()) {
+    const CheckpointValue sample(m, marks.path() + "." + id);
+    if (sample.elements().size() != 4) sample.damaged("must be 4 numbers (x, y, heading, time)");
+    marks_[id] = nlohmann::json::array({sample[std::size_t{0}].number(), sample[1].number(), sample[2].number(),
+                                        sample[3].number()});
+  }
 }
 
 }  // namespace vantage::jobs::mission

@@ -14,13 +14,13 @@ namespace vantage::jobs::mission {
 
 namespace {
 
-/// Runs `graph`; a failure is rethrown, a cancellation is not an error here (the mission
-/// stops after the step, see the callers).
+/// Runs `graph`; a failure is rethrown, and so is a cancellation (a Cancelled Error): a
+/// step whose graph was cut short is abandoned before it writes the checkpoint, and
+/// run_mission stops there, so a resume redoes the whole step from the last checkpoint.
 void run_graph(Context& ctx, JobGraph& graph) {
   RunOptions o;
   o.cancel = ctx.options.cancel;
-  const RunReport report = ctx.engine.run(graph, o);
-  if (report.first_error) report.rethrow_if_failed();
+  ctx.engine.run(graph, o).rethrow_if_failed();
 }
 
 ViewRecord* view_of_scan(MissionState& state, std::int64_t id) {
@@ -214,9 +214,14 @@ MissionResult run_mission(Engine& engine, const MissionRequest& request, const R
   Context ctx(request, engine, options);
   set_up(ctx);
   bool running = true;
-  if (ctx.state.phase == "stage1") running = run_stage1(ctx);
-  if (running && ctx.state.phase == "stage2") running = run_stage2(ctx);
-  if (running && ctx.state.phase == "model") deliver(ctx);
+  try {
+    if (ctx.state.phase == "stage1") running = run_stage1(ctx);
+    if (running && ctx.state.phase == "stage2") running = run_stage2(ctx);
+    if (running && ctx.state.phase == "model") deliver(ctx);
+  } catch (const Error& e) {
+    if (e.kind() != ErrorKind::Cancelled || !ctx.cancelled()) throw;
+    running = false;  // stopped inside a step: the checkpoint before it stands
+  }
   MissionResult r;
   r.finished = running && ctx.state.phase == "done";
   r.stop_reason = running ? ctx.state.stop_reason : "stopped on request; continue with --resume";

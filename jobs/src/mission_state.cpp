@@ -1,5 +1,6 @@
-// The mission state as JSON. Doubles are written by nlohmann's shortest round-trip
-// form, so a state read back is bit-identical: a resumed simulation continues exactly.
+// The mission state as JSON (read back in mission_state_read.cpp). Doubles are written
+// by nlohmann's shortest round-trip form, so a state read back is bit-identical: a
+// resumed simulation continues exactly. Non-finite ones become null (mission_state.hpp).
 #include "vantage/hw/pose_error.hpp"
 #include "mission_state.hpp"
 
@@ -11,18 +12,10 @@ using nlohmann::json;
 
 namespace {
 
-Point2 point_from(const json& j) { return {j.at(0).get<double>(), j.at(1).get<double>()}; }
-
 json points_json(const std::vector<Point2>& pts) {
   json a = json::array();
   for (const auto& p : pts) a.push_back(point_json(p));
   return a;
-}
-
-std::vector<Point2> points_from(const json& j) {
-  std::vector<Point2> out;
-  for (const auto& p : j) out.push_back(point_from(p));
-  return out;
 }
 
 json sim_json(const hw::SimState& s) {
@@ -37,54 +30,6 @@ json sim_json(const hw::SimState& s) {
                         s.odometry.time}},
           {"counters", {s.odo_steps, s.scans, s.gps_reads, s.compass_reads, s.wifi_reads}},
           {"scan_truth", truth}};
-}
-
-hw::SimState sim_from(const json& j) {
-  hw::SimState s;
-  s.x = j.at("x");
-  s.y = j.at("y");
-  s.heading = j.at("heading");
-  s.time = j.at("time");
-  const auto& o = j.at("odometry");
-  s.odometry = {o.at(0), o.at(1), o.at(2), o.at(3), o.at(4)};
-  const auto& c = j.at("counters");
-  s.odo_steps = c.at(0);
-  s.scans = c.at(1);
-  s.gps_reads = c.at(2);
-  s.compass_reads = c.at(3);
-  s.wifi_reads = c.at(4);
-  for (const auto& t : j.at("scan_truth")) {
-    hw::ScanTruth st;
-    st.time = t.at(0);
-    st.T_world_scan = Pose::Identity();
-    st.T_world_scan.linear() =
-        Eigen::Quaterniond(t.at(7), t.at(4), t.at(5), t.at(6)).normalized().toRotationMatrix();
-    st.T_world_scan.translation() = Eigen::Vector3d(t.at(1), t.at(2), t.at(3));
-    s.scan_truth.push_back(st);
-  }
-  return s;
-}
-
-ViewRecord view_from(const json& j) {
-  ViewRecord v;
-  v.index = j.at("index");
-  v.stage = j.at("stage");
-  v.target = point_from(j.at("target"));
-  v.status = j.at("status");
-  v.skip_reason = j.value("skip_reason", "");
-  v.attempts = j.at("attempts");
-  v.scan_id = j.value("scan_id", std::int64_t{0});
-  v.distance_m = j.at("distance_m");
-  v.position_true = point_from(j.at("position_true"));
-  v.position_estimated = point_from(j.at("position_estimated"));
-  v.points = j.at("points");
-  v.region = j.at("region");
-  v.registration = j.at("registration");
-  v.pose_error = j.at("pose_error");
-  v.pose_error_initial = j.at("pose_error_initial");
-  v.coverage_after = j.at("coverage_after");
-  v.nbv = j.at("nbv");
-  return v;
 }
 
 }  // namespace
@@ -186,41 +131,6 @@ json to_json(const MissionState& s) {
             {"extra", s.filter.extra}}},
           {"times", s.times},
           {"faults", s.faults}};
-}
-
-MissionState state_from_json(const json& j) {
-  try {
-    if (j.at("version").get<int>() != kStateVersion) {
-      throw bad_input("mission checkpoint version " + j.at("version").dump() +
-                      " is not one this vantage continues (" + std::to_string(kStateVersion) + ")");
-    }
-    MissionState s;
-    s.request_key = j.at("request_key");
-    s.phase = j.at("phase");
-    s.tour = points_from(j.at("tour"));
-    s.views_planned = j.at("views_planned");
-    s.next_tour = j.at("next_tour");
-    for (const auto& v : j.at("views")) s.views.push_back(view_from(v));
-    for (const auto& p : j.at("paths"))
-      s.paths.push_back({p.at("to_view"), points_from(p.at("points")), p.at("status"),
-                         p.at("length_m")});
-    for (const auto& o : j.at("obstacles"))
-      s.obstacles.push_back({points_from(o.at("outline")), o.at("what"), o.value("note", "")});
-    s.injected = j.at("injected");
-    s.pending_registration = j.at("pending_registration").get<std::vector<std::int64_t>>();
-    s.distance_m = j.at("distance_m");
-    s.stage1_coverage = j.at("stage1_coverage");
-    s.stop_reason = j.at("stop_reason");
-    s.sim = sim_from(j.at("sim"));
-    const auto& f = j.at("filter");
-    s.filter = {f.at("x"), f.at("y"), f.at("heading"), f.at("time"),
-                f.at("covariance").get<std::vector<double>>(), f.at("extra")};
-    s.times = j.at("times");
-    s.faults = j.at("faults");
-    return s;
-  } catch (const json::exception& e) {
-    throw bad_input(std::string("mission checkpoint is damaged: ") + e.what());
-  }
 }
 
 }  // namespace vantage::jobs::mission

@@ -2,6 +2,20 @@
 // The mission's state between steps: what summary.json reports and what the checkpoint
 // in the store holds (the checkpoint is this state as JSON, written in the same
 // transaction as the scan of the step, so the two never disagree).
+//
+// Numbers that are not finite. JSON has no NaN or infinity: a non-finite double, in a
+// field of these structs or inside one of their JSON members, is written as null (what
+// nlohmann's dump() does), and a null read where the format has a number reads back as
+// NaN; an infinity therefore comes back as NaN (no field gives the sign of an infinity
+// a meaning: the "not yet" sentinels are -1 or null). The JSON members whose layout the
+// mission writes (a view's region, registration, pose_error[_initial], nbv; injected;
+// times) read back with NaN in place of such nulls too, so a state read back equals the
+// one written, NaN for NaN (the filter's `extra` is the filter's own: Localizer::load
+// reads it by the same convention). Fields that may be absent or null:
+// a view's skip_reason, scan_id (0: no scan) and its JSON members (null: none, e.g. no
+// region on a map without regions, no registration yet, a failed registration's
+// pose_error); an obstacle's note. Anything else missing, or of the wrong type, is a
+// BadInput "mission checkpoint is damaged: views[3].target is missing" naming the key.
 #include <nlohmann/json.hpp>
 
 #include <chrono>
@@ -88,8 +102,49 @@ struct MissionState {
 };
 
 nlohmann::json to_json(const MissionState& state);
-/// BadInput naming the checkpoint when it is not a state this version can continue.
+/// BadInput naming the checkpoint when it is not a state this version can continue:
+/// another version (the message names it), a missing key or a wrong type (the message
+/// names its path, e.g. "views[3].target").
 MissionState state_from_json(const nlohmann::json& j);
+
+/// The number `key` of a JSON member of the state (a view's pose_error, registration,
+/// ...), NaN when `j` is not an object, or the member is missing, null or not a number:
+/// for the readers that summarize the state (summary.json).
+double number_in(const nlohmann::json& j, const char* key);
+
+/// A value of a checkpoint with the path that names it in errors ("views[3].target"),
+/// for the readers of the checkpoint (this file's and the filter's, mission_localize).
+/// Every accessor throws BadInput "mission checkpoint is damaged: PATH ..." when the
+/// value is missing or of another type. Not thread-safe to share; cheap to copy.
+class CheckpointValue {
+ public:
+  CheckpointValue(const nlohmann::json& j, std::string path) : j_(&j), path_(std::move(path)) {}
+  const nlohmann::json& json() const { return *j_; }
+  const std::string& path() const { return path_; }
+  /// The member `key` of an object; BadInput when it is missing.
+  CheckpointValue operator[](const char* key) const;
+  /// Element `i` of an array; BadInput when there are fewer.
+  CheckpointValue operator[](std::size_t i) const;
+  /// Whether the member `key` is there and not null.
+  bool has(const char* key) const;
+  /// The elements of an array (BadInput for anything else).
+  std::vector<CheckpointValue> elements() const;
+  /// A number; null reads as NaN (the convention above).
+  double number() const;
+  std::int64_t integer(std::int64_t min, std::int64_t max) const;
+  std::uint64_t count() const;  ///< a non-negative integer
+  std::string string() const;
+  bool boolean() const;
+  Point2 point() const;  ///< [x, y]
+  std::vector<Point2> points() const;
+  void require_object() const;
+  void require_array() const;
+  [[noreturn]] void damaged(const std::string& what) const;
+
+ private:
+  const nlohmann::json* j_;
+  std::string path_;
+};
 
 nlohmann::json view_json(const ViewRecord& v);
 nlohmann::json path_json(const PathRecord& p);

@@ -73,7 +73,9 @@ struct MissionResult {
 /// Runs (or resumes) the mission. BadInput for a bad site, request or out_dir (one that
 /// holds another mission, or none to resume); Runtime when the hardware fails beyond
 /// recovery. Cancelling options.cancel stops after the current step (not an error:
-/// MissionResult::finished is false).
+/// MissionResult::finished is false); a step it cuts short (one whose graph had not
+/// started its robot part, the delivery's pose graph or mesh) is left out of the
+/// checkpoint, and --resume redoes it.
 MissionResult run_mission(Engine& engine, const MissionRequest& request,
                           const RunOptions& options = {});
 
