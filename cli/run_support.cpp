@@ -15,7 +15,7 @@ std::atomic<bool>* g_cancel_flag = nullptr;
 volatile std::sig_atomic_t g_stop_signal = 0;
 
 extern "C" void on_stop_signal(int signal) {
-  g_stop_signal = signal;
+  if (g_stop_signal == 0) g_stop_signal = signal;  // the first one asked: its exit status
   if (g_cancel_flag) g_cancel_flag->store(true);
 }
 
