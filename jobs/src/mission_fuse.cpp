@@ -3,6 +3,8 @@
 #include <cmath>
 #include <cstdio>
 
+#include <Eigen/Eigenvalues>
+
 #include "vantage/localization/pose_types.hpp"
 
 namespace vantage::jobs::mission {
@@ -13,9 +15,16 @@ FusedPose fuse_with_prior(const Pose& prior, const PoseCovariance& prior_cov, co
   using Vector6d = Eigen::Matrix<double, 6, 1>;
   FusedPose out;
   // ICP's covariance, never sharper than the floor (its residuals are correlated).
-  PoseCovariance icp_cov = PoseCovariance::Identity() * 1e6;
-  const Eigen::FullPivLU<PoseCovariance> lu(icp_information);
-  if (lu.isInvertible()) icp_cov = lu.inverse();
+  // Directions ICP does not constrain (icp.cpp: a street canyon's axis) carry no
+  // information: a variance of 1e6 there, the inverse elsewhere.
+  PoseCovariance icp_cov = PoseCovariance::Zero();
+  const Eigen::SelfAdjointEigenSolver<PoseCovariance> eig(0.5 * (icp_information + icp_information.transpose()));
+  const double top = eig.eigenvalues().maxCoeff();
+  for (int k = 0; k < 6; ++k) {
+    const double l = eig.eigenvalues()[k];
+    const double var = l > 1e-12 * std::max(top, 1e-300) && l > 0 ? 1 / l : 1e6;
+    icp_cov += var * eig.eigenvectors().col(k) * eig.eigenvectors().col(k).transpose();
+  }
   for (int k = 0; k < 6; ++k) icp_cov(k, k) += std::pow(k < 3 ? floor_m : floor_rad, 2);
   // The difference in the convention R = Exp(r) R_prior, t = t_prior + d.
   Vector6d delta;

@@ -173,6 +173,31 @@ Eigen::Matrix3d exp_so3(const Eigen::Vector3d& w) {
   return Eigen::AngleAxisd(a, w / a).toRotationMatrix();
 }
 
+/// H's eigen-decomposition with rotations scaled by the mean lever arm (metres and
+/// radians weigh alike), and which directions the geometry constrains: eigenvalue above
+/// `ratio` of the largest.
+struct Constrained {
+  Vector6d scale = Vector6d::Ones();
+  Eigen::SelfAdjointEigenSolver<Matrix6d> eig;
+  Eigen::Matrix<bool, 6, 1> kept;
+  Constrained(const Matrix6d& H, double ratio) {
+    const double tt = H.topLeftCorner<3, 3>().trace(), rr = H.bottomRightCorner<3, 3>().trace();
+    const double lever = tt > 0 && rr > 0 ? std::sqrt(rr / tt) : 1.0;
+    scale.tail<3>().setConstant(1 / lever);
+    eig.compute(scale.asDiagonal() * H * scale.asDiagonal());
+    const double top = eig.eigenvalues().maxCoeff();
+    for (int k = 0; k < 6; ++k) kept[k] = eig.eigenvalues()[k] > ratio * top && eig.eigenvalues()[k] > 0;
+  }
+  /// H with the unconstrained directions' information removed.
+  Matrix6d projected() const {
+    Matrix6d Hs = Matrix6d::Zero();
+    for (int k = 0; k < 6; ++k)
+      if (kept[k]) Hs += eig.eigenvalues()[k] * eig.eigenvectors().col(k) * eig.eigenvectors().col(k).transpose();
+    const Vector6d inv = scale.cwiseInverse();
+    return inv.asDiagonal() * Hs * inv.asDiagonal();
+  }
+};
+
 /// The Gauss-Newton step -H^-1 g restricted to the directions the geometry constrains
 /// (Zhang, Kaess and Singh, "On degeneracy of optimization-based state estimation
 /// problems", ICRA 2016, solution remapping). Along a street canyon's axis, or in a
@@ -181,23 +206,16 @@ Eigen::Matrix3d exp_so3(const Eigen::Vector3d& w) {
 /// scaled by the mean lever arm, so that metres and radians weigh alike; directions below
 /// `ratio` of the largest get no step (the estimate keeps its initial value there).
 Vector6d constrained_step(const Matrix6d& H, const Vector6d& g, double ratio) {
-  const double tt = H.topLeftCorner<3, 3>().trace(), rr = H.bottomRightCorner<3, 3>().trace();
-  const double lever = tt > 0 && rr > 0 ? std::sqrt(rr / tt) : 1.0;
-  Vector6d scale = Vector6d::Ones();
-  scale.tail<3>().setConstant(1 / lever);
-  const Matrix6d Hs = scale.asDiagonal() * H * scale.asDiagonal();
-  const Eigen::SelfAdjointEigenSolver<Matrix6d> eig(Hs);
-  if (eig.info() != Eigen::Success) return Vector6d::Constant(std::numeric_limits<double>::quiet_NaN());
-  const double top = eig.eigenvalues().maxCoeff();
-  const Vector6d gs = scale.cwiseProduct(g);
+  const Constrained c(H, ratio);
+  if (c.eig.info() != Eigen::Success) return Vector6d::Constant(std::numeric_limits<double>::quiet_NaN());
+  const Vector6d gs = c.scale.cwiseProduct(g);
   Vector6d step_s = Vector6d::Zero();
   for (int k = 0; k < 6; ++k) {
-    const double l = eig.eigenvalues()[k];
-    if (!(l > ratio * top) || !(l > 0)) continue;
-    const Vector6d v = eig.eigenvectors().col(k);
-    step_s -= v * (v.dot(gs) / l);
+    if (!c.kept[k]) continue;
+    const Vector6d v = c.eig.eigenvectors().col(k);
+    step_s -= v * (v.dot(gs) / c.eig.eigenvalues()[k]);
   }
-  return scale.cwiseProduct(step_s);
+  return c.scale.cwiseProduct(step_s);
 }
 
 const PreparedCloud::Impl::Level& level_of(const PreparedCloud& c, std::size_t k) { return *c.impl().levels[k]; }
@@ -290,7 +308,9 @@ IcpResult align(const PreparedCloud& target, const PreparedCloud& source, const 
     return finish(IcpStatus::max_iterations, buf);
   }
   const double sigma = std::max(res.rmse, config.information_sigma_floor);
-  res.information = acc.H / (sigma * sigma);
+  // No information where the step was not taken: along those directions the result is
+  // the initial guess, which the pose graph's priors already know better.
+  res.information = Constrained(acc.H, config.degeneracy_ratio).projected() / (sigma * sigma);
   std::snprintf(buf, sizeof buf, "converged in %d iterations: rmse %.4g m, %.1f %% inliers", res.iterations,
                 res.rmse, 100 * res.inlier_fraction);
   return finish(IcpStatus::converged, buf);

@@ -145,16 +145,21 @@ TEST(Mission, AGpsDropoutIsRiddenOutOnOdometryAndRegistration) {
   const MissionResult r = run_mission(engine, req);
   ASSERT_TRUE(r.finished);
   const json s = json::parse(r.summary_json);
-  // On odometry alone the scans' initial poses drift by decimetres; registered, they
-  // come back to centimetres.
+  // On odometry alone the scans' initial poses drift by decimetres; registered, each
+  // comes back by more than half, to centimetres on average.
   int drifted = 0;
+  double sum = 0;
   for (const auto& v : s.at("views")) {
     if (v.at("status") != "scanned" || !v.at("pose_error").is_object()) continue;
-    if (v.at("pose_error_initial").at("translation_m").get<double>() < 0.3) continue;
+    const double before = v.at("pose_error_initial").at("translation_m").get<double>();
+    if (before < 0.2) continue;
     ++drifted;
-    EXPECT_LT(v.at("pose_error").at("translation_m").get<double>(), 0.1) << v.dump();
+    const double after = v.at("pose_error").at("translation_m").get<double>();
+    EXPECT_LT(after, 0.5 * before) << v.dump();
+    sum += after;
   }
-  EXPECT_GE(drifted, 2);
+  ASSERT_GE(drifted, 2);
+  EXPECT_LT(sum / drifted, 0.06);
   EXPECT_LT(s.at("pose_errors").at("mean_translation_m").get<double>(), 0.1);
 }
 

@@ -39,10 +39,13 @@ TEST(IcpSim, InjectedErrorsOfHalfAMetreAndThreeDegreesAreRemoved) {
     EXPECT_LT(rotation_error_deg(r.T_target_source, truth), 0.1) << "pair at (" << s.x0 << ", " << s.y0 << ")";
     EXPECT_GT(r.inlier_fraction, 0.05);
     EXPECT_LT(r.rmse, 0.02);
-    // The information matrix is symmetric positive definite here (every direction is
-    // constrained by the street's facades, ground and trees).
+    // The information matrix is symmetric positive semi-definite: the street's facades,
+    // ground and trees constrain at least five directions; one below the degeneracy
+    // ratio (along the street) carries none (icp.hpp, degeneracy_ratio).
     EXPECT_TRUE(r.information.isApprox(r.information.transpose()));
-    EXPECT_GT(Eigen::SelfAdjointEigenSolver<Matrix6d>(r.information).eigenvalues().minCoeff(), 0);
+    const auto eig = Eigen::SelfAdjointEigenSolver<Matrix6d>(r.information).eigenvalues();
+    EXPECT_GT(eig.minCoeff(), -1e-9 * eig.maxCoeff());
+    EXPECT_GE((eig.array() > 1e-6 * eig.maxCoeff()).count(), 5);
   }
 }
 

@@ -69,7 +69,8 @@ struct IcpConfig {
   std::size_t min_inliers = 30;  ///< fewer matches at any step: failed
   /// Directions of the 6-D step whose eigenvalue of J^T W J (rotations scaled by the mean
   /// lever arm) is below this fraction of the largest are not constrained by the
-  /// geometry and get no step (icp.cpp, constrained_step); 0: the full Gauss-Newton step.
+  /// geometry: they get no step and no information (icp.cpp, Constrained); 0: the full
+  /// Gauss-Newton step.
   double degeneracy_ratio = 1e-3;
   /// Residual sigma floor of the information matrix (metres), see IcpResult.
   double information_sigma_floor = 0.002;

@@ -1,0 +1,242 @@
+// The mission on a real OpenStreetMap site (issue 14): a crop of the Hamburg extract in
+// ../shared/data/osm (© OpenStreetMap contributors, ODbL 1.0), short missions with coarse
+// sweeps. Every stage-1 view planned is reached and scanned, nothing is planned inside a
+// building, the map's own buildings never become obstacles, the mission stops by itself,
+// and a mission killed at random points resumes to the same views. Also the stop rules
+// of stage 2 and the scan-to-map match that re-localizes the robot.
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <fstream>
+#include <random>
+
+#include <sys/wait.h>
+
+#include "../../jobs/src/mission_map_match.hpp"
+#include "test_support.hpp"
+#include "vantage/jobs/mission.hpp"
+#include "vantage/storage/site_map_crop.hpp"
+#include "vantage/storage/site_map_io.hpp"
+
+namespace vantage::jobs {
+namespace {
+
+using nlohmann::json;
+using test::TempDir;
+
+/// 20 or so houses, sheds and garages of Hamburg-Stellingen, lon/lat, no scene.json.
+std::string crop_hamburg(const TempDir& dir) {
+  const std::string path = test::shared_data("osm/residential-allotments-hamburg.osm").string();
+  const std::string out = dir.file("hamburg.osm");
+  crop_site_map(path, parse_crop_box("9.9351,53.5945,9.9378,53.5961"), out);
+  return out;
+}
+
+MissionRequest short_request(const std::string& site, const std::string& out) {
+  MissionRequest r;
+  r.site = site;
+  r.out_dir = out;
+  r.seed = 2;
+  r.voxel_size = 1.0;
+  r.samples = 300;
+  r.scan.h_resolution = r.scan.v_resolution = 0.6 * M_PI / 180;
+  r.scan.max_range = 60;
+  r.max_views = 8;
+  return r;
+}
+
+json read_json(const std::string& path) {
+  std::ifstream in(path);
+  return json::parse(in);
+}
+
+std::vector<std::string> view_list(const json& summary) {
+  std::vector<std::string> out;
+  for (const auto& v : summary.at("views"))
+    out.push_back(std::to_string(v.at("stage").get<int>()) + ":" + v.at("status").get<std::string>() + ":" +
+                  v.at("target").dump());
+  return out;
+}
+
+TEST(RealSiteMission, EveryPlannedViewIsScannedAndTheMapNeverBecomesAnObstacle) {
+  if (!std::filesystem::exists(test::shared_data("osm/residential-allotments-hamburg.osm")))
+    GTEST_SKIP() << "shared data missing: " << test::shared_data("osm");
+  TempDir dir;
+  Engine engine({.threads = 2});
+  const MissionResult r = run_mission(engine, short_request(crop_hamburg(dir), dir.file("out")));
+  ASSERT_TRUE(r.finished) << r.stop_reason;
+  const json s = json::parse(r.summary_json);
+  int attempted = 0;
+  for (const auto& v : s.at("views")) {
+    if (v.at("stage") != 1) continue;
+    ++attempted;
+    EXPECT_EQ(v.at("status"), "scanned") << v.dump();
+    EXPECT_EQ(v.value("skip_reason", "").find("inside"), std::string::npos) << v.dump();
+  }
+  EXPECT_GE(attempted, 6);
+  EXPECT_EQ(s.at("obstacles_added").size(), 0u) << s.at("obstacles_added").dump();
+  EXPECT_EQ(s.at("faults").value("blocked_by_map", 0), 0) << s.at("faults").dump();
+  EXPECT_EQ(s.at("faults").value("paths_blocked", 0), 0) << s.at("faults").dump();
+  // Eight coarse views of a large crop: a start, whose coverage registration keeps.
+  const double cov = s.at("coverage").at("surface").get<double>();
+  EXPECT_GT(cov, 0.05);
+  EXPECT_NEAR(cov, s.at("coverage").at("surface_true_poses").get<double>(), 0.01);
+  EXPECT_TRUE(std::filesystem::exists(dir.file("out/report.html")));
+}
+
+TEST(RealSiteMission, KilledAtRandomPointsResumesToTheSameViews) {
+  if (!std::filesystem::exists(test::shared_data("osm/residential-allotments-hamburg.osm")))
+    GTEST_SKIP() << "shared data missing: " << test::shared_data("osm");
+  TempDir dir;
+  const std::string common =
+      crop_hamburg(dir) + " --seed 2 --voxel 1 --samples 300 --scan-resolution 0.6 --max-views 6";
+  const auto whole = test::run_vantage("mission " + common + " -o " + dir.file("whole") + " --json");
+  ASSERT_EQ(whole.exit_code, 0) << whole.err;
+  const json expected = json::parse(whole.out);
+  const double wall = expected.at("time_s").at("total").get<double>();
+  std::mt19937 rng(20261220);
+  std::uniform_real_distribution<double> share(0.1, 0.7);
+  int kills = 0;
+  bool finished = false;
+  for (int round = 0; round < 10 && !finished; ++round) {
+    const std::string args = "mission " + common + " -o " + dir.file("killed") + (round ? " --resume" : "");
+    const double after = round < 6 ? std::max(0.5, share(rng) * wall) : 600.0;
+    char cmd[64];
+    std::snprintf(cmd, sizeof cmd, "timeout -s KILL %.2f ", after);
+    const int status = std::system((std::string(cmd) + "'" + VANTAGE_CLI_PATH + "' " + args + " >/dev/null 2>&1").c_str());
+    const int code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    if (code == 137) {
+      ++kills;
+      continue;
+    }
+    ASSERT_EQ(code, 0) << "round " << round << ": " << args;
+    finished = true;
+  }
+  ASSERT_TRUE(finished);
+  EXPECT_GE(kills, 1);
+  EXPECT_EQ(view_list(read_json(dir.file("killed/summary.json"))), view_list(expected));
+}
+
+std::string mission_site() { return std::string(VANTAGE_SOURCE_DIR) + "/test/data/mission_site"; }
+
+TEST(MissionStopRules, ViewsInARowThatCouldNotBeScannedEndStageTwo) {
+  TempDir dir;
+  Engine engine({.threads = 2});
+  MissionRequest r = short_request(mission_site(), dir.file("out"));
+  r.max_views = 0;  // no budget: the rule must end it
+  r.inject = "scanner-fail=0.6";
+  r.scan_attempts = 1;
+  r.max_unscanned_in_row = 2;
+  r.stall_views = 0;
+  const MissionResult m = run_mission(engine, r);
+  ASSERT_TRUE(m.finished);
+  EXPECT_NE(m.stop_reason.find("2 views in a row not scanned"), std::string::npos) << m.stop_reason;
+  const json s = json::parse(m.summary_json);
+  std::vector<std::string> stage2;
+  for (const auto& v : s.at("views"))
+    if (v.at("stage") == 2) stage2.push_back(v.at("status"));
+  ASSERT_GE(stage2.size(), 2u);
+  EXPECT_EQ(stage2[stage2.size() - 1], "skipped");
+  EXPECT_EQ(stage2[stage2.size() - 2], "skipped");
+}
+
+TEST(MissionStopRules, ScansThatAddTooLittleCoverageEndStageTwo) {
+  TempDir dir;
+  Engine engine({.threads = 2});
+  MissionRequest r = short_request(mission_site(), dir.file("out"));
+  r.max_views = 0;
+  r.stall_views = 1;
+  r.stall_gain = 0.5;  // no single scan adds 50 points
+  const MissionResult m = run_mission(engine, r);
+  ASSERT_TRUE(m.finished);
+  EXPECT_NE(m.stop_reason.find("the last 1 views added"), std::string::npos) << m.stop_reason;
+  EXPECT_EQ(m.stage2_views, 1);
+}
+
+TEST(MissionStopRules, BadStopRuleSettingsNameTheFlag) {
+  MissionRequest r = short_request(mission_site(), "out");
+  r.max_unscanned_in_row = 0;
+  EXPECT_THROW(r.validate(), Error);
+  r = short_request(mission_site(), "out");
+  r.stall_gain = 2;
+  try {
+    r.validate();
+    FAIL() << "accepted a stall gain of 200 points";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("--stall-gain"), std::string::npos) << e.what();
+  }
+}
+
+/// Returns on the walls of an L of buildings seen from an estimate that is off by a known
+/// shift and turn: the match recovers them.
+TEST(MapMatch, RecoversAKnownPoseErrorFromReturnsOnTheMapsWalls) {
+  SiteMap map;
+  auto rect = [](double x0, double y0, double x1, double y1) {
+    MapFeature f;
+    f.kind = FeatureKind::building;
+    f.polygon.outer = {{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}};
+    return f;
+  };
+  map.features = {rect(5, -20, 15, 20), rect(-20, 8, 4, 18)};
+  MapFeature site;
+  site.kind = FeatureKind::site;
+  site.generated = true;
+  site.polygon.outer = {{-60, -60}, {60, -60}, {60, 60}, {-60, 60}};
+  map.features.push_back(site);
+  const planning::PlanningScene scene(map, 0.5, 0);
+  // True pose at the origin; the estimate is 0.3 m east, 0.2 m south and 2 degrees off.
+  const Eigen::Vector3d error(0.3, -0.2, 2 * M_PI / 180);
+  std::vector<Point2> returns;
+  std::mt19937 rng(7);
+  std::normal_distribution<double> noise(0, 0.01);
+  for (double y = -15; y <= 15; y += 0.2) returns.emplace_back(5 + noise(rng), y);   // east wall
+  for (double x = -18; x <= 3; x += 0.2) returns.emplace_back(x, 8 + noise(rng));    // north wall
+  const double c = std::cos(error.z()), s = std::sin(error.z());
+  for (Point2& p : returns) p = Point2(c * p.x() - s * p.y(), s * p.x() + c * p.y()) + error.head<2>();
+  const Point2 pivot = error.head<2>();
+  const mission::MapMatch m = mission::match_to_map(scene, returns, pivot);
+  ASSERT_TRUE(m.success) << m.note;
+  // The correction takes the estimate back to the truth: rotating the returns by
+  // -2 degrees about the estimate and shifting them puts them on the walls.
+  EXPECT_NEAR(m.correction.z(), -error.z(), 1e-3);
+  const Point2 corrected = pivot + m.correction.head<2>();
+  EXPECT_LT(corrected.norm(), 0.02) << corrected.transpose();
+  EXPECT_LT(m.rmse, 0.02);
+  EXPECT_GT(m.inliers, 200u);
+}
+
+TEST(MapMatch, ASingleWallLeavesTheDirectionAlongItUncertain) {
+  SiteMap map;
+  MapFeature wall;
+  wall.kind = FeatureKind::building;
+  wall.polygon.outer = {{5, -30}, {8, -30}, {8, 30}, {5, 30}};
+  MapFeature site;
+  site.kind = FeatureKind::site;
+  site.generated = true;
+  site.polygon.outer = {{-60, -60}, {60, -60}, {60, 60}, {-60, 60}};
+  map.features = {wall, site};
+  const planning::PlanningScene scene(map, 0.5, 0);
+  std::vector<Point2> returns;
+  for (double y = -10; y <= 10; y += 0.1) returns.emplace_back(5.2, y);  // the estimate is 0.2 m east of the truth
+  const mission::MapMatch m = mission::match_to_map(scene, returns, Point2(0, 0));
+  ASSERT_TRUE(m.success) << m.note;
+  EXPECT_NEAR(m.correction.x(), -0.2, 1e-3);
+  EXPECT_LT(m.covariance(0, 0), 1e-3);
+  EXPECT_GT(m.covariance(1, 1), 1.0);  // along the wall: nothing known
+}
+
+TEST(MapMatch, TooFewReturnsOnTheMapIsNoMatch) {
+  SiteMap map;
+  MapFeature site;
+  site.kind = FeatureKind::site;
+  site.polygon.outer = {{-60, -60}, {60, -60}, {60, 60}, {-60, 60}};
+  map.features = {site};
+  const planning::PlanningScene scene(map, 0.5, 0);
+  const mission::MapMatch m = mission::match_to_map(scene, {{1, 1}, {2, 2}}, Point2(0, 0));
+  EXPECT_FALSE(m.success);
+  EXPECT_NE(m.note.find("only 0 returns"), std::string::npos) << m.note;
+}
+
+}  // namespace
+}  // namespace vantage::jobs
