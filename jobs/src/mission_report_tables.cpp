@@ -156,7 +156,7 @@ std::string faults_section(const Json& summary, const std::vector<View>& views) 
   const std::pair<const char*, const char*> counts[] = {
       {"scan_retries", "scan retries"},       {"views_skipped", "views skipped"},
       {"paths_blocked", "paths blocked"},     {"registration_failed", "registrations failed"},
-      {"gps_rejected", "GPS fixes rejected"}};
+      {"gps_rejected", "GPS fixes rejected"}, {"blocked_by_map", "stops at mapped buildings"}};
   std::string out = "<div class=\"cards faults\">";
   double any = 0;
   for (const auto& [key, name] : counts) {
@@ -182,7 +182,20 @@ std::string faults_section(const Json& summary, const std::vector<View>& views) 
       const std::string what = text(&o, "what");
       items += "<li>Obstacle added to the map: " + (what.empty() ? std::string("unmapped obstacle") : esc(what)) +
                (at ? " at (" + fixed(at->x(), 1) + ", " + fixed(at->y(), 1) + ")" : std::string()) +
-               ", radius " + fmt(number(&o, "radius"), 1, "m") + ".</li>\n";
+               ", radius " + fmt(number(&o, "radius"), 1, "m") +
+               (text(&o, "note").empty() ? std::string() : " (" + esc(text(&o, "note")) + ")") + ".</li>\n";
+    }
+  // Stops at buildings the map shows: the estimate was off; the robot re-localized.
+  if (const Json* rel = field(summary, "relocalizations"); rel && rel->is_array())
+    for (const Json& r : *rel) {
+      const bool accepted = field(&r, "accepted") && field(&r, "accepted")->is_boolean() && field(&r, "accepted")->get<bool>();
+      items += "<li>Stopped by " + esc(text(&r, "what")) + ", which the map shows, on the way to stage-" +
+               fmt(number(&r, "stage"), 0) + " view " + fmt(number(&r, "view"), 0) + ": nothing put on the map; " +
+               (accepted ? "re-localized against the map's walls (" + fmt(number(&r, "inliers"), 0) +
+                               " returns, pose error " + fmt(number(&r, "error_before_m"), 2, "m") + " before, " +
+                               fmt(number(&r, "error_after_m"), 2, "m") + " after)"
+                         : "no re-localization (" + esc(text(&r, "note")) + ")") +
+               ".</li>\n";
     }
   for (const View& v : views) {
     const auto attempts = number(v.json, "attempts");

@@ -251,6 +251,22 @@ TEST_F(MissionReport, MissingFieldsShowADash) {
   }
 }
 
+TEST_F(MissionReport, StopsAtMappedBuildingsAreListedWithTheirReLocalization) {
+  const std::string summary = R"({"faults": {"blocked_by_map": 2, "relocalized": 1},
+    "relocalizations": [
+      {"view": 4, "stage": 1, "what": "building 'way/12'", "inliers": 812, "accepted": true,
+       "error_before_m": 0.61, "error_after_m": 0.04, "note": ""},
+      {"view": 5, "stage": 2, "what": "building 'way/13'", "inliers": 9, "accepted": false,
+       "note": "only 9 returns near the map's edges"}]})";
+  const std::string html = render_mission_report(summary, small_map(), outdir);
+  EXPECT_EQ(markup_error(html), "");
+  EXPECT_NE(html.find("stops at mapped buildings"), std::string::npos);
+  EXPECT_NE(html.find("re-localized against the map's walls (812 returns, pose error 0.61&#8239;m before, "
+                      "0.04&#8239;m after)"),
+            std::string::npos);
+  EXPECT_NE(html.find("no re-localization (only 9 returns near the map&#39;s edges)"), std::string::npos) << html;
+}
+
 TEST_F(MissionReport, MissingFigureBecomesAPlaceholderAndAWarning) {
   fs::remove(fs::path(outdir) / "nbv/step-01.png");
   vantage::jobs::MissionReportResult r;
