@@ -17,7 +17,11 @@ namespace {
 
 constexpr double kSenseRange = 10.0;    ///< metres: how far the look reaches
 constexpr double kLinkDistance = 0.6;   ///< metres: returns closer than this are one object
-constexpr double kMapMargin = 0.1;      ///< metres: returns this near the map's boundary are mapped already
+/// Metres: returns this near the map's boundary (in the estimate's frame) are the map's own
+/// walls, seen from an estimate that may be off by up to this much: not news, but what the
+/// scan-to-map match aligns. A path keeps drive_clearance (1.2 m) from the walls, so an
+/// unmapped thing this close to one never blocks it.
+constexpr double kMapMargin = 0.5;
 constexpr double kFallbackHalf = 1.5;   ///< metres: the square put down when the look sees nothing
 /// Metres: a stop this near the map's edges (in the estimate's frame) with nothing
 /// unmapped around it is the map itself; the pose margin of drive_clearance and some.
