@@ -11,6 +11,11 @@ if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/engine_bench.cpp")
   vantage_bench(engine vantage::engine)
 endif()
 
+# Not a timing benchmark: registration accuracy on finished missions' stores, two settings.
+add_executable(batch_registration_ab batch_registration_ab.cpp)
+target_link_libraries(batch_registration_ab PRIVATE vantage::registration vantage::storage vantage::engine
+  nlohmann_json::nlohmann_json vantage_warnings)
+
 if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/roadmap_bench.cpp")
   vantage_bench(roadmap vantage::planning)
 endif()

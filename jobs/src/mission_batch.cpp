@@ -12,6 +12,19 @@
 
 namespace vantage::jobs::mission {
 
+namespace {
+
+void mission_batch_graph(registration::PoseGraphConfig& graph) {
+  // A street scan's ICP is good to millimetres in the directions its facades fix, but
+  // pairs of the mission's scans are often a street canyon apart: an edge is taken as no
+  // better than 3 cm and 3 mrad, about the robot's own fused estimate, so that the graph
+  // spreads the error instead of trusting the edge (bench/README.md, "Real sites").
+  graph.edge_translation_floor = 0.03;
+  graph.edge_rotation_floor = 0.003;
+}
+
+}  // namespace
+
 nlohmann::json register_all_scans(Context& ctx) {
   const auto t0 = std::chrono::steady_clock::now();
   ScanStore& store = *ctx.store;
@@ -31,6 +44,7 @@ nlohmann::json register_all_scans(Context& ctx) {
   // Stage-1 views are planned to overlap little; the gate on the priors keeps the wider
   // search from adding wrong edges.
   cfg.max_pair_distance = 60;
+  mission_batch_graph(cfg.graph);
   if (scans.size() >= 2) ctx.engine.execute([&] { b = registration::register_batch(scans, cfg); });
   std::vector<std::int64_t> ids;
   std::vector<const PointCloud*> clouds;

@@ -22,7 +22,7 @@ FusedPose fuse_with_prior(const Pose& prior, const PoseCovariance& prior_cov, co
   const double top = eig.eigenvalues().maxCoeff();
   for (int k = 0; k < 6; ++k) {
     const double l = eig.eigenvalues()[k];
-    const double var = l > 1e-12 * std::max(top, 1e-300) && l > 0 ? 1 / l : 1e6;
+    const double var = l > 1e-7 * std::max(top, 1e-300) && l > 0 ? 1 / l : 1e6;
     icp_cov += var * eig.eigenvectors().col(k) * eig.eigenvectors().col(k).transpose();
   }
   for (int k = 0; k < 6; ++k) icp_cov(k, k) += std::pow(k < 3 ? floor_m : floor_rad, 2);

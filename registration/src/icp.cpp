@@ -188,13 +188,19 @@ struct Constrained {
     const double top = eig.eigenvalues().maxCoeff();
     for (int k = 0; k < 6; ++k) kept[k] = eig.eigenvalues()[k] > ratio * top && eig.eigenvalues()[k] > 0;
   }
-  /// H with the unconstrained directions' information removed.
+  /// H with the unconstrained directions' information all but removed: 1e-8 of the
+  /// largest is left there, so that it stays positive definite through the rounding of
+  /// its users' decompositions (a variance 1e8 times the best one is no information).
   Matrix6d projected() const {
+    const double top = eig.eigenvalues().maxCoeff();
     Matrix6d Hs = Matrix6d::Zero();
-    for (int k = 0; k < 6; ++k)
-      if (kept[k]) Hs += eig.eigenvalues()[k] * eig.eigenvectors().col(k) * eig.eigenvectors().col(k).transpose();
+    for (int k = 0; k < 6; ++k) {
+      const double l = kept[k] ? eig.eigenvalues()[k] : 1e-8 * top;
+      Hs += l * eig.eigenvectors().col(k) * eig.eigenvectors().col(k).transpose();
+    }
     const Vector6d inv = scale.cwiseInverse();
-    return inv.asDiagonal() * Hs * inv.asDiagonal();
+    const Matrix6d H = inv.asDiagonal() * Hs * inv.asDiagonal();
+    return 0.5 * (H + H.transpose());
   }
 };
 
@@ -310,7 +316,7 @@ IcpResult align(const PreparedCloud& target, const PreparedCloud& source, const 
   const double sigma = std::max(res.rmse, config.information_sigma_floor);
   // No information where the step was not taken: along those directions the result is
   // the initial guess, which the pose graph's priors already know better.
-  res.information = Constrained(acc.H, config.degeneracy_ratio).projected() / (sigma * sigma);
+  res.information = Constrained(acc.H, config.information_ratio).projected() / (sigma * sigma);
   std::snprintf(buf, sizeof buf, "converged in %d iterations: rmse %.4g m, %.1f %% inliers", res.iterations,
                 res.rmse, 100 * res.inlier_fraction);
   return finish(IcpStatus::converged, buf);

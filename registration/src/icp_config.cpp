@@ -57,6 +57,7 @@ void IcpConfig::validate() const {
           min_inlier_fraction);
   require(min_inliers >= 6, "min_inliers", ">= 6", static_cast<double>(min_inliers));
   require(degeneracy_ratio >= 0 && degeneracy_ratio < 1, "degeneracy_ratio", "in [0, 1)", degeneracy_ratio);
+  require(information_ratio >= 0 && information_ratio < 1, "information_ratio", "in [0, 1)", information_ratio);
   require(std::isfinite(information_sigma_floor) && information_sigma_floor > 0, "information_sigma_floor",
           "> 0 metres", information_sigma_floor);
   require(chunk_points >= 1, "chunk_points", ">= 1", static_cast<double>(chunk_points));

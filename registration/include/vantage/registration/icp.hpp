@@ -69,9 +69,13 @@ struct IcpConfig {
   std::size_t min_inliers = 30;  ///< fewer matches at any step: failed
   /// Directions of the 6-D step whose eigenvalue of J^T W J (rotations scaled by the mean
   /// lever arm) is below this fraction of the largest are not constrained by the
-  /// geometry: they get no step and no information (icp.cpp, Constrained); 0: the full
-  /// Gauss-Newton step.
+  /// geometry: they get no step (icp.cpp, Constrained); 0: the full Gauss-Newton step.
   double degeneracy_ratio = 1e-3;
+  /// The same threshold for the information matrix: directions below it carry none. Set
+  /// higher than the step's: a weak direction is worth following from a guess that is
+  /// decimetres off, but its result is not worth more than the robot's own estimate in
+  /// a pose graph (bench/README.md, "Real sites").
+  double information_ratio = 1e-2;
   /// Residual sigma floor of the information matrix (metres), see IcpResult.
   double information_sigma_floor = 0.002;
   std::size_t chunk_points = 2048;  ///< points per parallel chunk (fixed: determinism)

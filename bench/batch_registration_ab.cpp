@@ -1,0 +1,109 @@
+// An A/B of the batch registration on the scans of finished missions (bench/real_sites.sh
+// leaves them in OUT/SITE-seedN/site.vantage): the same scans and initial poses, the
+// registration settings of before issue 14's second change (ICP information along every
+// direction, edges floored at 3 mm / 0.3 mrad) against the mission's (no information
+// along the directions ICP leaves unconstrained, edges floored at 3 cm / 3 mrad). Pose
+// error against the simulator's truth, which the mission checkpoint holds.
+//
+//   build/bench/batch_registration_ab STORE...
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <cstdio>
+
+#include "vantage/engine/engine.hpp"
+#include "vantage/registration/batch.hpp"
+#include "vantage/storage/scan_store.hpp"
+
+using namespace vantage;
+
+namespace {
+
+struct Errors {
+  double mean = 0, p95 = 0, max = 0;
+};
+
+Errors errors(const std::vector<Pose>& poses, const std::vector<Pose>& truth) {
+  std::vector<double> e;
+  for (std::size_t i = 0; i < poses.size(); ++i) e.push_back((poses[i].translation() - truth[i].translation()).norm());
+  std::vector<double> sorted = e;
+  std::sort(sorted.begin(), sorted.end());
+  Errors out;
+  for (double x : e) out.mean += x / static_cast<double>(e.size());
+  out.p95 = sorted[static_cast<std::size_t>(0.95 * static_cast<double>(sorted.size() - 1))];
+  out.max = sorted.back();
+  return out;
+}
+
+/// The true scanner poses, in scan order: the simulator's scan truth in the checkpoint
+/// (the mission's looks at obstacles are scans too, so a store whose counts differ is
+/// skipped).
+std::vector<Pose> truth_of(const ScanStore& store) {
+  const auto cp = nlohmann::json::parse(store.checkpoint("mission").value_or("{}"));
+  std::vector<Pose> out;
+  for (const auto& t : cp.at("sim").at("scan_truth")) {
+    Pose T = Pose::Identity();
+    T.linear() = Eigen::Quaterniond(t[7].get<double>(), t[4].get<double>(), t[5].get<double>(), t[6].get<double>())
+                     .normalized()
+                     .toRotationMatrix();
+    T.translation() = Eigen::Vector3d(t[1].get<double>(), t[2].get<double>(), t[3].get<double>());
+    out.push_back(T);
+  }
+  return out;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 2) {
+    std::fprintf(stderr, "usage: batch_registration_ab STORE...\n");
+    return 2;
+  }
+  Engine engine({.threads = 0});
+  std::printf("| store | scans | initial mean / p95 / max (m) | before: mean / p95 / max, registered | mission: mean / p95 / max, registered |\n|---|---:|---|---|---|\n");
+  for (int a = 1; a < argc; ++a) {
+    const ScanStore store(argv[a], StoreOptions{.read_only = true});
+    const std::vector<Pose> truth = truth_of(store);
+    std::vector<registration::ScanInput> scans;
+    for (const ScanInfo& info : store.scans()) {
+      registration::ScanInput in;
+      in.id = info.id;
+      in.points = store.read_scan(info.id);
+      in.T_world_scan = info.meta.T_world_scan;
+      in.covariance = info.meta.covariance;
+      scans.push_back(std::move(in));
+    }
+    if (truth.size() != scans.size()) {
+      std::printf("| %s | %zu | skipped: %zu true poses (looks at obstacles) |\n", argv[a], scans.size(), truth.size());
+      continue;
+    }
+    std::vector<Pose> initial;
+    for (const auto& s : scans) initial.push_back(s.T_world_scan);
+    const Errors e0 = errors(initial, truth);
+    std::string cells[2];
+    for (int variant = 0; variant < 2; ++variant) {
+      registration::BatchConfig cfg;
+      cfg.max_pair_distance = 60;  // as jobs/src/mission_batch.cpp
+      if (variant == 0) {
+        cfg.icp.information_ratio = cfg.icp.degeneracy_ratio;
+        cfg.graph.edge_translation_floor = 0.003;
+        cfg.graph.edge_rotation_floor = 3e-4;
+      } else {
+        cfg.graph.edge_translation_floor = 0.03;
+        cfg.graph.edge_rotation_floor = 0.003;
+      }
+      registration::BatchResult b;
+      engine.execute([&] { b = registration::register_batch(scans, cfg); });
+      std::size_t registered = 0;
+      for (const auto& q : b.quality) registered += q.status == RegistrationStatus::registered;
+      const Errors e = errors(b.T_world_scan, truth);
+      char buf[160];
+      std::snprintf(buf, sizeof buf, "%.3f / %.3f / %.3f, %zu", e.mean, e.p95, e.max, registered);
+      cells[variant] = buf;
+    }
+    std::printf("| %s | %zu | %.3f / %.3f / %.3f | %s | %s |\n", argv[a], scans.size(), e0.mean, e0.p95, e0.max,
+                cells[0].c_str(), cells[1].c_str());
+    std::fflush(stdout);
+  }
+  return 0;
+}
