@@ -88,10 +88,20 @@ bool Localizer::add_registration(std::int64_t scan_id, const Pose& T_world_scan,
   return filter_->update_pose(m).accepted;
 }
 
-bool Localizer::add_pose_fix(const loc::PlanarPose& pose, const Eigen::Matrix3d& covariance) {
+bool Localizer::add_pose_fix(const loc::PlanarPose& pose, const Eigen::Matrix3d& covariance, bool reset) {
   const loc::OdometrySample now = sample_of(robot_.odometry().read());
   filter_->add_odometry(now);
-  return filter_->update_pose({pose, covariance, now.time}).accepted;
+  if (filter_->update_pose({pose, covariance, now.time}).accepted) return true;
+  if (!reset) return false;
+  loc::PoseFilter::Snapshot snap = filter_->snapshot();
+  snap.state[0] = pose.x;
+  snap.state[1] = pose.y;
+  snap.state[2] = pose.heading;
+  snap.covariance.topRows<3>().setZero();
+  snap.covariance.leftCols<3>().setZero();
+  snap.covariance.topLeftCorner<3, 3>() = 0.5 * (covariance + covariance.transpose());
+  filter_->restore(snap);
+  return true;
 }
 
 FilterState Localizer::save() const {

@@ -37,8 +37,10 @@ class Localizer {
                         const PoseCovariance& covariance);
 
   /// A planar pose of the robot measured now (a scan-to-map match), as a pose
-  /// measurement; returns whether the filter's gate accepted it.
-  bool add_pose_fix(const localization::PlanarPose& pose, const Eigen::Matrix3d& covariance);
+  /// measurement; returns whether the filter took it. When the gate rejects it and
+  /// `reset` is set (the robot met a wall its map puts elsewhere: the estimate is known
+  /// to be wrong), the filter's pose is reset to the fix with the fix's covariance.
+  bool add_pose_fix(const localization::PlanarPose& pose, const Eigen::Matrix3d& covariance, bool reset);
 
   FilterState save() const;
   void load(const FilterState& state);

@@ -13,9 +13,11 @@
 namespace vantage::jobs::mission {
 
 struct MapMatchConfig {
-  double max_distance = 1.0;  ///< metres: returns farther than this from every edge are not on the map
+  /// Metres: the first correspondence gate; an estimate off by more is not recovered
+  /// (GPS between houses can leave it metres off).
+  double max_distance = 3.0;
   double min_distance = 0.15; ///< metres: the correspondence distance shrinks to this
-  int iterations = 20;
+  int iterations = 30;
   std::size_t min_inliers = 30;
   double min_sigma = 0.02;    ///< metres: floor of the fitted residual (the scanner's noise)
 };

@@ -102,37 +102,39 @@ Ring2 grow_convex(const Ring2& hull, double margin) {
   return convex_hull(std::move(pts));
 }
 
+std::vector<Point2> look_at_body_height(Context& ctx) {
+  const hw::SimConfig& cfg = ctx.sim->config();
+  hw::ScanSettings look;
+  look.h_resolution = look.v_resolution = 1.0 * M_PI / 180;
+  look.v_min = -35 * M_PI / 180;
+  look.v_max = 10 * M_PI / 180;
+  look.max_range = kSenseRange;
+  look.max_grazing = 89 * M_PI / 180;
+  look.intensity = false;
+  look.duration = 2.0;
+  const hw::ScanResult scan = ctx.sim->scanner().scan(look);
+  const Pose T = ctx.localizer->scan_pose().T_world_scan;
+  const double ground = T.translation().z() - cfg.scanner_height;
+  std::vector<Point2> out;
+  for (std::size_t i = 0; i < scan.cloud.size(); ++i) {
+    const Eigen::Vector3d p = T * scan.cloud.point(i).cast<double>();
+    const double h = p.z() - ground;
+    if (h >= cfg.clearance + 0.05 && h <= cfg.body_height) out.push_back(p.head<2>());
+  }
+  return out;
+}
+
 SensedObstacle sense_obstacle(Context& ctx, const hw::FollowResult& blocked) {
   const hw::SimConfig& cfg = ctx.sim->config();
   const Point2 dir = (blocked.obstacle_at - blocked.stopped_at).normalized();
   const double margin = cfg.safety + 0.25;  // a path at the robot's radius from it stops short of nothing
   SensedObstacle out;
-  std::vector<Point2> low;  // returns at body height, in the world frame of the estimate
+  std::vector<Point2> low;  // returns at body height off the map, in the world frame of the estimate
   try {
-    hw::ScanSettings look;
-    look.h_resolution = look.v_resolution = 1.0 * M_PI / 180;
-    look.v_min = -35 * M_PI / 180;
-    look.v_max = 10 * M_PI / 180;
-    look.max_range = kSenseRange;
-    look.max_grazing = 89 * M_PI / 180;
-    look.intensity = false;
-    look.duration = 2.0;
-    const hw::ScanResult scan = ctx.sim->scanner().scan(look);
-    const Pose T = ctx.localizer->scan_pose().T_world_scan;
-    const double ground = T.translation().z() - cfg.scanner_height;
-    for (std::size_t i = 0; i < scan.cloud.size(); ++i) {
-      const Eigen::Vector3d p = T * scan.cloud.point(i).cast<double>();
-      const double h = p.z() - ground;
-      if (h < cfg.clearance + 0.05 || h > cfg.body_height) continue;
-      const Point2 q = p.head<2>();
-      // Returns on what the map already shows (buildings, mapped obstacles) are not news,
-      // but they are what re-localizes the robot against the map.
-      if (!ctx.roadmap->in_free_space(q) || ctx.roadmap->clearance(q) < kMapMargin) {
-        out.on_map.push_back(q);
-        continue;
-      }
-      low.push_back(q);
-    }
+    out.seen = look_at_body_height(ctx);
+    // Returns on what the map already shows (buildings, mapped obstacles) are not news.
+    for (const Point2& q : out.seen)
+      if (ctx.roadmap->in_free_space(q) && ctx.roadmap->clearance(q) >= kMapMargin) low.push_back(q);
     out.returns = low.size();
   } catch (const hw::DeviceError& e) {
     out.note = std::string("look failed (") + e.what() + ")";

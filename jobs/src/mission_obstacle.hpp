@@ -14,16 +14,22 @@ struct SensedObstacle {
   std::size_t returns = 0;  ///< returns of the look at body height, off the map
   std::size_t cluster = 0;  ///< of those, the ones that make up the obstacle
   std::string note;         ///< why a fallback square was used, else empty
-  /// The look's returns at body height on the map's edges (world frame of the estimate),
-  /// what a scan-to-map match aligns.
-  std::vector<Point2> on_map;
+  /// Every return of the look at body height (world frame of the estimate): what a
+  /// scan-to-map match aligns.
+  std::vector<Point2> seen;
 };
+
+/// A coarse sweep of the scanner (1 degree, 10 m) from where the robot stands: the
+/// returns between the ground's bumps and the robot's height, in the world frame of the
+/// pose estimate. DeviceError when the scanner fails.
 
 /// Looks at what blocked the robot (a coarse sweep of its scanner, from where it stands)
 /// and returns the obstacle's footprint in the map frame of the pose estimate. When the
 /// look fails or sees nothing there, a square beyond the point that blocked it. The
 /// footprint is bounded: the part of a large cluster within kMaxObstacleReach of the
 /// point that blocked.
+std::vector<Point2> look_at_body_height(Context& ctx);
+
 SensedObstacle sense_obstacle(Context& ctx, const hw::FollowResult& blocked);
 
 /// Andrew's monotone chain: counter-clockwise, no repeated point, no collinear vertex.

@@ -94,28 +94,69 @@ void back_off(Context& ctx, const hw::FollowResult& blocked, const hw::FollowOpt
   view.distance_m += r.distance;
 }
 
-/// Re-localization after a stop at the map's own edge: the look's returns on the map
-/// matched to it (mission_map_match.hpp), the correction a pose fix of the filter.
-void relocalize(Context& ctx, const ViewRecord& view, const hw::FollowResult& blocked,
-                const SensedObstacle& seen) {
-  ctx.state.count_fault("blocked_by_map");
+/// Re-localization against the map: the look's returns matched to the map's walls
+/// (mission_map_match.hpp), the correction a pose fix of the filter. `what` says why
+/// (what stopped the robot, or that its estimate was no place to plan from). Returns
+/// whether the filter took the fix.
+bool relocalize(Context& ctx, const ViewRecord& view, const std::string& what, const std::vector<Point2>& returns) {
   const auto est = ctx.localizer->estimate();
   const Point2 pivot(est.x, est.y);
-  const MapMatch m = match_to_map(*ctx.planning_scene, seen.on_map, pivot);
+  const MapMatch m = match_to_map(*ctx.planning_scene, returns, pivot);
   bool accepted = false;
   if (m.success) {
+    // Only now, with the map's walls where the robot met them, is the estimate known to
+    // be wrong: a fix the filter's gate rejects resets it.
     accepted = ctx.localizer->add_pose_fix(
-        {est.x + m.correction.x(), est.y + m.correction.y(), est.heading + m.correction.z()}, m.covariance);
+        {est.x + m.correction.x(), est.y + m.correction.y(), est.heading + m.correction.z()}, m.covariance,
+        /*reset=*/true);
   }
   ctx.state.count_fault(accepted ? "relocalized" : "relocalization_failed");
   const Point2 truth = ctx.sim->true_pose().translation().head<2>();
+  const auto after = ctx.localizer->estimate();
   ctx.state.relocalizations.push_back(
-      {{"view", view.index + 1}, {"stage", view.stage}, {"what", blocked.obstacle},
-       {"returns", seen.on_map.size()}, {"inliers", m.inliers}, {"rmse_m", m.rmse},
+      {{"view", view.index + 1}, {"stage", view.stage}, {"what", what},
+       {"returns", returns.size()}, {"inliers", m.inliers}, {"rmse_m", m.rmse},
        {"correction", {m.correction.x(), m.correction.y(), m.correction.z()}},
        {"accepted", accepted}, {"note", m.note},
-       {"error_before_m", (pivot - truth).norm()},
-       {"error_after_m", (Point2(ctx.localizer->estimate().x, ctx.localizer->estimate().y) - truth).norm()}});
+       {"error_before_m", (pivot - truth).norm()}, {"error_after_m", (Point2(after.x, after.y) - truth).norm()}});
+  return accepted;
+}
+
+/// Whether what a look saw is mostly the map's own walls seen from an estimate that is
+/// off: the match puts most returns on the map and moves the estimate by decimetres.
+bool mostly_the_map(const Context& ctx, const std::vector<Point2>& returns) {
+  if (returns.empty()) return false;
+  const auto est = ctx.localizer->estimate();
+  const MapMatch m = match_to_map(*ctx.planning_scene, returns, Point2(est.x, est.y));
+  return m.success && 2 * m.inliers >= returns.size() && m.correction.head<2>().norm() > 0.3;
+}
+
+/// The scan's own returns at body height matched to the map, a pose fix before the
+/// scan's pose is taken: where GPS is blocked between houses, odometry alone drifted by
+/// metres over a few hundred (issue 14, Higashimurayama). A strong match (half the
+/// returns on the walls within 5 cm) that the filter's gate rejects resets it.
+void fix_on_map(Context& ctx, const hw::ScanResult& scan) {
+  const hw::SimConfig& cfg = ctx.sim->config();
+  const Pose T = ctx.localizer->scan_pose().T_world_scan;
+  const double ground = T.translation().z() - cfg.scanner_height;
+  std::vector<Point2> low;
+  for (std::size_t i = 0; i < scan.cloud.size(); ++i) {
+    const Eigen::Vector3d p = T * scan.cloud.point(i).cast<double>();
+    const double h = p.z() - ground;
+    if (h >= cfg.clearance + 0.05 && h <= cfg.body_height && (p.head<2>() - T.translation().head<2>()).norm() < 30)
+      low.push_back(p.head<2>());
+  }
+  constexpr std::size_t kReturns = 4000;  // a sample is enough for three unknowns
+  std::vector<Point2> sample;
+  const std::size_t stride = std::max<std::size_t>(1, low.size() / kReturns);
+  for (std::size_t i = 0; i < low.size(); i += stride) sample.push_back(low[i]);
+  const auto est = ctx.localizer->estimate();
+  const MapMatch m = match_to_map(*ctx.planning_scene, sample, Point2(est.x, est.y));
+  if (!m.success) return;
+  const bool strong = 2 * m.inliers >= sample.size() && m.rmse < 0.05;
+  if (ctx.localizer->add_pose_fix(
+          {est.x + m.correction.x(), est.y + m.correction.y(), est.heading + m.correction.z()}, m.covariance, strong))
+    ctx.state.count_fault("map_fixes");
 }
 
 }  // namespace
@@ -130,7 +171,16 @@ bool drive_to(Context& ctx, const Point2& target, ViewRecord& view, std::string&
     } catch (const Error& e) {
       if (e.kind() != ErrorKind::BadInput) throw;
       why = std::string("no path: ") + e.what();
-      return false;
+      // An estimate inside a building, or nearer to one than the robot could stand, is
+      // off: look, match the map and plan again, once per attempt.
+      const bool bad_start = why.rfind("no path: from ", 0) == 0;
+      if (!bad_start || attempt == kMaxReplans) return false;
+      try {
+        if (!relocalize(ctx, view, "a pose estimate no path starts from", look_at_body_height(ctx))) return false;
+      } catch (const hw::DeviceError&) {
+        return false;
+      }
+      continue;
     }
     if (path.points.size() < 2 || path.length_m < 1e-6) return true;  // already there
     const int stage = view.stage, number = view.index + 1;
@@ -166,9 +216,10 @@ bool drive_to(Context& ctx, const Point2& target, ViewRecord& view, std::string&
     ctx.state.count_fault("paths_blocked");
     ctx.progress(stage, number, of, "blocked by " + r.obstacle + "; looking at it");
     SensedObstacle seen = sense_obstacle(ctx, r);
-    if (seen.map_itself) {
+    if (seen.map_itself || mostly_the_map(ctx, seen.seen)) {
       // The map is right and the estimate is off: re-localize, put nothing down.
-      relocalize(ctx, view, r, seen);
+      ctx.state.count_fault("blocked_by_map");
+      relocalize(ctx, view, r.obstacle, seen.seen);
       back_off(ctx, r, follow, view);
       continue;
     }
@@ -217,6 +268,7 @@ bool scan_and_store(Context& ctx, ViewRecord& view) {
     }
   }
   ctx.localizer->read_absolute_sensors();
+  if (scan) fix_on_map(ctx, *scan);
   if (ctx.regions) view.region = ctx.regions->check(ctx);
   const auto est = ctx.localizer->estimate();
   view.position_true = ctx.sim->true_pose().translation().head<2>();
