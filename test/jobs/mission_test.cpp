@@ -136,7 +136,7 @@ TEST(Mission, ABlockedPathIsReplannedAroundTheObstacle) {
   EXPECT_GE(scanned, 4);  // the views behind the obstacles were still reached
 }
 
-TEST(Mission, AGpsDropoutIsRiddenOutOnOdometryAndRegistration) {
+TEST(Mission, AGpsDropoutIsRiddenOutOnOdometryTheMapAndRegistration) {
   TempDir dir;
   Engine engine({.threads = 2});
   MissionRequest req = small_request(dir.file("out"));
@@ -145,21 +145,21 @@ TEST(Mission, AGpsDropoutIsRiddenOutOnOdometryAndRegistration) {
   const MissionResult r = run_mission(engine, req);
   ASSERT_TRUE(r.finished);
   const json s = json::parse(r.summary_json);
-  // On odometry alone the scans' initial poses drift by decimetres; registered, each
-  // comes back by more than half, to centimetres on average.
-  int drifted = 0;
-  double sum = 0;
+  // On odometry alone the scans' initial poses drifted by decimetres (0.24-0.72 m on
+  // this run before the map fix); each scan's returns matched to the map's walls keep
+  // them at centimetres, and registration keeps them there.
+  int scanned = 0;
+  double initial = 0;
   for (const auto& v : s.at("views")) {
-    if (v.at("status") != "scanned" || !v.at("pose_error").is_object()) continue;
-    const double before = v.at("pose_error_initial").at("translation_m").get<double>();
-    if (before < 0.2) continue;
-    ++drifted;
-    const double after = v.at("pose_error").at("translation_m").get<double>();
-    EXPECT_LT(after, 0.5 * before) << v.dump();
-    sum += after;
+    if (v.at("status") != "scanned" || !v.at("pose_error_initial").is_object()) continue;
+    ++scanned;
+    const double e = v.at("pose_error_initial").at("translation_m").get<double>();
+    EXPECT_LT(e, 0.2) << v.dump();
+    initial += e;
   }
-  ASSERT_GE(drifted, 2);
-  EXPECT_LT(sum / drifted, 0.06);
+  ASSERT_GE(scanned, 6);
+  EXPECT_LT(initial / scanned, 0.06);
+  EXPECT_GE(s.at("faults").value("map_fixes", 0), scanned / 2);
   EXPECT_LT(s.at("pose_errors").at("mean_translation_m").get<double>(), 0.1);
 }
 
