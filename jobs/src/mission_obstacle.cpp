@@ -103,7 +103,6 @@ Ring2 grow_convex(const Ring2& hull, double margin) {
 }
 
 std::vector<Point2> look_at_body_height(Context& ctx) {
-  const hw::SimConfig& cfg = ctx.sim->config();
   hw::ScanSettings look;
   look.h_resolution = look.v_resolution = 1.0 * M_PI / 180;
   look.v_min = -35 * M_PI / 180;
@@ -112,14 +111,19 @@ std::vector<Point2> look_at_body_height(Context& ctx) {
   look.max_grazing = 89 * M_PI / 180;
   look.intensity = false;
   look.duration = 2.0;
-  const hw::ScanResult scan = ctx.sim->scanner().scan(look);
+  return returns_at_body_height(ctx, ctx.sim->scanner().scan(look), kSenseRange);
+}
+
+std::vector<Point2> returns_at_body_height(const Context& ctx, const hw::ScanResult& scan, double reach) {
+  const hw::SimConfig& cfg = ctx.sim->config();
   const Pose T = ctx.localizer->scan_pose().T_world_scan;
   const double ground = T.translation().z() - cfg.scanner_height;
   std::vector<Point2> out;
   for (std::size_t i = 0; i < scan.cloud.size(); ++i) {
     const Eigen::Vector3d p = T * scan.cloud.point(i).cast<double>();
     const double h = p.z() - ground;
-    if (h >= cfg.clearance + 0.05 && h <= cfg.body_height) out.push_back(p.head<2>());
+    if (h >= cfg.clearance + 0.05 && h <= cfg.body_height && (p - T.translation()).head<2>().norm() <= reach)
+      out.push_back(p.head<2>());
   }
   return out;
 }

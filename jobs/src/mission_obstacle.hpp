@@ -29,6 +29,9 @@ struct SensedObstacle {
 /// footprint is bounded: the part of a large cluster within kMaxObstacleReach of the
 /// point that blocked.
 std::vector<Point2> look_at_body_height(Context& ctx);
+/// The returns of `scan` (taken now) between the ground's bumps and the robot's height
+/// and within `reach` metres, in the world frame of the pose estimate.
+std::vector<Point2> returns_at_body_height(const Context& ctx, const hw::ScanResult& scan, double reach);
 
 SensedObstacle sense_obstacle(Context& ctx, const hw::FollowResult& blocked);
 

@@ -136,16 +136,7 @@ bool mostly_the_map(const Context& ctx, const std::vector<Point2>& returns) {
 /// metres over a few hundred (issue 14, Higashimurayama). A strong match (half the
 /// returns on the walls within 5 cm) that the filter's gate rejects resets it.
 void fix_on_map(Context& ctx, const hw::ScanResult& scan) {
-  const hw::SimConfig& cfg = ctx.sim->config();
-  const Pose T = ctx.localizer->scan_pose().T_world_scan;
-  const double ground = T.translation().z() - cfg.scanner_height;
-  std::vector<Point2> low;
-  for (std::size_t i = 0; i < scan.cloud.size(); ++i) {
-    const Eigen::Vector3d p = T * scan.cloud.point(i).cast<double>();
-    const double h = p.z() - ground;
-    if (h >= cfg.clearance + 0.05 && h <= cfg.body_height && (p.head<2>() - T.translation().head<2>()).norm() < 30)
-      low.push_back(p.head<2>());
-  }
+  const std::vector<Point2> low = returns_at_body_height(ctx, scan, 30.0);
   constexpr std::size_t kReturns = 4000;  // a sample is enough for three unknowns
   std::vector<Point2> sample;
   const std::size_t stride = std::max<std::size_t>(1, low.size() / kReturns);

@@ -15,6 +15,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include "mission_fixtures.hpp"
 #include "test_support.hpp"
 #include "vantage/engine/error.hpp"
 #include "vantage/jobs/mission.hpp"
@@ -25,6 +26,8 @@ namespace {
 
 using nlohmann::json;
 using test::TempDir;
+using test_fixtures::read_json;
+using test_fixtures::view_list;
 
 std::string site() { return std::string(VANTAGE_SOURCE_DIR) + "/test/data/mission_site"; }
 
@@ -43,18 +46,6 @@ MissionRequest small_request(const std::string& out) {
   r.max_views = 10;
   r.inject = "scanner-fail=0.7";
   return r;
-}
-
-std::vector<std::string> view_list(const json& summary) {
-  std::vector<std::string> out;
-  for (const auto& v : summary.at("views")) {
-    char buf[96];
-    std::snprintf(buf, sizeof buf, "%d:%s:%.3f,%.3f", v.at("stage").get<int>(),
-                  v.at("status").get<std::string>().c_str(), v.at("target").at(0).get<double>(),
-                  v.at("target").at(1).get<double>());
-    out.push_back(buf);
-  }
-  return out;
 }
 
 json checkpoint(const std::string& out_dir) {

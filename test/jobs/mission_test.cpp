@@ -10,6 +10,7 @@
 
 #include <sys/wait.h>
 
+#include "mission_fixtures.hpp"
 #include "test_support.hpp"
 #include "vantage/engine/error.hpp"
 #include "vantage/jobs/mission.hpp"
@@ -21,6 +22,8 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 using test::TempDir;
+using test_fixtures::read_json;
+using test_fixtures::view_list;
 
 std::string site() { return std::string(VANTAGE_SOURCE_DIR) + "/test/data/mission_site"; }
 
@@ -36,24 +39,6 @@ MissionRequest small_request(const std::string& out) {
   r.scan.max_range = 60;
   r.max_views = 16;
   return r;
-}
-
-json read_json(const std::string& path) {
-  std::ifstream in(path);
-  return json::parse(in);
-}
-
-/// The views of a summary as (stage, rounded target) pairs, in order.
-std::vector<std::string> view_list(const json& summary) {
-  std::vector<std::string> out;
-  for (const auto& v : summary.at("views")) {
-    char buf[96];
-    std::snprintf(buf, sizeof buf, "%d:%s:%.3f,%.3f", v.at("stage").get<int>(),
-                  v.at("status").get<std::string>().c_str(), v.at("target").at(0).get<double>(),
-                  v.at("target").at(1).get<double>());
-    out.push_back(buf);
-  }
-  return out;
 }
 
 TEST(Mission, RunsBothStagesAndDeliversEveryOutput) {
@@ -86,7 +71,9 @@ TEST(Mission, RunsBothStagesAndDeliversEveryOutput) {
   // Every scanned view asked which region it is in (images + WiFi, at 15 h against
   // noon references) and mostly got it right.
   for (const auto& v : s.at("views"))
-    if (v.at("status") == "scanned") EXPECT_TRUE(v.at("region").is_object()) << v.dump();
+    if (v.at("status") == "scanned") {
+      EXPECT_TRUE(v.at("region").is_object()) << v.dump();
+    }
   EXPECT_GT(s.at("regions").at("checked").get<int>(), 0);
   EXPECT_GE(s.at("regions").at("accuracy").get<double>(), 0.7);
   EXPECT_TRUE(fs::exists(dir.file("out/regions.db")));
@@ -102,7 +89,9 @@ TEST(Mission, RunsBothStagesAndDeliversEveryOutput) {
   EXPECT_GT(b.at("seed_method").at("distance_m").get<double>(), 0);
   // Stage-2 steps have their Fig. 14.
   for (const auto& v : s.at("views"))
-    if (v.at("stage") == 2) EXPECT_TRUE(fs::exists(dir.file("out/") + v.at("nbv").at("figure").get<std::string>()));
+    if (v.at("stage") == 2) {
+      EXPECT_TRUE(fs::exists(dir.file("out/") + v.at("nbv").at("figure").get<std::string>()));
+    }
 }
 
 TEST(Mission, ScannerFailuresAreRetriedThenTheViewIsSkipped) {
@@ -116,7 +105,9 @@ TEST(Mission, ScannerFailuresAreRetriedThenTheViewIsSkipped) {
   const json s = json::parse(r.summary_json);
   EXPECT_GT(s.at("faults").value("scan_retries", 0), 0);
   for (const auto& v : s.at("views"))
-    if (v.at("status") == "scanned") EXPECT_GE(v.at("attempts").get<int>(), 1);
+    if (v.at("status") == "scanned") {
+      EXPECT_GE(v.at("attempts").get<int>(), 1);
+    }
 }
 
 TEST(Mission, ABlockedPathIsReplannedAroundTheObstacle) {

@@ -14,6 +14,7 @@
 #include <sys/wait.h>
 
 #include "../../jobs/src/mission_map_match.hpp"
+#include "mission_fixtures.hpp"
 #include "test_support.hpp"
 #include "vantage/jobs/mission.hpp"
 #include "vantage/storage/site_map_crop.hpp"
@@ -24,6 +25,8 @@ namespace {
 
 using nlohmann::json;
 using test::TempDir;
+using test_fixtures::read_json;
+using test_fixtures::view_list;
 
 /// 20 or so houses, sheds and garages of Hamburg-Stellingen, lon/lat, no scene.json.
 std::string crop_hamburg(const TempDir& dir) {
@@ -44,19 +47,6 @@ MissionRequest short_request(const std::string& site, const std::string& out) {
   r.scan.max_range = 60;
   r.max_views = 8;
   return r;
-}
-
-json read_json(const std::string& path) {
-  std::ifstream in(path);
-  return json::parse(in);
-}
-
-std::vector<std::string> view_list(const json& summary) {
-  std::vector<std::string> out;
-  for (const auto& v : summary.at("views"))
-    out.push_back(std::to_string(v.at("stage").get<int>()) + ":" + v.at("status").get<std::string>() + ":" +
-                  v.at("target").dump());
-  return out;
 }
 
 TEST(RealSiteMission, EveryPlannedViewIsScannedAndTheMapNeverBecomesAnObstacle) {
