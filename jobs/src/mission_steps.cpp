@@ -124,11 +124,18 @@ bool relocalize(Context& ctx, const ViewRecord& view, const std::string& what, c
 
 /// Whether what a look saw is mostly the map's own walls seen from an estimate that is
 /// off: the match puts most returns on the map and moves the estimate by decimetres.
+/// A match near the estimate (1 m gates): what the robot sees of the map from where it
+/// is. Unmapped things (trees, columns, vehicles) must not drag it onto the wrong wall.
+constexpr MapMatchConfig kNearMatch{.max_distance = 1.0, .min_distance = 0.15, .iterations = 20};
+
+/// A match strong enough to trust over the filter: half the returns on the walls, 5 cm.
+bool strong(const MapMatch& m, std::size_t returns) { return m.success && 2 * m.inliers >= returns && m.rmse < 0.05; }
+
 bool mostly_the_map(const Context& ctx, const std::vector<Point2>& returns) {
   if (returns.empty()) return false;
   const auto est = ctx.localizer->estimate();
-  const MapMatch m = match_to_map(*ctx.planning_scene, returns, Point2(est.x, est.y));
-  return m.success && 2 * m.inliers >= returns.size() && m.correction.head<2>().norm() > 0.3;
+  const MapMatch m = match_to_map(*ctx.planning_scene, returns, Point2(est.x, est.y), kNearMatch);
+  return strong(m, returns.size()) && m.correction.head<2>().norm() > 0.3;
 }
 
 /// The scan's own returns at body height matched to the map, a pose fix before the
@@ -142,11 +149,16 @@ void fix_on_map(Context& ctx, const hw::ScanResult& scan) {
   const std::size_t stride = std::max<std::size_t>(1, low.size() / kReturns);
   for (std::size_t i = 0; i < low.size(); i += stride) sample.push_back(low[i]);
   const auto est = ctx.localizer->estimate();
-  const MapMatch m = match_to_map(*ctx.planning_scene, sample, Point2(est.x, est.y));
+  // The first gate follows the estimate's own uncertainty: 1 m where GPS holds it to
+  // centimetres (so unmapped trees and columns cannot drag it), up to 3 m where the robot
+  // has driven on odometry alone between houses.
+  MapMatchConfig cfg = kNearMatch;
+  const double sigma = std::sqrt(std::max({0.0, est.covariance(0, 0), est.covariance(1, 1)}));
+  cfg.max_distance = std::clamp(3 * sigma, 1.0, 3.0);
+  const MapMatch m = match_to_map(*ctx.planning_scene, sample, Point2(est.x, est.y), cfg);
   if (!m.success) return;
-  const bool strong = 2 * m.inliers >= sample.size() && m.rmse < 0.05;
-  if (ctx.localizer->add_pose_fix(
-          {est.x + m.correction.x(), est.y + m.correction.y(), est.heading + m.correction.z()}, m.covariance, strong))
+  if (ctx.localizer->add_pose_fix({est.x + m.correction.x(), est.y + m.correction.y(), est.heading + m.correction.z()},
+                                  m.covariance, strong(m, sample.size())))
     ctx.state.count_fault("map_fixes");
 }
 
