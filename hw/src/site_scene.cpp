@@ -61,6 +61,43 @@ std::string feature_name(const MapFeature& f) {
   return f.id.empty() ? "feature-" + std::to_string(f.source_index) : f.id;
 }
 
+/// The map's buildings and obstacles extruded, each to its height or a seeded one (a
+/// block dissolved from several footprints: the block to its lowest part, each taller
+/// part on top). Returns the buildings with the height their walls reach everywhere.
+std::vector<std::pair<const MapFeature*, double>> add_footprints(SceneMesh& mesh, const SiteMap& map,
+                                                                 const SceneDescription& d, double base,
+                                                                 std::mt19937_64& rng) {
+  std::vector<std::pair<const MapFeature*, double>> buildings;
+  std::uniform_real_distribution<double> uh(d.min_height, d.max_height);
+  for (const MapFeature* f : map.obstacles()) {
+    const bool building = f->kind == FeatureKind::building;
+    auto height_of = [&](const std::optional<double>& h) { return h ? *h : building ? uh(rng) : 2.0; };
+    const auto obj = mesh.add_object({to_string(f->kind), feature_name(*f), true, Material::facade});
+    if (f->parts.empty()) {
+      const double h = height_of(f->height);
+      add_prism(mesh, obj, f->polygon, base, h);
+      if (building) buildings.emplace_back(f, h);
+      continue;
+    }
+    // A block dissolved from several footprints (dissolve_footprints): the block up to its
+    // lowest part, each taller part on top of it to its own height, so that the scene's
+    // footprint is the block the planner sees and no two walls coincide.
+    std::vector<double> heights;
+    for (const FootprintPart& part : f->parts) heights.push_back(height_of(part.height));
+    const double low = *std::min_element(heights.begin(), heights.end());
+    add_prism(mesh, obj, f->polygon, base, low);
+    for (std::size_t k = 0; k < f->parts.size(); ++k) {
+      if (heights[k] <= low + 1e-6) continue;
+      const FootprintPart& part = f->parts[k];
+      add_prism(mesh, mesh.add_object({to_string(f->kind), part.id.empty() ? feature_name(*f) : part.id, true,
+                                       Material::facade}),
+                part.polygon, low, heights[k]);
+    }
+    if (building) buildings.emplace_back(f, low);
+  }
+  return buildings;
+}
+
 }  // namespace
 
 const MapFeature* obstacle_at(const SiteMap& map, const Point2& p) {
@@ -92,35 +129,7 @@ SceneMesh build_scene_mesh(const SiteMap& map, const SceneDescription& d) {
   add_ground(mesh, mesh.add_object({"ground", "ground", true, Material::ground}), lo - margin,
              hi + margin, std::max(2.0, extent / 200));
 
-  // Buildings and obstacles, with their height or a seeded one.
-  std::vector<std::pair<const MapFeature*, double>> buildings;
-  std::uniform_real_distribution<double> uh(d.min_height, d.max_height);
-  for (const MapFeature* f : map.obstacles()) {
-    const bool building = f->kind == FeatureKind::building;
-    auto height_of = [&](const std::optional<double>& h) { return h ? *h : building ? uh(rng) : 2.0; };
-    const auto obj = mesh.add_object({to_string(f->kind), feature_name(*f), true, Material::facade});
-    if (f->parts.empty()) {
-      const double h = height_of(f->height);
-      add_prism(mesh, obj, f->polygon, base, h);
-      if (building) buildings.emplace_back(f, h);
-      continue;
-    }
-    // A block dissolved from several footprints (dissolve_footprints): the block up to its
-    // lowest part, each taller part on top of it to its own height, so that the scene's
-    // footprint is the block the planner sees and no two walls coincide.
-    std::vector<double> heights;
-    for (const FootprintPart& part : f->parts) heights.push_back(height_of(part.height));
-    const double low = *std::min_element(heights.begin(), heights.end());
-    add_prism(mesh, obj, f->polygon, base, low);
-    for (std::size_t k = 0; k < f->parts.size(); ++k) {
-      if (heights[k] <= low + 1e-6) continue;
-      const FootprintPart& part = f->parts[k];
-      add_prism(mesh, mesh.add_object({to_string(f->kind), part.id.empty() ? feature_name(*f) : part.id, true,
-                                       Material::facade}),
-                part.polygon, low, heights[k]);
-    }
-    if (building) buildings.emplace_back(f, low);
-  }
+  const std::vector<std::pair<const MapFeature*, double>> buildings = add_footprints(mesh, map, d, base, rng);
 
   // Overhangs: a slab out from one facade, optionally on columns (a portico).
   std::vector<OverhangSpec> overhangs = d.overhangs;
