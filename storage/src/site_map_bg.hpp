@@ -9,6 +9,9 @@
 #include <boost/geometry.hpp>
 #include <boost/geometry/index/rtree.hpp>
 
+#include <numeric>
+#include <vector>
+
 #include "vantage/storage/site_map.hpp"
 
 namespace vantage::site_map_detail {
@@ -69,6 +72,42 @@ inline BMulti union_all(std::vector<BMulti> parts) {
 inline std::vector<FootprintPart> parts_of(const MapFeature& feature) {
   if (!feature.parts.empty()) return feature.parts;
   return {FootprintPart{feature.polygon, feature.height, feature.id}};
+}
+
+/// Buildings and obstacles grouped by `linked(shape_i, shape_j)`, transitively (union-find
+/// over the pairs whose boxes, grown by `reach` metres, meet). Fills `shapes` (empty for
+/// the other kinds). groups[i] lists a group's members in index order at its first
+/// member i; it is empty for every other index.
+template <typename Linked>
+std::vector<std::vector<std::size_t>> group_blockers(const std::vector<MapFeature>& features,
+                                                     std::vector<BPolygon>& shapes, double reach, Linked linked) {
+  namespace bgi = bg::index;
+  shapes.assign(features.size(), BPolygon{});
+  std::vector<std::pair<BBox, std::size_t>> boxes;
+  for (std::size_t i = 0; i < features.size(); ++i) {
+    if (features[i].kind != FeatureKind::building && features[i].kind != FeatureKind::obstacle) continue;
+    shapes[i] = to_bg(features[i].polygon);
+    boxes.emplace_back(bg::return_envelope<BBox>(shapes[i]), i);
+  }
+  const bgi::rtree<std::pair<BBox, std::size_t>, bgi::rstar<16>> tree(boxes.begin(), boxes.end());
+  std::vector<std::size_t> parent(features.size());
+  std::iota(parent.begin(), parent.end(), 0);
+  auto root = [&](std::size_t i) {
+    while (parent[i] != i) i = parent[i] = parent[parent[i]];
+    return i;
+  };
+  for (const auto& [box, i] : boxes) {
+    const BBox grown(BPoint(box.min_corner().x() - reach, box.min_corner().y() - reach),
+                     BPoint(box.max_corner().x() + reach, box.max_corner().y() + reach));
+    for (auto it = tree.qbegin(bgi::intersects(grown)); it != tree.qend(); ++it) {
+      const std::size_t j = it->second;
+      if (j <= i || root(i) == root(j)) continue;
+      if (linked(shapes[i], shapes[j])) parent[std::max(root(i), root(j))] = std::min(root(i), root(j));
+    }
+  }
+  std::vector<std::vector<std::size_t>> groups(features.size());
+  for (const auto& [box, i] : boxes) groups[root(i)].push_back(i);
+  return groups;
 }
 
 }  // namespace vantage::site_map_detail

@@ -7,7 +7,6 @@
 // and the simulated scene see one block.
 #include <algorithm>
 #include <cmath>
-#include <numeric>
 
 #include "site_map_bg.hpp"
 #include "site_map_internal.hpp"
@@ -71,36 +70,12 @@ std::size_t dissolve_footprints(SiteMap& map, double min_gap) {
   if (!std::isfinite(min_gap) || min_gap < 0)
     throw bad_input("dissolve_footprints: min_gap must be a finite distance >= 0 m, got " +
                     std::to_string(min_gap));
-  namespace bgi = bg::index;
   std::vector<MapFeature>& features = map.features;
-  std::vector<BPolygon> shapes(features.size());
-  std::vector<std::pair<BBox, std::size_t>> boxes;
-  for (std::size_t i = 0; i < features.size(); ++i) {
-    if (!blocks(features[i])) continue;
-    shapes[i] = to_bg(features[i].polygon);
-    boxes.emplace_back(bg::return_envelope<BBox>(shapes[i]), i);
-  }
-  const bgi::rtree<std::pair<BBox, std::size_t>, bgi::rstar<16>> tree(boxes.begin(), boxes.end());
-
-  // Union-find over pairs closer than min_gap (touching and overlapping ones: distance 0).
-  std::vector<std::size_t> parent(features.size());
-  std::iota(parent.begin(), parent.end(), 0);
-  auto root = [&](std::size_t i) {
-    while (parent[i] != i) i = parent[i] = parent[parent[i]];
-    return i;
-  };
+  std::vector<BPolygon> shapes;
+  // Pairs closer than min_gap (touching and overlapping ones: distance 0).
   const double reach = std::max(min_gap, 1e-6);
-  for (const auto& [box, i] : boxes) {
-    BBox grown(BPoint(box.min_corner().x() - reach, box.min_corner().y() - reach),
-               BPoint(box.max_corner().x() + reach, box.max_corner().y() + reach));
-    for (auto it = tree.qbegin(bgi::intersects(grown)); it != tree.qend(); ++it) {
-      const std::size_t j = it->second;
-      if (j <= i || root(i) == root(j)) continue;
-      if (bg::distance(shapes[i], shapes[j]) < reach) parent[std::max(root(i), root(j))] = std::min(root(i), root(j));
-    }
-  }
-  std::vector<std::vector<std::size_t>> groups(features.size());
-  for (const auto& [box, i] : boxes) groups[root(i)].push_back(i);
+  const std::vector<std::vector<std::size_t>> groups = group_blockers(
+      features, shapes, reach, [&](const BPolygon& a, const BPolygon& b) { return bg::distance(a, b) < reach; });
 
   std::vector<MapFeature> out;
   std::size_t blocks_made = 0, footprints_in = 0;

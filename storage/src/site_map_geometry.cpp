@@ -156,37 +156,14 @@ std::optional<PolygonFault> check_and_orient(Polygon2& polygon) {
 
 void merge_overlaps(std::vector<MapFeature>& features, const std::string& path,
                     std::vector<std::string>& warnings) {
-  namespace bgi = bg::index;
-  std::vector<std::size_t> blockers;
-  std::vector<BPolygon> shapes(features.size());
-  std::vector<std::pair<BBox, std::size_t>> boxes;
-  for (std::size_t i = 0; i < features.size(); ++i) {
-    const FeatureKind k = features[i].kind;
-    if (k != FeatureKind::building && k != FeatureKind::obstacle) continue;
-    shapes[i] = to_bg(features[i].polygon);
-    boxes.emplace_back(bg::return_envelope<BBox>(shapes[i]), i);
-  }
-  const bgi::rtree<std::pair<BBox, std::size_t>, bgi::rstar<16>> tree(boxes.begin(), boxes.end());
-
-  // Union-find over pairs whose interiors share area (not just touching walls).
-  std::vector<std::size_t> parent(features.size());
-  std::iota(parent.begin(), parent.end(), 0);
-  auto root = [&](std::size_t i) {
-    while (parent[i] != i) i = parent[i] = parent[parent[i]];
-    return i;
-  };
-  for (const auto& [box, i] : boxes) {
-    for (auto it = tree.qbegin(bgi::intersects(box)); it != tree.qend(); ++it) {
-      const std::size_t j = it->second;
-      if (j <= i || root(i) == root(j)) continue;
-      BMulti common;
-      bg::intersection(shapes[i], shapes[j], common);
-      if (bg::area(common) > 1e-4) parent[std::max(root(i), root(j))] = std::min(root(i), root(j));
-    }
-  }
-
-  std::vector<std::vector<std::size_t>> groups(features.size());
-  for (const auto& [box, i] : boxes) groups[root(i)].push_back(i);
+  std::vector<BPolygon> shapes;
+  // Pairs whose interiors share area (not just touching walls).
+  const std::vector<std::vector<std::size_t>> groups =
+      group_blockers(features, shapes, 0.0, [](const BPolygon& a, const BPolygon& b) {
+        BMulti common;
+        bg::intersection(a, b, common);
+        return bg::area(common) > 1e-4;
+      });
   std::vector<MapFeature> out;
   for (std::size_t i = 0; i < features.size(); ++i) {
     const std::vector<std::size_t>& group = groups[i];
