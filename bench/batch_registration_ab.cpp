@@ -1,9 +1,9 @@
 // An A/B of the batch registration on the scans of finished missions (bench/real_sites.sh
 // leaves them in OUT/SITE-seedN/site.vantage): the same scans and initial poses, the
-// registration settings of before issue 14's second change (ICP information along every
-// direction, edges floored at 3 mm / 0.3 mrad) against the mission's (no information
-// along the directions ICP leaves unconstrained, edges floored at 3 cm / 3 mrad). Pose
-// error against the simulator's truth, which the mission checkpoint holds.
+// mission's registration settings (edges floored at 3 cm / 3 mrad) with pairs only
+// against the same with the submap pass for scans no pair registered
+// (BatchConfig::submap_neighbors). Pose error against the simulator's truth, which the
+// mission checkpoint holds; the notes of the scans left failed go to stderr.
 //
 //   build/bench/batch_registration_ab STORE...
 #include <nlohmann/json.hpp>
@@ -60,7 +60,7 @@ int main(int argc, char** argv) {
     return 2;
   }
   Engine engine({.threads = 0});
-  std::printf("| store | scans | initial mean / p95 / max (m) | before: mean / p95 / max, registered | mission: mean / p95 / max, registered |\n|---|---:|---|---|---|\n");
+  std::printf("| store | scans | initial mean / p95 / max (m) | pairs only: mean / p95 / max, registered | with submaps: mean / p95 / max, registered |\n|---|---:|---|---|---|\n");
   for (int a = 1; a < argc; ++a) {
     const ScanStore store(argv[a], StoreOptions{.read_only = true});
     const std::vector<Pose> truth = truth_of(store);
@@ -84,18 +84,24 @@ int main(int argc, char** argv) {
     for (int variant = 0; variant < 2; ++variant) {
       registration::BatchConfig cfg;
       cfg.max_pair_distance = 60;  // as jobs/src/mission_batch.cpp
-      if (variant == 0) {
-        cfg.icp.information_ratio = cfg.icp.degeneracy_ratio;
-        cfg.graph.edge_translation_floor = 0.003;
-        cfg.graph.edge_rotation_floor = 3e-4;
-      } else {
-        cfg.graph.edge_translation_floor = 0.03;
-        cfg.graph.edge_rotation_floor = 0.003;
-      }
+      cfg.graph.edge_translation_floor = 0.03;
+      cfg.graph.edge_rotation_floor = 0.003;
+      if (variant == 0) cfg.submap_neighbors = 0;
       registration::BatchResult b;
       engine.execute([&] { b = registration::register_batch(scans, cfg); });
       std::size_t registered = 0;
-      for (const auto& q : b.quality) registered += q.status == RegistrationStatus::registered;
+      for (std::size_t i = 0; i < b.quality.size(); ++i) {
+        const auto& q = b.quality[i];
+        registered += q.status == RegistrationStatus::registered;
+        if (variant == 1 && q.status != RegistrationStatus::registered)
+          std::fprintf(stderr, "%s scan %lld (%.2f m off): %s\n", argv[a], static_cast<long long>(scans[i].id),
+                       (initial[i].translation() - truth[i].translation()).norm(), q.note.c_str());
+      }
+      for (const auto& p : b.pairs)
+        if (p.submap_scans > 0)
+          std::fprintf(stderr, "%s scan %lld against a submap of %zu: %s, %.1f %% matched, rmse %.3f m, %d iterations\n",
+                       argv[a], static_cast<long long>(scans[p.source].id), p.submap_scans,
+                       to_string(p.icp.status), 100 * p.icp.inlier_fraction, p.icp.rmse, p.icp.iterations);
       const Errors e = errors(b.T_world_scan, truth);
       char buf[160];
       std::snprintf(buf, sizeof buf, "%.3f / %.3f / %.3f, %zu", e.mean, e.p95, e.max, registered);

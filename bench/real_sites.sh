@@ -62,6 +62,8 @@ for name in sites:
             "stage1_scanned_pct": 100 * st1["views_scanned"] / max(1, st1["views_planned"]),
             "views": len(scans),
             "registration_failed_pct": 100 * (1 - registered / max(1, batch.get("scans", len(scans)))),
+            "graph_registered_pct": 100 * batch.get("registered_by_graph", registered) / max(1, batch.get("scans", len(scans))),
+            "map_registered_pct": 100 * batch.get("registered_to_map_only", 0) / max(1, batch.get("scans", len(scans))),
             "coverage_pct": 100 * cov,
             "coverage_true_poses_pct": 100 * cov_true if cov_true is not None else None,
             "coverage_loss_points": 100 * (cov_true - cov) if cov_true is not None else None,
@@ -73,7 +75,7 @@ for name in sites:
             "stop_reason": s["stop_reason"],
             "wall_s": json.load(open(f"{d}.time.json"))["wall_s"],
         })
-keys = ["stage1_scanned_pct", "views", "registration_failed_pct", "coverage_pct", "coverage_true_poses_pct",
+keys = ["stage1_scanned_pct", "views", "registration_failed_pct", "graph_registered_pct", "map_registered_pct", "coverage_pct", "coverage_true_poses_pct",
         "coverage_loss_points", "pose_error_p95_mm", "blocked_by_map", "obstacles_added", "views_inside_buildings", "wall_s"]
 worst_is_max = {"registration_failed_pct", "coverage_loss_points", "pose_error_p95_mm", "blocked_by_map",
                 "obstacles_added", "views_inside_buildings", "wall_s", "views"}
@@ -84,7 +86,7 @@ for k in keys:
     if vals:
         summary[k] = {"mean": statistics.fmean(vals), "worst": (max if k in worst_is_max else min)(vals)}
 json.dump({"runs": rows, "summary": summary, "failed_runs": len(rows) - len(ok)}, open(f"{out}/real_sites.json", "w"), indent=1)
-head = ["site", "seed", "stage-1 scanned %", "views", "reg. failed %", "coverage %", "true poses %", "loss pts",
+head = ["site", "seed", "stage-1 scanned %", "views", "reg. failed %", "by graph %", "to map only %", "coverage %", "true poses %", "loss pts",
         "pose p95 mm", "blocked by map", "obstacles", "stopped by itself", "time s"]
 lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
 f = lambda v, d=1: "-" if v is None else (f"{v:.{d}f}" if isinstance(v, float) else str(v))
@@ -93,12 +95,13 @@ for r in rows:
         lines.append(f"| {r['site']} | {r['seed']} | run failed: {r['failed'][-80:].strip()} |")
         continue
     lines.append("| " + " | ".join([r["site"], str(r["seed"]), f(r["stage1_scanned_pct"]), f(r["views"]),
-        f(r["registration_failed_pct"]), f(r["coverage_pct"]), f(r["coverage_true_poses_pct"]), f(r["coverage_loss_points"], 2),
+        f(r["registration_failed_pct"]), f(r["graph_registered_pct"]), f(r["map_registered_pct"]), f(r["coverage_pct"]), f(r["coverage_true_poses_pct"]), f(r["coverage_loss_points"], 2),
         f(r["pose_error_p95_mm"], 0), f(r["blocked_by_map"]), f(r["obstacles_added"]),
         "yes" if r["stopped_by_itself"] else "no: " + r["stop_reason"], f(r["wall_s"], 0)]) + " |")
 for label, pick in (("mean", "mean"), ("worst", "worst")):
     cells = [label, ""]
-    for k in ["stage1_scanned_pct", "views", "registration_failed_pct", "coverage_pct", "coverage_true_poses_pct",
+    for k in ["stage1_scanned_pct", "views", "registration_failed_pct", "graph_registered_pct", "map_registered_pct",
+              "coverage_pct", "coverage_true_poses_pct",
               "coverage_loss_points", "pose_error_p95_mm", "blocked_by_map", "obstacles_added"]:
         cells.append(f(summary[k][pick], 2 if k == "coverage_loss_points" else 1) if k in summary else "-")
     cells.append(f"{sum(r['stopped_by_itself'] for r in ok)}/{len(rows)}" if pick == "mean" else "")

@@ -124,6 +124,11 @@ void register_register_command(CLI::App& app, const GlobalOptions& globals) {
   cmd->add_option("--neighbors", c.max_neighbors, "Partners tried per scan, nearest first (count)")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
+  cmd->add_option("--submap-neighbors", c.submap_neighbors,
+                  "A scan no pair registered is tried once more against the union of this many nearest "
+                  "registered scans (count; 0: no second try)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
   cmd->add_option("--min-overlap", c.icp.min_inlier_fraction,
                   "Matched fraction of a pair's source points below which it is too little overlap (0-1)")
       ->check(CLI::Range(0.0, 1.0))

@@ -5,7 +5,9 @@
 // inheriting the first scans' (seed section 6: "a registration component is needed").
 #include "mission_batch.hpp"
 
+#include <algorithm>
 #include <chrono>
+#include <cstdio>
 
 #include "mission_model.hpp"
 #include "vantage/registration/batch.hpp"
@@ -21,6 +23,12 @@ void mission_batch_graph(registration::PoseGraphConfig& graph) {
   // spreads the error instead of trusting the edge (bench/README.md, "Real sites").
   graph.edge_translation_floor = 0.03;
   graph.edge_rotation_floor = 0.003;
+}
+
+/// A scan whose pose was taken after a strong match of its own returns to the map's walls
+/// that the pose filter accepted (mission_steps.cpp, fix_on_map).
+bool registered_to_map(const ViewRecord& v) {
+  return v.map_match.is_object() && v.map_match.value("strong", false) && v.map_match.value("accepted", false);
 }
 
 }  // namespace
@@ -49,21 +57,54 @@ nlohmann::json register_all_scans(Context& ctx) {
   std::vector<std::int64_t> ids;
   std::vector<const PointCloud*> clouds;
   std::vector<Pose> poses;
-  std::size_t registered = 0;
+  std::size_t by_graph = 0, by_model = 0, by_map = 0;
   {
     ScanStore::Transaction tx(store);
     for (std::size_t i = 0; i < scans.size(); ++i) {
+      ViewRecord* view = nullptr;
+      for (auto& v : ctx.state.views)
+        if (v.scan_id == scans[i].id) view = &v;
       Pose pose = final_pose(infos[i]);  // the incremental result, unless the graph does better
+      std::string by;
       if (b.ok && b.quality[i].status == RegistrationStatus::registered) {
         const RegistrationQuality& q = b.quality[i];
         store.set_registration(scans[i].id, b.T_world_scan[i], q);
         pose = b.T_world_scan[i];
-        ++registered;
-        for (auto& v : ctx.state.views) {
-          if (v.scan_id != scans[i].id) continue;
-          v.registration = {{"status", "registered"}, {"rmse", q.rmse},
-                            {"inlier_fraction", q.inlier_fraction}, {"note", q.note}};
-          if (const auto truth = ctx.model->truth(v.scan_id)) v.pose_error = pose_error_json(*truth, pose);
+        ++by_graph;
+        by = "pose graph";
+        if (view)
+          view->registration = {{"status", "registered"}, {"rmse", q.rmse}, {"inlier_fraction", q.inlier_fraction},
+                                {"note", q.note}};
+      } else if (infos[i].registration.status == RegistrationStatus::registered) {
+        // No pair edge, but its registration against the model while the robot drove
+        // stands: it keeps that pose.
+        ++by_model;
+        by = "model";
+      } else if (view && registered_to_map(*view)) {
+        // Neither: its own returns on the map's walls fixed the pose it was taken at.
+        RegistrationQuality q;
+        q.status = RegistrationStatus::registered;
+        q.rmse = view->map_match.value("rmse_m", 0.0);
+        q.inlier_fraction = view->map_match.value("inliers", 0.0) / std::max(1.0, view->map_match.value("returns", 1.0));
+        char note[160];
+        std::snprintf(note, sizeof note,
+                      "to the map: %.0f %% of its returns at body height on the map's walls, %.1f mm rmse; no scan "
+                      "registered it",
+                      100 * q.inlier_fraction, 1000 * q.rmse);
+        q.note = note;
+        store.set_registration(scans[i].id, infos[i].meta.T_world_scan, q);
+        pose = infos[i].meta.T_world_scan;
+        ++by_map;
+        by = "map";
+        view->registration = {{"status", "registered"}, {"rmse", q.rmse}, {"inlier_fraction", q.inlier_fraction},
+                              {"note", q.note}};
+      }
+      if (view) {
+        if (!by.empty()) {
+          view->registration["by"] = by;
+          if (const auto truth = ctx.model->truth(view->scan_id)) view->pose_error = pose_error_json(*truth, pose);
+        } else if (view->registration.is_object()) {
+          view->registration["status"] = "failed";
         }
       }
       ids.push_back(scans[i].id);
@@ -81,7 +122,12 @@ nlohmann::json register_all_scans(Context& ctx) {
         v.coverage_after = after[i];
         if (v.stage == 1) ctx.state.stage1_coverage = after[i];
       }
-  out["registered"] = registered;
+  // "registered": by any of the three; the others say by which.
+  out["registered"] = by_graph + by_model + by_map;
+  out["registered_by_graph"] = by_graph;
+  out["registered_by_model_only"] = by_model;
+  out["registered_to_map_only"] = by_map;
+  out["failed"] = scans.size() - by_graph - by_model - by_map;
   out["pairs"] = b.pairs.size();
   out["edges"] = b.edges;
   out["solved"] = b.ok;

@@ -167,7 +167,9 @@ std::string render(const std::string& summary_json, const SiteMap& map, const fs
                       nbv_grid(views, outdir, link_base, result));
   html += section("coverage", "Coverage against views", coverage_svg(s, views) + baseline_table(s, views));
   html += section("registration", "Registration quality per scan",
-                  "<p class=\"sub\">Highlighted: red, failed or skipped (fused pose kept); amber, "
+                  "<p class=\"sub\">Registered by the final pose graph, by the scan's registration "
+                  "against the model while driving (model), or to the map's walls (map). "
+                  "Highlighted: red, failed or skipped (fused pose kept); amber, "
                   "flagged or region mismatch. Pose errors are against the simulator's truth "
                   "(translation &#183; rotation).</p>\n<div class=\"scroll\">\n" + registration_table(views) +
                       "</div>\n");

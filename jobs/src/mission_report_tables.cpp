@@ -84,6 +84,7 @@ std::string registration_table(const std::vector<View>& views) {
     out += td(st, "nw");
     std::string rs = text(reg, "status");
     std::string reg_html = rs.empty() ? kDash : esc(rs);
+    if (const std::string by = text(reg, "by"); !by.empty()) reg_html += " (" + esc(by) + ")";
     if (const std::string note = text(reg, "note"); !note.empty())
       reg_html += "<div class=\"note\">" + esc(note) + "</div>";
     out += td(reg_html);

@@ -60,7 +60,8 @@ json view_json(const ViewRecord& v) {
          {"pose_error", v.pose_error},
          {"pose_error_initial", v.pose_error_initial},
          {"coverage_after", v.coverage_after},
-         {"nbv", v.nbv}};
+         {"nbv", v.nbv},
+         {"map_match", v.map_match}};
   if (!v.skip_reason.empty()) j["skip_reason"] = v.skip_reason;
   return j;
 }

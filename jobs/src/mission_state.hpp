@@ -50,6 +50,10 @@ struct ViewRecord {
   nlohmann::json pose_error_initial;
   double coverage_after = 0;
   nlohmann::json nbv;  ///< stage 2: gain, score, frontier, candidates, figure, time_s
+  /// The scan's own returns at body height matched to the map's walls before its pose
+  /// was taken: returns, inliers, rmse_m, correction [dx, dy, dheading], strong,
+  /// accepted; null when nothing was matched.
+  nlohmann::json map_match;
 };
 
 struct PathRecord {

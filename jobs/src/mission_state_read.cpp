@@ -160,6 +160,7 @@ ViewRecord view_from(const CV& j) {
   v.pose_error_initial = member(j, "pose_error_initial", {"translation_m", "rotation_deg"});
   v.coverage_after = j["coverage_after"].number();
   v.nbv = member(j, "nbv", {"gain", "score", "frontier", "candidates", "time_s"});
+  v.map_match = member(j, "map_match", {"rmse_m"});
   return v;
 }
 

@@ -142,7 +142,7 @@ bool mostly_the_map(const Context& ctx, const std::vector<Point2>& returns) {
 /// scan's pose is taken: where GPS is blocked between houses, odometry alone drifted by
 /// metres over a few hundred (issue 14, Higashimurayama). A strong match (half the
 /// returns on the walls within 5 cm) that the filter's gate rejects resets it.
-void fix_on_map(Context& ctx, const hw::ScanResult& scan) {
+void fix_on_map(Context& ctx, const hw::ScanResult& scan, ViewRecord& view) {
   const std::vector<Point2> low = returns_at_body_height(ctx, scan, 30.0);
   constexpr std::size_t kReturns = 4000;  // a sample is enough for three unknowns
   std::vector<Point2> sample;
@@ -157,9 +157,13 @@ void fix_on_map(Context& ctx, const hw::ScanResult& scan) {
   cfg.max_distance = std::clamp(3 * sigma, 1.0, 3.0);
   const MapMatch m = match_to_map(*ctx.planning_scene, sample, Point2(est.x, est.y), cfg);
   if (!m.success) return;
-  if (ctx.localizer->add_pose_fix({est.x + m.correction.x(), est.y + m.correction.y(), est.heading + m.correction.z()},
-                                  m.covariance, strong(m, sample.size())))
-    ctx.state.count_fault("map_fixes");
+  const bool is_strong = strong(m, sample.size());
+  const bool accepted = ctx.localizer->add_pose_fix(
+      {est.x + m.correction.x(), est.y + m.correction.y(), est.heading + m.correction.z()}, m.covariance, is_strong);
+  if (accepted) ctx.state.count_fault("map_fixes");
+  view.map_match = {{"returns", sample.size()}, {"inliers", m.inliers}, {"rmse_m", m.rmse},
+                    {"correction", {m.correction.x(), m.correction.y(), m.correction.z()}},
+                    {"strong", is_strong}, {"accepted", accepted}};
 }
 
 }  // namespace
@@ -271,7 +275,7 @@ bool scan_and_store(Context& ctx, ViewRecord& view) {
     }
   }
   ctx.localizer->read_absolute_sensors();
-  if (scan) fix_on_map(ctx, *scan);
+  if (scan) fix_on_map(ctx, *scan, view);
   if (ctx.regions) view.region = ctx.regions->check(ctx);
   const auto est = ctx.localizer->estimate();
   view.position_true = ctx.sim->true_pose().translation().head<2>();

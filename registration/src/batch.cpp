@@ -21,6 +21,8 @@ void BatchConfig::validate() const {
   if (max_neighbors < 1) throw bad_input("BatchConfig.max_neighbors must be >= 1, got " + std::to_string(max_neighbors));
   if (!(prior_gate >= 0) || !std::isfinite(prior_gate))
     throw bad_input("BatchConfig.prior_gate must be >= 0, got " + std::to_string(prior_gate));
+  if (submap_neighbors < 0)
+    throw bad_input("BatchConfig.submap_neighbors must be >= 0, got " + std::to_string(submap_neighbors));
 }
 
 namespace {
@@ -125,7 +127,7 @@ BatchResult solve_batch(const std::vector<ScanInput>& scans, std::vector<PairRes
   }
   std::vector<PoseGraphEdge> edges;
   struct Stats {
-    int edges = 0, iterations = 0, tried = 0;
+    int edges = 0, iterations = 0, tried = 0, submap = 0;
     double rmse = 0, inliers = 0;
     std::map<std::string, int> failures;
   };
@@ -148,6 +150,7 @@ BatchResult solve_batch(const std::vector<ScanInput>& scans, std::vector<PairRes
       stats[s].rmse += p.icp.rmse;
       stats[s].inliers += p.icp.inlier_fraction;
     }
+    if (accepted && p.submap_scans > 0) stats[p.source].submap = static_cast<int>(p.submap_scans);
     if (accepted) edges.push_back({p.target, p.source, p.icp.T_target_source, p.icp.information});
   }
   res.edges = edges.size();
@@ -168,8 +171,12 @@ BatchResult solve_batch(const std::vector<ScanInput>& scans, std::vector<PairRes
       q.rmse = st.rmse / st.edges;
       q.inlier_fraction = st.inliers / st.edges;
       q.iterations = st.iterations;
-      std::snprintf(buf, sizeof buf, "pose graph: %d of %d pairs registered, %zu edges in all", st.edges, st.tried,
-                    edges.size());
+      if (st.submap > 0)
+        std::snprintf(buf, sizeof buf, "pose graph: no pair registered, the submap of its %d nearest scans did; %zu edges in all",
+                      st.submap, edges.size());
+      else
+        std::snprintf(buf, sizeof buf, "pose graph: %d of %d pairs registered, %zu edges in all", st.edges, st.tried,
+                      edges.size());
       q.note = buf;
     } else {
       q.status = RegistrationStatus::failed;
@@ -204,7 +211,13 @@ BatchResult register_batch(const std::vector<ScanInput>& scans, const BatchConfi
   }
   const auto pairs = candidate_pairs(T, boxes, config);
   const auto prepared = prepare_scans(scans, config.icp);
-  BatchResult res = solve_batch(scans, register_pairs(prepared, T, pairs, config.icp), config);
+  std::vector<PairResult> results = register_pairs(prepared, T, pairs, config.icp);
+  BatchResult res = solve_batch(scans, results, config);
+  std::vector<PairResult> second = register_to_submaps(scans, prepared, res, config);
+  if (!second.empty()) {
+    results.insert(results.end(), std::make_move_iterator(second.begin()), std::make_move_iterator(second.end()));
+    res = solve_batch(scans, std::move(results), config);
+  }
   res.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return res;
 }

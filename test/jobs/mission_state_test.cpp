@@ -76,6 +76,9 @@ struct Gen {
     if (v.stage == 2 && chance(0.7))
       v.nbv = {{"gain", uniform(0, 1000000)}, {"score", real()}, {"frontier", uniform(0, 5000)},
                {"candidates", uniform(0, 900)}, {"figure", "nbv/step-01.png"}, {"time_s", real()}};
+    if (chance(0.6))
+      v.map_match = {{"returns", uniform(0, 4000)}, {"inliers", uniform(0, 4000)}, {"rmse_m", real()},
+                     {"correction", {finite(), finite(), finite()}}, {"strong", chance(0.5)}, {"accepted", chance(0.5)}};
     return v;
   }
   Pose pose() {
@@ -207,6 +210,7 @@ void expect_same(const MissionState& w, const MissionState& r) {
     expect_same(a.pose_error_initial, b.pose_error_initial, at + ".pose_error_initial");
     expect_same(a.coverage_after, b.coverage_after, at + ".coverage_after");
     expect_same(a.nbv, b.nbv, at + ".nbv");
+    expect_same(a.map_match, b.map_match, at + ".map_match");
     for (const char* k : {"translation_m", "rotation_deg"}) {
       expect_number_member(b.pose_error, k, at + ".pose_error");
       expect_number_member(b.pose_error_initial, k, at + ".pose_error_initial");
@@ -214,6 +218,7 @@ void expect_same(const MissionState& w, const MissionState& r) {
     expect_number_member(b.registration, "rmse", at + ".registration");
     expect_number_member(b.region, "probability", at + ".region");
     expect_number_member(b.nbv, "score", at + ".nbv");
+    expect_number_member(b.map_match, "rmse_m", at + ".map_match");
   }
   ASSERT_EQ(w.paths.size(), r.paths.size());
   for (std::size_t i = 0; i < w.paths.size(); ++i) {
@@ -279,7 +284,7 @@ TEST(MissionState, RandomStatesWithOptionalFieldsReadBackFieldByField) {
     json j = to_json(written);
     // An older writer left the optional members out instead of writing null.
     for (auto& v : j.at("views"))
-      for (const char* k : {"region", "registration", "pose_error", "pose_error_initial", "nbv", "scan_id"})
+      for (const char* k : {"region", "registration", "pose_error", "pose_error_initial", "nbv", "map_match", "scan_id"})
         if (v.at(k).is_null() && gen.chance(0.5)) v.erase(k);
     const MissionState read = through_text(j);
     expect_same(written, read);

@@ -9,6 +9,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <map>
 #include <random>
 
 #include <sys/wait.h>
@@ -65,6 +66,26 @@ TEST(RealSiteMission, EveryPlannedViewIsScannedAndTheMapNeverBecomesAnObstacle) 
     EXPECT_EQ(v.value("skip_reason", "").find("inside"), std::string::npos) << v.dump();
   }
   EXPECT_GE(attempted, 6);
+  // Every scan says what placed it, and the batch record counts the same.
+  const json& batch = s.at("model").at("batch_registration");
+  std::map<std::string, int> by;
+  for (const auto& v : s.at("views")) {
+    if (v.at("status") != "scanned") continue;
+    const json& reg = v.at("registration");
+    ASSERT_TRUE(reg.is_object()) << v.dump();
+    if (reg.contains("by")) {
+      EXPECT_EQ(reg.at("status"), "registered") << v.dump();
+      ++by[reg.at("by").get<std::string>()];
+    } else {
+      EXPECT_EQ(reg.at("status"), "failed") << v.dump();
+      ++by["failed"];
+    }
+  }
+  EXPECT_EQ(by["pose graph"], batch.at("registered_by_graph").get<int>()) << batch.dump();
+  EXPECT_EQ(by["model"], batch.at("registered_by_model_only").get<int>()) << batch.dump();
+  EXPECT_EQ(by["map"], batch.at("registered_to_map_only").get<int>()) << batch.dump();
+  EXPECT_EQ(by["failed"], batch.at("failed").get<int>()) << batch.dump();
+  EXPECT_GT(by["pose graph"], 0) << batch.dump();
   EXPECT_EQ(s.at("obstacles_added").size(), 0u) << s.at("obstacles_added").dump();
   EXPECT_EQ(s.at("faults").value("blocked_by_map", 0), 0) << s.at("faults").dump();
   EXPECT_EQ(s.at("faults").value("paths_blocked", 0), 0) << s.at("faults").dump();

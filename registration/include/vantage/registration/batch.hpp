@@ -42,6 +42,13 @@ struct BatchConfig {
   /// robot's estimate is that far off. 22.46 is chi-square's 99.9 % quantile for 6
   /// degrees of freedom; 0 turns the gate off.
   double prior_gate = 22.46;
+  /// A scan that no pair registered (a side street, the end of a lane: each partner sees
+  /// too little of what it sees) gets one more try against a submap, the union of its
+  /// `submap_neighbors` nearest registered scans within twice `max_pair_distance` at the graph's
+  /// poses, in the nearest one's frame: scan-to-model registration, as the robot does while
+  /// it drives. A match that passes the prior gate becomes an edge to that nearest scan and
+  /// the graph is solved again. 0 turns the pass off.
+  int submap_neighbors = 8;
   /// Names the bad field; throws a BadInput Error.
   void validate() const;
 };
@@ -51,6 +58,9 @@ using ScanPair = std::pair<std::size_t, std::size_t>;  ///< (target, source) ind
 struct PairResult {
   std::size_t target = 0, source = 0;  ///< indices into the scans
   IcpResult icp;                       ///< T_target_source and its statistics
+  /// 0 for a pair of scans; else the source was registered against a submap of this many
+  /// scans, `target` the nearest of them and the submap in its frame.
+  std::size_t submap_scans = 0;
 };
 
 struct BatchResult {
@@ -80,11 +90,20 @@ std::vector<PairResult> register_pairs(const std::vector<PreparedCloud>& prepare
                                        const std::vector<ScanPair>& pairs, const IcpConfig& config,
                                        const std::function<void()>& done = {});
 
+/// The submap pass (BatchConfig::submap_neighbors) for every scan `solved` left failed:
+/// one ICP per such scan, in parallel, from its initial pose relative to the nearest
+/// registered scan's graph pose. Returns the tries (PairResult::submap_scans > 0), to be
+/// appended to the pairs and solved again. `prepared` as from prepare_scans.
+std::vector<PairResult> register_to_submaps(const std::vector<ScanInput>& scans, const std::vector<PreparedCloud>& prepared,
+                                            const BatchResult& solved, const BatchConfig& config,
+                                            const std::function<void()>& done = {});
+
 /// The pose graph over the scans with the converged pairs as edges, and each scan's
 /// quality. `scans` provides ids, poses, covariances and `fixed` (points are not used).
 BatchResult solve_batch(const std::vector<ScanInput>& scans, std::vector<PairResult> pairs, const BatchConfig& config);
 
-/// All stages: candidate_pairs, prepare_scans, register_pairs, solve_batch.
+/// All stages: candidate_pairs, prepare_scans, register_pairs, solve_batch, and when a
+/// scan failed, register_to_submaps and solve_batch again.
 BatchResult register_batch(const std::vector<ScanInput>& scans, const BatchConfig& config = {});
 
 }  // namespace vantage::registration
