@@ -104,6 +104,9 @@ void register_mission_command(CLI::App& app, const GlobalOptions& globals) {
                   "block=N (unmapped obstacles on the first N legs of the tour); comma-separated");
   cmd->add_flag("--compare-baseline", q.compare_baseline,
                 "Also measure stage 1 alone and the seed's method (random samples, greedy tour)");
+  cmd->add_option("--cache-dir", q.cache_dir,
+                  "Folder of the per-site cache of the facade coverage ceiling (default: $VANTAGE_CACHE_DIR, "
+                  "$XDG_CACHE_HOME/vantage or ~/.cache/vantage)");
   cmd->add_flag("--json", a->json, "Print summary.json on stdout");
   add_command(cmd, [a, &globals] { return run_mission_command(*a, globals); });
 }

@@ -17,7 +17,9 @@ function(vantage_module_tests module)
     VANTAGE_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
     VANTAGE_CLI_PATH="$<TARGET_FILE:vantage>")
   add_dependencies(${module}_tests vantage)
-  gtest_discover_tests(${module}_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+  # Missions cache their coverage ceiling in the build folder, not in the user's cache.
+  gtest_discover_tests(${module}_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300
+    ENVIRONMENT "VANTAGE_CACHE_DIR=${CMAKE_BINARY_DIR}/test-cache")
 endfunction()
 
 vantage_module_tests(engine vantage::engine nlohmann_json::nlohmann_json)

@@ -7,6 +7,7 @@
 
 #include "mission_baseline.hpp"
 #include "mission_batch.hpp"
+#include "mission_ceiling.hpp"
 #include "mission_localize.hpp"
 #include "mission_regions.hpp"
 #include "mission_model.hpp"
@@ -81,6 +82,13 @@ void deliver(Context& ctx) {
     ctx.state.add_time("baseline", seconds_since(t2));
     stop_if_cancelled(ctx);  // it returns early when stopped (the mesh's TSDF throws by itself)
   }
+  const auto t3 = std::chrono::steady_clock::now();
+  ctx.progress(0, 0, 0, "the coverage ceiling");
+  const SiteCeiling ceiling = site_ceiling(ctx);
+  json ceiling_json = ceiling.info;
+  ceiling_json["ceiling"] = ceiling.ceiling;
+  ctx.state.add_time("ceiling", seconds_since(t3));
+  stop_if_cancelled(ctx);
   ctx.state.phase = "done";
   {
     ScanStore::Transaction tx(*ctx.store);
@@ -89,6 +97,7 @@ void deliver(Context& ctx) {
     ctx.store->put_checkpoint(kCheckpointKey, to_json(ctx.state).dump());
     ctx.store->put_checkpoint("mission_model", model.dump());
     ctx.store->put_checkpoint("mission_baseline", baseline.dump());
+    ctx.store->put_checkpoint("mission_ceiling", ceiling_json.dump());
     tx.commit();
   }
   const std::string summary = summary_json(ctx).dump(2);
@@ -127,6 +136,22 @@ json summary_json(const Context& ctx) {
   json model = nullptr, baseline = nullptr;
   if (const auto m = ctx.store->checkpoint("mission_model")) model = json::parse(*m);
   if (const auto b = ctx.store->checkpoint("mission_baseline")) baseline = json::parse(*b);
+  json ceiling_method = nullptr;
+  if (const auto c = ctx.store->checkpoint("mission_ceiling")) ceiling_method = json::parse(*c);
+  const double ceiling = ceiling_method.is_object() ? ceiling_method.value("ceiling", 0.0) : 0.0;
+  // A share of the ceiling; null where there is no ceiling (a site without facade).
+  auto of_ceiling = [ceiling](const json& fraction) {
+    return ceiling > 0 && fraction.is_number() ? json(fraction.get<double>() / ceiling) : json(nullptr);
+  };
+  if (baseline.is_object())
+    for (auto& [name, b] : baseline.items())
+      if (b.is_object() && b.contains("coverage")) {
+        b["coverage_of_ceiling"] = of_ceiling(b["coverage"]);
+        if (b.contains("coverage_true_poses")) b["coverage_true_poses_of_ceiling"] = of_ceiling(b["coverage_true_poses"]);
+      }
+  const json true_poses =
+      ctx.model->coverage_at_truth() ? json(*ctx.model->coverage_at_truth()) : json(nullptr);
+  const json stage1 = s.stage1_coverage >= 0 ? json(s.stage1_coverage) : json(nullptr);
   double total = 0;
   for (const auto& [k, t] : s.times.items())
     if (t.is_number()) total += t.get<double>();
@@ -148,8 +173,13 @@ json summary_json(const Context& ctx) {
           {"relocalizations", s.relocalizations},
           {"coverage",
            {{"surface", cov.covered_fraction()},
-            {"surface_true_poses", ctx.model->coverage_at_truth() ? json(*ctx.model->coverage_at_truth()) : json(nullptr)},
-            {"stage1", s.stage1_coverage >= 0 ? json(s.stage1_coverage) : json(nullptr)},
+            {"surface_true_poses", true_poses},
+            {"stage1", stage1},
+            {"ceiling", ceiling_method.is_object() ? json(ceiling) : json(nullptr)},
+            {"of_ceiling", of_ceiling(cov.covered_fraction())},
+            {"true_poses_of_ceiling", of_ceiling(true_poses)},
+            {"stage1_of_ceiling", of_ceiling(stage1)},
+            {"ceiling_method", ceiling_method},
             {"patch_m", 0.25}, {"tolerance_m", 0.05}, {"facade_area_m2", cov.facade_area()}}},
           {"model", model},
           {"pose_errors",

@@ -94,6 +94,41 @@ TEST(Mission, RunsBothStagesAndDeliversEveryOutput) {
     }
 }
 
+TEST(Mission, TheCoverageCeilingBoundsTheCoverageAndIsCachedPerSite) {
+  TempDir dir;
+  Engine engine({.threads = 2});
+  MissionRequest req = small_request(dir.file("a"));
+  req.max_views = 4;
+  req.cache_dir = dir.file("cache");
+  ASSERT_TRUE(run_mission(engine, req).finished);
+  const json a = read_json(dir.file("a/summary.json")).at("coverage");
+  const double ceiling = a.at("ceiling").get<double>();
+  EXPECT_GT(ceiling, 0.8);
+  EXPECT_LE(ceiling, 1.0);
+  // What the scans capture at their true poses is capturable (patches of a 5 cm
+  // tolerance next to a corner may count one way and not the other: 0.2 points).
+  EXPECT_LE(a.at("surface_true_poses").get<double>(), ceiling + 0.002);
+  EXPECT_NEAR(a.at("of_ceiling").get<double>(), a.at("surface").get<double>() / ceiling, 1e-12);
+  const json& method = a.at("ceiling_method");
+  EXPECT_TRUE(method.at("cached").is_null());
+  EXPECT_TRUE(method.at("converged").get<bool>()) << method.dump();
+  EXPECT_GE(method.at("levels").size(), 2u);
+  // The same site and settings with another seed's mission: read from the cache.
+  req.out_dir = dir.file("b");
+  req.seed = 4;
+  ASSERT_TRUE(run_mission(engine, req).finished);
+  const json b = read_json(dir.file("b/summary.json")).at("coverage");
+  EXPECT_EQ(b.at("ceiling").get<double>(), ceiling);
+  EXPECT_TRUE(b.at("ceiling_method").at("cached").is_string()) << b.at("ceiling_method").dump();
+  // A damaged cache file is recomputed, not an error.
+  for (const auto& f : fs::directory_iterator(dir.file("cache"))) std::ofstream(f.path()) << "{not json";
+  req.out_dir = dir.file("c");
+  ASSERT_TRUE(run_mission(engine, req).finished);
+  const json c = read_json(dir.file("c/summary.json")).at("coverage");
+  EXPECT_EQ(c.at("ceiling").get<double>(), ceiling);
+  EXPECT_TRUE(c.at("ceiling_method").at("cached").is_null());
+}
+
 TEST(Mission, ScannerFailuresAreRetriedThenTheViewIsSkipped) {
   TempDir dir;
   Engine engine({.threads = 2});

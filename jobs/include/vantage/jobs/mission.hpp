@@ -59,6 +59,9 @@ struct MissionRequest {
   double stall_gain = 0.001;
   int samples = 1000;             ///< stage-1 candidate samples (the seed's 1000)
   double speed = 1.0;             ///< metres per second
+  /// Where the facade coverage ceiling is cached per site; empty: $VANTAGE_CACHE_DIR,
+  /// $XDG_CACHE_HOME/vantage or ~/.cache/vantage.
+  std::string cache_dir;
   hw::ScanSettings scan = mission_scan_settings();
   std::function<void(const MissionProgress&)> on_progress;
 
