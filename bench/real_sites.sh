@@ -34,7 +34,7 @@ for s in "${sites[@]}"; do
     [[ -f "$dir/summary.json" ]] && continue  # rerun by deleting the folder
     rm -rf "$dir"
     start=$SECONDS
-    "$vantage" mission "$out/$name.osm" -o "$dir" --seed "$seed" --compare-baseline >"$dir.log" 2>&1 || true
+    "$vantage" mission "$out/$name.osm" -o "$dir" --seed "$seed" --compare-baseline --cache-dir "$out/cache" >"$dir.log" 2>&1 || true
     echo "{\"wall_s\": $((SECONDS - start))}" >"$dir.time.json"
   done
 done
@@ -66,6 +66,8 @@ for name in sites:
             "map_registered_pct": 100 * batch.get("registered_to_map_only", 0) / max(1, batch.get("scans", len(scans))),
             "coverage_pct": 100 * cov,
             "coverage_true_poses_pct": 100 * cov_true if cov_true is not None else None,
+            "ceiling_pct": 100 * s["coverage"]["ceiling"] if s["coverage"].get("ceiling") is not None else None,
+            "of_ceiling_pct": 100 * s["coverage"]["of_ceiling"] if s["coverage"].get("of_ceiling") is not None else None,
             "coverage_loss_points": 100 * (cov_true - cov) if cov_true is not None else None,
             "pose_error_p95_mm": 1000 * pe["p95_translation_m"] if pe.get("p95_translation_m") is not None else None,
             "blocked_by_map": s["faults"].get("blocked_by_map", 0),
@@ -76,8 +78,8 @@ for name in sites:
             "wall_s": json.load(open(f"{d}.time.json"))["wall_s"],
         })
 keys = ["stage1_scanned_pct", "views", "registration_failed_pct", "graph_registered_pct", "map_registered_pct", "coverage_pct", "coverage_true_poses_pct",
-        "coverage_loss_points", "pose_error_p95_mm", "blocked_by_map", "obstacles_added", "views_inside_buildings", "wall_s"]
-worst_is_max = {"registration_failed_pct", "coverage_loss_points", "pose_error_p95_mm", "blocked_by_map",
+        "ceiling_pct", "of_ceiling_pct", "coverage_loss_points", "pose_error_p95_mm", "blocked_by_map", "obstacles_added", "views_inside_buildings", "wall_s"]
+worst_is_max = {"registration_failed_pct", "map_registered_pct", "coverage_loss_points", "pose_error_p95_mm", "blocked_by_map",
                 "obstacles_added", "views_inside_buildings", "wall_s", "views"}
 ok = [r for r in rows if "failed" not in r]
 summary = {}
@@ -86,7 +88,7 @@ for k in keys:
     if vals:
         summary[k] = {"mean": statistics.fmean(vals), "worst": (max if k in worst_is_max else min)(vals)}
 json.dump({"runs": rows, "summary": summary, "failed_runs": len(rows) - len(ok)}, open(f"{out}/real_sites.json", "w"), indent=1)
-head = ["site", "seed", "stage-1 scanned %", "views", "reg. failed %", "by graph %", "to map only %", "coverage %", "true poses %", "loss pts",
+head = ["site", "seed", "stage-1 scanned %", "views", "reg. failed %", "by graph %", "to map only %", "coverage %", "true poses %", "ceiling %", "of ceiling %", "loss pts",
         "pose p95 mm", "blocked by map", "obstacles", "stopped by itself", "time s"]
 lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
 f = lambda v, d=1: "-" if v is None else (f"{v:.{d}f}" if isinstance(v, float) else str(v))
@@ -95,13 +97,14 @@ for r in rows:
         lines.append(f"| {r['site']} | {r['seed']} | run failed: {r['failed'][-80:].strip()} |")
         continue
     lines.append("| " + " | ".join([r["site"], str(r["seed"]), f(r["stage1_scanned_pct"]), f(r["views"]),
-        f(r["registration_failed_pct"]), f(r["graph_registered_pct"]), f(r["map_registered_pct"]), f(r["coverage_pct"]), f(r["coverage_true_poses_pct"]), f(r["coverage_loss_points"], 2),
+        f(r["registration_failed_pct"]), f(r["graph_registered_pct"]), f(r["map_registered_pct"]), f(r["coverage_pct"]), f(r["coverage_true_poses_pct"]),
+        f(r["ceiling_pct"]), f(r["of_ceiling_pct"]), f(r["coverage_loss_points"], 2),
         f(r["pose_error_p95_mm"], 0), f(r["blocked_by_map"]), f(r["obstacles_added"]),
         "yes" if r["stopped_by_itself"] else "no: " + r["stop_reason"], f(r["wall_s"], 0)]) + " |")
 for label, pick in (("mean", "mean"), ("worst", "worst")):
     cells = [label, ""]
     for k in ["stage1_scanned_pct", "views", "registration_failed_pct", "graph_registered_pct", "map_registered_pct",
-              "coverage_pct", "coverage_true_poses_pct",
+              "coverage_pct", "coverage_true_poses_pct", "ceiling_pct", "of_ceiling_pct",
               "coverage_loss_points", "pose_error_p95_mm", "blocked_by_map", "obstacles_added"]:
         cells.append(f(summary[k][pick], 2 if k == "coverage_loss_points" else 1) if k in summary else "-")
     cells.append(f"{sum(r['stopped_by_itself'] for r in ok)}/{len(rows)}" if pick == "mean" else "")
