@@ -5,6 +5,7 @@
 
 #include <chrono>
 
+#include "mission_curve.hpp"
 #include "mission_model.hpp"
 #include "vantage/hw/facade_coverage.hpp"
 #include "vantage/planning/tour.hpp"
@@ -48,19 +49,27 @@ nlohmann::json seed_method(Context& ctx) {
   hw::SimConfig sim_cfg = ctx.sim->config();
   sim_cfg.faults = {};
   std::size_t scanned = 0;
-  for (std::size_t i : tour.order) {
+  std::vector<double> after, distance;
+  double driven = 0;
+  for (std::size_t k = 0; k < tour.order.size(); ++k) {
+    const std::size_t i = tour.order[k];
     hw::Simulator sim(ctx.scene, sim_cfg, views[i].x(), views[i].y(), 0.0);
     const hw::ScanResult scan = sim.scanner().scan(ctx.request.scan);
     coverage.add(scan.cloud, sim.true_scanner_pose());
     ++scanned;
+    if (k < tour.legs.size()) driven += tour.legs[k].length_m;
+    after.push_back(coverage.covered_fraction());
+    distance.push_back(driven);
     if (ctx.cancelled()) break;
   }
   return {{"views", scanned},
           {"coverage", coverage.covered_fraction()},
-          {"distance_m", tour.nearest_neighbour_length_m},  // the greedy tour's
+          {"distance_m", driven},  // along the tour's legs, as the curve
+          {"nearest_neighbour_distance_m", tour.nearest_neighbour_length_m},
           {"samples", cfg.samples},
           {"coverage_true_poses", coverage.covered_fraction()},
           {"poses", "true (planned positions)"},
+          {"curve", curve_of(after, distance, 0)},  // of_ceiling filled in by the summary
           {"time_s", seconds_since(t0)}};
 }
 

@@ -8,6 +8,7 @@
 #include "mission_baseline.hpp"
 #include "mission_batch.hpp"
 #include "mission_ceiling.hpp"
+#include "mission_curve.hpp"
 #include "mission_localize.hpp"
 #include "mission_regions.hpp"
 #include "mission_model.hpp"
@@ -149,6 +150,20 @@ json summary_json(const Context& ctx) {
         b["coverage_of_ceiling"] = of_ceiling(b["coverage"]);
         if (b.contains("coverage_true_poses")) b["coverage_true_poses_of_ceiling"] = of_ceiling(b["coverage_true_poses"]);
       }
+  // The curves: this mission, its stage 1, and the seed's method where it ran.
+  const json curve = coverage_curve(s.views, ceiling);
+  json stage1_curve = json::array();
+  for (const json& p : curve)
+    if (p.value("stage", 1) == 1) stage1_curve.push_back(p);
+  json curves = {{"vantage", curve}, {"stage1_only", stage1_curve}};
+  if (baseline.is_object() && baseline.contains("seed_method") && baseline["seed_method"].contains("curve")) {
+    json seed = baseline["seed_method"]["curve"];
+    for (json& p : seed) p["of_ceiling"] = of_ceiling(p.at("coverage"));
+    baseline["seed_method"]["curve"] = seed;
+    curves["seed_method"] = seed;
+  }
+  json to = json::object();
+  for (const auto& [name, c] : curves.items()) to[name] = views_to(c, ceiling);
   const json true_poses =
       ctx.model->coverage_at_truth() ? json(*ctx.model->coverage_at_truth()) : json(nullptr);
   const json stage1 = s.stage1_coverage >= 0 ? json(s.stage1_coverage) : json(nullptr);
@@ -180,6 +195,8 @@ json summary_json(const Context& ctx) {
             {"true_poses_of_ceiling", of_ceiling(true_poses)},
             {"stage1_of_ceiling", of_ceiling(stage1)},
             {"ceiling_method", ceiling_method},
+            {"curve", curves},
+            {"views_to", to},
             {"patch_m", 0.25}, {"tolerance_m", 0.05}, {"facade_area_m2", cov.facade_area()}}},
           {"model", model},
           {"pose_errors",

@@ -1,6 +1,7 @@
-// The report's charts (mission_report.hpp, sections 4 and 6) as inline SVG: surface
-// coverage against the views taken, with the stage boundary and the baselines of
-// --compare-baseline, and the time spent in each stage.
+// The report's charts (mission_report.hpp, sections 4 and 6) as inline SVG: coverage
+// (as a share of the ceiling where it is known) after every view taken, for this mission
+// (stage 2 in its own colour) and the seed's method of --compare-baseline, and the time
+// spent in each stage.
 #include <algorithm>
 #include <cmath>
 
@@ -47,19 +48,28 @@ struct Label {
 
 }  // namespace
 
-std::string coverage_svg(const Json& summary, const std::vector<View>& views) {
-  const double W = 940, H = 310, L = 58, R = 250, T = 26, B = 46;
+std::string coverage_svg(const Json& summary) {
+  const double W = 940, H = 330, L = 58, R = 230, T = 26, B = 46;
   const double pw = W - L - R, ph = H - T - B;
-  struct Base { const char* key; const char* name; const char* colour; };
-  const Base bases[] = {{"stage1_only", "stage 1 only", "#5f6368"}, {"seed_method", "seed method", "#9334e6"}};
-  const Json* baseline = field(summary, "baseline");
-  double xmax = std::max<double>(1, static_cast<double>(views.size()));
-  for (const Base& b : bases)
-    if (auto n = number(field(baseline, b.key), "views")) xmax = std::max(xmax, *n);
+  const Json* coverage = field(summary, "coverage");
+  const Json* curves = field(coverage, "curve");
+  const auto ceiling = number(coverage, "ceiling");
+  const bool of_ceiling = ceiling && *ceiling > 0;
+  // y: share of the ceiling where it is known, else of the facade.
+  const auto share = [&](const Json& p) -> std::optional<double> {
+    if (of_ceiling) return number(&p, "of_ceiling");
+    return number(&p, "coverage");
+  };
+  struct Series { const char* key; const char* name; const char* colour; };
+  const Series series[] = {{"vantage", "Vantage", "#1a73e8"}, {"seed_method", "seed's method", "#9334e6"}};
+  double xmax = 1;
+  for (const Series& c : series)
+    if (const Json* pts = field(curves, c.key); pts && pts->is_array() && !pts->empty())
+      xmax = std::max(xmax, number(&pts->back(), "views").value_or(0));
   const auto X = [&](double v) { return L + v / xmax * pw; };
-  const auto Y = [&](double share) { return T + (1 - std::clamp(share, 0.0, 1.0)) * ph; };
+  const auto Y = [&](double v) { return T + (1 - std::clamp(v, 0.0, 1.0)) * ph; };
 
-  std::string out = svg_open("chart coverage", W, H, "coverage against views");
+  std::string out = svg_open("chart coverage", W, H, "coverage against views taken");
   for (int k = 0; k <= 5; ++k) {
     const double y = Y(k / 5.0);
     out += line(L, y, L + pw, y, k ? "stroke=\"#e8eaed\"" : "stroke=\"#9aa0a6\"");
@@ -70,79 +80,58 @@ std::string coverage_svg(const Json& summary, const std::vector<View>& views) {
     out += line(X(v), T + ph, X(v), T + ph + 4, "stroke=\"#9aa0a6\"");
     out += text_at(X(v), T + ph + 17, "m", std::to_string(v));
   }
-  out += text_at(L + pw / 2, H - 8, "m", "view number (order taken)");
-  out += text_at(14, T + ph / 2, "m", "surface coverage", " transform=\"rotate(-90 14 " + fixed(T + ph / 2, 1) + ")\"");
+  out += text_at(L + pw / 2, H - 8, "m", "views scanned");
+  const std::string ylabel = of_ceiling ? "share of the coverage ceiling" : "surface coverage";
+  out += text_at(14, T + ph / 2, "m", ylabel, " transform=\"rotate(-90 14 " + fixed(T + ph / 2, 1) + ")\"");
   out += "\n";
-
-  // Stage boundary between the last stage-1 view and the first stage-2 one.
-  int last1 = 0, first2 = 0;
-  for (const View& v : views) {
-    if (v.stage == 1) last1 = v.number;
-    if (v.stage == 2 && !first2) first2 = v.number;
-  }
-  if (last1 && first2) {
-    const double xb = X(last1 + 0.5);
-    out += line(xb, T - 4, xb, T + ph, "stroke=\"#80868b\" stroke-dasharray=\"4 3\"");
-    out += text_at(xb - 6, T - 8, "e", "stage 1") + text_at(xb + 6, T - 8, "", "stage 2") + "\n";
-  }
-
-  // Baselines: a dashed level and a diamond at their view count.
   std::vector<Label> labels;
-  for (const Base& b : bases) {
-    const Json* base = field(baseline, b.key);
-    const auto cov = number(base, "coverage");
-    if (!cov) continue;
-    const double y = Y(*cov);
-    out += line(L, y, L + pw, y, std::string("stroke=\"") + b.colour + "\" stroke-dasharray=\"6 4\"");
-    if (auto n = number(base, "views"))
-      out += "<path d=\"M" + fixed(X(*n), 1) + "," + fixed(y - 5, 1) + " l5,5 l-5,5 l-5,-5 Z\" fill=\"" +
-             b.colour + "\"/>";
-    std::string body = std::string(b.name) + " " + pct(cov);
-    if (auto n = number(base, "views")) body += " &#183; " + fixed(*n, 0) + " views";
-    labels.push_back({y, b.colour, body});
-    out += "\n";
-  }
+  if (of_ceiling) labels.push_back({Y(1.0), "#5f6368", "ceiling: " + pct(ceiling) + " of the facade"});
 
-  // This mission: one line per stage, the stage-2 one starting from the last stage-1 point.
-  std::vector<std::pair<double, double>> pts[2];
-  std::optional<std::pair<double, double>> last;
-  std::optional<double> last_cov;
-  bool bridged = false;
-  for (const View& v : views) {
-    const auto c = number(v.json, "coverage_after");
-    if (!c) continue;
-    auto& s = pts[v.stage == 2 ? 1 : 0];
-    if (v.stage == 2 && s.empty() && last) {
-      s.push_back(*last);
-      bridged = true;
+  bool any = false;
+  for (const Series& c : series) {
+    const Json* pts = field(curves, c.key);
+    if (!pts || !pts->is_array() || pts->empty()) continue;
+    any = true;
+    // Vantage's stage 2 in its own colour, from the last stage-1 point.
+    std::string d[2];
+    std::optional<std::pair<double, double>> last1;
+    int n1 = 0, n2 = 0;
+    for (const Json& p : *pts) {
+      const auto v = number(&p, "views");
+      const auto y = share(p);
+      if (!v || !y) continue;
+      const int stage = static_cast<int>(number(&p, "stage").value_or(1));
+      const std::string xy = fixed(X(*v), 1) + "," + fixed(Y(*y), 1);
+      const std::string tip = "<title>" + std::string(c.name) + ", view " + fixed(*v, 0) + ": " + pct(y) + ", " +
+                              fixed(number(&p, "distance_m").value_or(0), 0) + " m driven</title>";
+      const char* colour = stage == 2 ? "#e8710a" : c.colour;
+      if (stage == 2) {
+        if (d[1].empty()) d[1] = last1 ? "M" + fixed(last1->first, 1) + "," + fixed(last1->second, 1) + " L" : "M";
+        else d[1] += " L";
+        d[1] += xy;
+        ++n2;
+      } else {
+        d[0] += (d[0].empty() ? "M" : " L") + xy;
+        last1 = std::make_pair(X(*v), Y(*y));
+        ++n1;
+      }
+      out += "<circle class=\"pt\" cx=\"" + fixed(X(*v), 1) + "\" cy=\"" + fixed(Y(*y), 1) + "\" r=\"2.4\" fill=\"" +
+             colour + "\">" + tip + "</circle>";
     }
-    s.emplace_back(X(v.number), Y(*c));
-    last = std::make_pair(X(v.number), Y(*c));
-    last_cov = c;
-  }
-  const char* colours[2] = {"#1a73e8", "#e8710a"};
-  for (int k = 0; k < 2; ++k) {
-    if (pts[k].size() >= 2) {
-      std::string d;
-      for (std::size_t i = 0; i < pts[k].size(); ++i)
-        d += (i ? " L" : "M") + fixed(pts[k][i].first, 1) + "," + fixed(pts[k][i].second, 1);
-      out += "<path d=\"" + d + "\" fill=\"none\" stroke=\"" + colours[k] +
-             "\" stroke-width=\"2.2\" stroke-linejoin=\"round\"/>";
-    }
-    for (std::size_t i = (k == 1 && bridged) ? 1 : 0; i < pts[k].size(); ++i)
-      out += "<circle class=\"pt\" cx=\"" + fixed(pts[k][i].first, 1) + "\" cy=\"" +
-             fixed(pts[k][i].second, 1) + "\" r=\"2.6\" fill=\"" + colours[k] + "\"/>";
+    for (int k = 0; k < 2; ++k)
+      if (!d[k].empty())
+        out += "<path d=\"" + d[k] + "\" fill=\"none\" stroke=\"" + (k ? "#e8710a" : c.colour) +
+               "\" stroke-width=\"2\" stroke-linejoin=\"round\"/>";
     out += "\n";
+    const Json& end = pts->back();
+    std::string body = std::string(c.name) + " " + pct(share(end));
+    body += " &#183; " + std::to_string(n1 + n2) + " views";
+    if (n2) body += " (" + std::to_string(n1) + " + " + std::to_string(n2) + ")";
+    labels.push_back({Y(share(end).value_or(0)), n2 ? "#e8710a" : c.colour, body});
   }
-  if (last) {
-    std::optional<double> final_cov = number(field(summary, "coverage"), "surface");
-    if (!final_cov) final_cov = last_cov;
-    labels.push_back({last->second, first2 ? colours[1] : colours[0],
-                      "this mission " + pct(final_cov) + " &#183; " + std::to_string(views.size()) + " views"});
-  } else {
-    out += text_at(L + pw / 2, T + ph / 2, "m", "no coverage recorded");
-  }
-  // Right-margin labels, pushed apart so they never overlap.
+  if (of_ceiling) out += line(L, Y(1.0), L + pw, Y(1.0), "stroke=\"#5f6368\" stroke-dasharray=\"6 4\"");
+  if (!any) out += text_at(L + pw / 2, T + ph / 2, "m", "no coverage recorded");
+  // Right-margin labels, pushed apart so they never overlap; short enough to fit.
   std::sort(labels.begin(), labels.end(), [](const Label& a, const Label& b) { return a.y < b.y; });
   for (std::size_t i = 1; i < labels.size(); ++i) labels[i].y = std::max(labels[i].y, labels[i - 1].y + 15);
   for (const Label& l : labels)

@@ -129,27 +129,39 @@ std::string stage_table(const Json& summary) {
 
 std::string baseline_table(const Json& summary, const std::vector<View>& views) {
   const Json* baseline = field(summary, "baseline");
-  if (!baseline) return {};
+  const Json* coverage = field(summary, "coverage");
+  const Json* to = field(coverage, "views_to");
   int scanned = 0;
   for (const View& v : views) scanned += v.skipped ? 0 : 1;
+  const auto views_to = [&](const char* key) {
+    const Json* t = field(to, key);
+    return td(fmt(number(t, "95"), 0) + " &#183; " + fmt(number(t, "99"), 0), "num");
+  };
   std::string out =
       "<table class=\"small\">\n<thead><tr><th>Method (same run)</th><th>Views</th><th>Surface coverage</th>"
+      "<th title=\"coverage / the share of the facade any reachable position can capture\">Of the ceiling</th>"
+      "<th title=\"views until 95 % and 99 % of the ceiling\">Views to 95 &#183; 99 %</th>"
       "<th>Distance</th><th>Time</th></tr></thead>\n<tbody>\n";
   out += "<tr><td><b>this mission</b> (both stages)</td>" + td(std::to_string(scanned), "num") +
-         td(pct(number(field(summary, "coverage"), "surface")), "num") +
-         td(fmt(number(&summary, "distance_m"), 1, "m"), "num") +
+         td(pct(number(coverage, "surface")), "num") + td(pct(number(coverage, "of_ceiling")), "num") +
+         views_to("vantage") + td(fmt(number(&summary, "distance_m"), 1, "m"), "num") +
          td(duration(number(field(summary, "time_s"), "total")), "num") + "</tr>\n";
-  const std::pair<const char*, const char*> rows[] = {
+  const struct { const char* key; const char* name; } rows[] = {
       {"stage1_only", "stage 1 alone"},
-      {"seed_method", "seed method as written (random samples, greedy tour)"}};
+      {"seed_method", "seed's method as written (random samples, no targeting; planned positions, true poses)"}};
   for (const auto& [key, name] : rows) {
     const Json* b = field(baseline, key);
     if (!b) continue;
     out += std::string("<tr><td>") + name + "</td>" + td(fmt(number(b, "views"), 0), "num") +
-           td(pct(number(b, "coverage")), "num") + td(fmt(number(b, "distance_m"), 1, "m"), "num") +
-           td(duration(number(b, "time_s")), "num") + "</tr>\n";
+           td(pct(number(b, "coverage")), "num") + td(pct(number(b, "coverage_of_ceiling")), "num") + views_to(key) +
+           td(fmt(number(b, "distance_m"), 1, "m"), "num") + td(duration(number(b, "time_s")), "num") + "</tr>\n";
   }
-  return out + "</tbody>\n</table>\n";
+  out += "</tbody>\n</table>\n";
+  if (const auto c = number(coverage, "ceiling"))
+    out += "<p class=\"sub\">Ceiling: " + pct(c) +
+           " of the true facade area can be captured from some position the robot can reach (dense positions, "
+           "the scanner's range, field of view and grazing limits, occlusion by the whole scene).</p>\n";
+  return out;
 }
 
 std::string faults_section(const Json& summary, const std::vector<View>& views) {
