@@ -165,7 +165,7 @@ std::string render(const std::string& summary_json, const SiteMap& map, const fs
                   "unseen (yellow, green on building footprints), seen-occupied (black), seen-empty "
                   "(white), earlier views (red), chosen view (orange).</p>\n" +
                       nbv_grid(views, outdir, link_base, result));
-  html += section("coverage", "Coverage against views", coverage_svg(s) + baseline_table(s, views));
+  html += section("coverage", "Coverage against views", coverage_svg(s, views) + baseline_table(s, views));
   html += section("registration", "Registration quality per scan",
                   "<p class=\"sub\">Registered by the final pose graph, by the scan's registration "
                   "against the model while driving (model), or to the map's walls (map). "

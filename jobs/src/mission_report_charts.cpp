@@ -48,11 +48,21 @@ struct Label {
 
 }  // namespace
 
-std::string coverage_svg(const Json& summary) {
+std::string coverage_svg(const Json& summary, const std::vector<View>& views) {
   const double W = 940, H = 330, L = 58, R = 230, T = 26, B = 46;
   const double pw = W - L - R, ph = H - T - B;
   const Json* coverage = field(summary, "coverage");
+  Json derived;  // a summary written before the curves: this mission's from its views
   const Json* curves = field(coverage, "curve");
+  if (!curves) {
+    Json pts = Json::array();
+    int n = 0;
+    for (const View& v : views)
+      if (const auto c = number(v.json, "coverage_after"); c && !v.skipped)
+        pts.push_back({{"views", ++n}, {"stage", v.stage}, {"coverage", *c}});
+    derived = {{"vantage", pts}};
+    curves = &derived;
+  }
   const auto ceiling = number(coverage, "ceiling");
   const bool of_ceiling = ceiling && *ceiling > 0;
   // y: share of the ceiling where it is known, else of the facade.
@@ -117,6 +127,11 @@ std::string coverage_svg(const Json& summary) {
       }
       out += "<circle class=\"pt\" cx=\"" + fixed(X(*v), 1) + "\" cy=\"" + fixed(Y(*y), 1) + "\" r=\"2.4\" fill=\"" +
              colour + "\">" + tip + "</circle>";
+    }
+    if (n1 && n2) {  // the stage boundary
+      const double xb = X(n1 + 0.5);
+      out += line(xb, T - 4, xb, T + ph, "stroke=\"#80868b\" stroke-dasharray=\"4 3\"");
+      out += text_at(xb - 6, T - 8, "e", "stage 1") + text_at(xb + 6, T - 8, "", "stage 2");
     }
     for (int k = 0; k < 2; ++k)
       if (!d[k].empty())

@@ -71,7 +71,7 @@ int severity(const View& v);
 // --- sections ------------------------------------------------------------------------
 std::string map_svg(const Json& summary, const std::vector<View>& views, const SiteMap& map,
                     double width_px);
-std::string coverage_svg(const Json& summary);
+std::string coverage_svg(const Json& summary, const std::vector<View>& views);
 std::string time_svg(const Json& summary);
 std::string nbv_grid(const std::vector<View>& views, const std::filesystem::path& outdir,
                      const std::filesystem::path& link_base, MissionReportResult& result);

@@ -2,6 +2,7 @@
 // table row per view, one Fig. 14 image per next-best-view step, escapes every name,
 // is well formed, tolerates missing fields, and writes nothing on bad input.
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include <filesystem>
 #include <fstream>
@@ -75,7 +76,20 @@ const char* kSummary = R"({
            {"to_view": 3, "points": [[80, 40], [85, 30]], "status": "blocked", "length_m": 11},
            {"to_view": 3, "points": [[80, 40], [95, 25], [90, 10]], "status": "arrived", "length_m": 40}],
  "obstacles_added": [{"at": [85, 30], "radius": 1.5, "what": "vehicle '<van>'"}],
- "coverage": {"surface": 0.93, "stage1": 0.70, "patch_m": 0.25, "tolerance_m": 0.05},
+ "coverage": {"surface": 0.93, "stage1": 0.70, "patch_m": 0.25, "tolerance_m": 0.05, "ceiling": 0.96875,
+              "of_ceiling": 0.96,
+              "curve": {"vantage": [{"views": 1, "stage": 1, "coverage": 0.40, "of_ceiling": 0.4129, "distance_m": 10},
+                                    {"views": 2, "stage": 1, "coverage": 0.70, "of_ceiling": 0.7226, "distance_m": 90},
+                                    {"views": 3, "stage": 2, "coverage": 0.85, "of_ceiling": 0.8774, "distance_m": 130},
+                                    {"views": 4, "stage": 2, "coverage": 0.93, "of_ceiling": 0.96, "distance_m": 160.5}],
+                        "seed_method": [{"views": 1, "coverage": 0.2, "of_ceiling": 0.2065, "distance_m": 0},
+                                        {"views": 2, "coverage": 0.4, "of_ceiling": 0.4129, "distance_m": 50},
+                                        {"views": 3, "coverage": 0.6, "of_ceiling": 0.6194, "distance_m": 100},
+                                        {"views": 4, "coverage": 0.7, "of_ceiling": 0.7226, "distance_m": 150},
+                                        {"views": 5, "coverage": 0.8, "of_ceiling": 0.8258, "distance_m": 200},
+                                        {"views": 6, "coverage": 0.88, "of_ceiling": 0.9084, "distance_m": 300}]},
+              "views_to": {"vantage": {"90": 4, "95": 4, "98": null, "99": null},
+                           "seed_method": {"90": 6, "95": null, "98": null, "99": null}}},
  "model": null,
  "distance_m": 160.5,
  "time_s": {"plan": 0.5, "stage1": 20.0, "stage2": 8.5, "model": 3.0, "total": 33.0},
@@ -194,10 +208,26 @@ TEST_F(MissionReport, HasOneMarkerAndOneTableRowPerViewAndAnImagePerNbvStep) {
   // Blocked path dashed red, the obstacle drawn, coverage points one per covered view.
   EXPECT_EQ(count(html, "stroke=\"#d93025\" stroke-width=\"2.2\" stroke-dasharray=\"6 4\""), 1u);
   EXPECT_EQ(count(html, "<g class=\"obstacle\">"), 1u);
-  EXPECT_EQ(count(html, "<circle class=\"pt\""), 4u);
-  EXPECT_NE(html.find("seed method 88.0&#8239;% &#183; 6 views"), std::string::npos);
+  EXPECT_EQ(count(html, "<circle class=\"pt\""), 10u);  // this mission's 4 views and the seed's 6
+  EXPECT_NE(html.find("seed's method 90.8&#8239;% &#183; 6 views"), std::string::npos);
+  EXPECT_NE(html.find("Vantage 96.0&#8239;% &#183; 4 views (2 + 2)"), std::string::npos);
+  EXPECT_NE(html.find("ceiling: 96.9&#8239;% of the facade"), std::string::npos);
+  EXPECT_NE(html.find("share of the coverage ceiling"), std::string::npos);
   EXPECT_NE(html.find("stage 2</text>"), std::string::npos);  // stage boundary label
   EXPECT_NE(html.find("<a href=\"model.ply\">model.ply</a>"), std::string::npos);
+}
+
+TEST_F(MissionReport, ASummaryWithoutCurvesPlotsItsViewsCoverage) {
+  // An older summary.json: no ceiling, no curves; the chart draws this mission's views.
+  nlohmann::json s = nlohmann::json::parse(kSummary);
+  s["coverage"].erase("curve");
+  s["coverage"].erase("ceiling");
+  const auto r = write_mission_report(outdir, s.dump(), small_map());
+  ASSERT_TRUE(r.written);
+  const std::string html = read(r.path);
+  EXPECT_EQ(count(html, "<circle class=\"pt\""), 4u);
+  EXPECT_NE(html.find(">surface coverage</text>"), std::string::npos);
+  EXPECT_EQ(html.find("ceiling: "), std::string::npos);
 }
 
 TEST_F(MissionReport, EscapesEveryNameFromTheSummaryAndTheMap) {
