@@ -37,6 +37,7 @@ void register_commands(CLI::App& app, GlobalOptions& globals) {
   register_register_command(app, globals);
   register_model_command(app, globals);
   register_mission_command(app, globals);
+  register_evaluate_command(app, globals);
   register_localize_command(app, globals);
 }
 

@@ -6,6 +6,8 @@
 #include <functional>
 #include <string>
 
+#include "vantage/jobs/mission.hpp"
+
 namespace vantage::cli {
 
 /// Flags every command accepts (before or after the command name).
@@ -39,6 +41,10 @@ void register_align_command(CLI::App& app, const GlobalOptions& globals);
 void register_register_command(CLI::App& app, const GlobalOptions& globals);
 void register_model_command(CLI::App& app, const GlobalOptions& globals);
 void register_mission_command(CLI::App& app, const GlobalOptions& globals);
+void register_evaluate_command(CLI::App& app, const GlobalOptions& globals);
+/// The mission's settings shared by `mission` and `evaluate` (budgets, stage-2 stop rules,
+/// samples, scanner step, faults, the ceiling cache), cli/mission_command.cpp.
+void add_mission_settings(CLI::App* cmd, jobs::MissionRequest& request);
 void register_localize_command(CLI::App& app, const GlobalOptions& globals);
 /// `map crop` (cli/map_crop_command.cpp), added to the `map` group.
 void add_map_crop_command(CLI::App& map);

@@ -62,15 +62,7 @@ int run_mission_command(MissionArgs& a, const GlobalOptions& globals) {
 
 }  // namespace
 
-void register_mission_command(CLI::App& app, const GlobalOptions& globals) {
-  auto a = std::make_shared<MissionArgs>();
-  auto& q = a->req;
-  CLI::App* cmd = app.add_subcommand(
-      "mission", "Model a site autonomously: plan, drive, scan, register, integrate, next-best views");
-  cmd->add_option("SITE", q.site, "Site: a folder with site.geojson [+ scene.json], or a map file (.geojson, .osm; scene.json beside it is used)")->required();
-  cmd->add_option("-o,--output", q.out_dir, "Output folder (site.vantage, voxels.vdb, model.ply, cloud.ply, summary.json, report.html)")
-      ->required();
-  cmd->add_option("--seed", q.seed, "Random seed of the plan, the scene's noise and every choice")->capture_default_str();
+void add_mission_settings(CLI::App* cmd, jobs::MissionRequest& q) {
   cmd->add_option("--max-views", q.max_views, "Budget: views in both stages together (count; 0 = no limit)")
       ->check(CLI::NonNegativeNumber)->capture_default_str();
   cmd->add_option("--max-distance", q.max_distance, "Budget: distance driven (metres; 0 = no limit)")
@@ -98,15 +90,32 @@ void register_mission_command(CLI::App& app, const GlobalOptions& globals) {
          },
          "Angular step of the scanner in azimuth and elevation (degrees; default 0.2)")
       ->check(CLI::Range(0.01, 5.0));
-  cmd->add_flag("--resume", q.resume, "Continue the mission in the output folder from its last completed step");
   cmd->add_option("--inject", q.inject,
                   "Faults: scanner-fail=P, scanner-timeout=P (probabilities), gps-off=A:B[;C:D]|all (robot seconds), "
                   "block=N (unmapped obstacles on the first N legs of the tour); comma-separated");
-  cmd->add_flag("--compare-baseline", q.compare_baseline,
-                "Also measure stage 1 alone and the seed's method (random samples, greedy tour)");
   cmd->add_option("--cache-dir", q.cache_dir,
                   "Folder of the per-site cache of the facade coverage ceiling (default: $VANTAGE_CACHE_DIR, "
                   "$XDG_CACHE_HOME/vantage or ~/.cache/vantage)");
+}
+
+void register_mission_command(CLI::App& app, const GlobalOptions& globals) {
+  auto a = std::make_shared<MissionArgs>();
+  auto& q = a->req;
+  CLI::App* cmd = app.add_subcommand(
+      "mission", "Model a site autonomously: plan, drive, scan, register, integrate, next-best views");
+  cmd->add_option("SITE", q.site, "Site: a folder with site.geojson [+ scene.json], or a map file (.geojson, .osm; scene.json beside it is used)")->required();
+  cmd->add_option("-o,--output", q.out_dir, "Output folder (site.vantage, voxels.vdb, model.ply, cloud.ply, summary.json, report.html)")
+      ->required();
+  cmd->add_option("--seed", q.seed, "Random seed of the plan, the scene's noise and every choice")->capture_default_str();
+  add_mission_settings(cmd, q);
+  cmd->add_flag("--resume", q.resume, "Continue the mission in the output folder from its last completed step");
+  cmd->add_flag("--compare-baseline", q.compare_baseline,
+                "Also measure stage 1 alone and the seed's method (random samples, greedy tour)");
+  cmd->add_option("--method", q.method,
+                  "vantage (both stages), stage1 (stage 1 alone) or seed (the seed's method as written: uniform "
+                  "samples' greedy cover, no stage 2); the same robot, noise and registration")
+      ->check(CLI::IsMember({"vantage", "stage1", "seed"}))
+      ->capture_default_str();
   cmd->add_flag("--json", a->json, "Print summary.json on stdout");
   add_command(cmd, [a, &globals] { return run_mission_command(*a, globals); });
 }

@@ -6,6 +6,7 @@
 #include <cstdio>
 
 #include "localize_job_support.hpp"
+#include "raster_draw.hpp"
 #include "vantage/jobs/localize_coverage_job.hpp"
 
 namespace vantage::jobs {
@@ -27,49 +28,8 @@ std::uint32_t colour(double t) {
   return c;
 }
 
-// A 3 x 5 pixel font for the legend's labels: each glyph is five rows of three bits.
-const char* glyph(char ch) {
-  switch (ch) {
-    case '0': return "111101101101111";
-    case '1': return "010110010010111";
-    case '2': return "111001111100111";
-    case '3': return "111001111001111";
-    case '4': return "101101111001001";
-    case '5': return "111100111001111";
-    case '6': return "111100111101111";
-    case '7': return "111001001001001";
-    case '8': return "111101111101111";
-    case '9': return "111101111001111";
-    case '-': return "000000111000000";
-    case 'd': return "001001111101111";
-    case 'B': return "110101110101110";
-    case 'm': return "000000110111101";
-    case 'A': return "010101111101101";
-    case 'P': return "110101110100100";
-    case 's': return "000011100001110";
-    default: return "000000000000000";
-  }
-}
-
-void text(mapping::RgbImage& img, int x, int y, const std::string& s, int size, std::uint32_t c) {
-  for (char ch : s) {
-    const char* g = glyph(ch);
-    for (int r = 0; r < 5; ++r)
-      for (int col = 0; col < 3; ++col)
-        if (g[r * 3 + col] == '1')
-          for (int dy = 0; dy < size; ++dy)
-            for (int dx = 0; dx < size; ++dx) {
-              const int px = x + col * size + dx, py = y + r * size + dy;
-              if (px >= 0 && py >= 0 && px < img.width && py < img.height) img.put(px, py, c);
-            }
-    x += 4 * size;
-  }
-}
-
-void rect(mapping::RgbImage& img, int x0, int y0, int x1, int y1, std::uint32_t c) {
-  for (int y = std::max(0, y0); y < std::min(img.height, y1); ++y)
-    for (int x = std::max(0, x0); x < std::min(img.width, x1); ++x) img.put(x, y, c);
-}
+using raster::rect;
+using raster::text;
 
 }  // namespace
 

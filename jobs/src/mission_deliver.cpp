@@ -75,6 +75,8 @@ void deliver(Context& ctx) {
   json model;
   ctx.engine.execute([&] { model = mesh_and_cloud(ctx); });
   model["batch_registration"] = batch;
+  // Kept with the model: a finished mission read again (--resume) has no rebuilt models.
+  if (const auto t = ctx.model->coverage_at_truth()) model["coverage_true_poses"] = *t;
   ctx.state.add_time("model", seconds_since(t1));
   json baseline = nullptr;
   if (ctx.request.compare_baseline) {
@@ -150,12 +152,16 @@ json summary_json(const Context& ctx) {
         b["coverage_of_ceiling"] = of_ceiling(b["coverage"]);
         if (b.contains("coverage_true_poses")) b["coverage_true_poses_of_ceiling"] = of_ceiling(b["coverage_true_poses"]);
       }
-  // The curves: this mission, its stage 1, and the seed's method where it ran.
+  // The curves: this mission ("mission", whatever its method), its stage 1, and the
+  // seed's method of --compare-baseline where it ran.
   const json curve = coverage_curve(s.views, ceiling);
-  json stage1_curve = json::array();
-  for (const json& p : curve)
-    if (p.value("stage", 1) == 1) stage1_curve.push_back(p);
-  json curves = {{"vantage", curve}, {"stage1_only", stage1_curve}};
+  json curves = {{"mission", curve}};
+  if (ctx.request.method == "vantage") {
+    json stage1_curve = json::array();
+    for (const json& p : curve)
+      if (p.value("stage", 1) == 1) stage1_curve.push_back(p);
+    curves["stage1_only"] = stage1_curve;
+  }
   if (baseline.is_object() && baseline.contains("seed_method") && baseline["seed_method"].contains("curve")) {
     json seed = baseline["seed_method"]["curve"];
     for (json& p : seed) p["of_ceiling"] = of_ceiling(p.at("coverage"));
@@ -164,8 +170,9 @@ json summary_json(const Context& ctx) {
   }
   json to = json::object();
   for (const auto& [name, c] : curves.items()) to[name] = views_to(c, ceiling);
-  const json true_poses =
-      ctx.model->coverage_at_truth() ? json(*ctx.model->coverage_at_truth()) : json(nullptr);
+  json true_poses = ctx.model->coverage_at_truth() ? json(*ctx.model->coverage_at_truth()) : json(nullptr);
+  if (true_poses.is_null() && model.is_object() && model.contains("coverage_true_poses"))
+    true_poses = model["coverage_true_poses"];
   const json stage1 = s.stage1_coverage >= 0 ? json(s.stage1_coverage) : json(nullptr);
   double total = 0;
   for (const auto& [k, t] : s.times.items())
@@ -174,6 +181,7 @@ json summary_json(const Context& ctx) {
   times["total"] = total;
   return {{"site", ctx.request.site},
           {"seed", ctx.request.seed},
+          {"method", ctx.request.method},
           {"voxel_size", ctx.request.voxel_size},
           {"finished", s.phase == "done"},
           {"stop_reason", s.stop_reason},

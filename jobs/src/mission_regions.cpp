@@ -29,7 +29,9 @@ std::unique_ptr<RegionCheck> RegionCheck::open(Context& ctx) {
     req.site_path = ctx.request.site;
     req.out_path = db_path;
     req.seed = ctx.request.seed;
-    const LocalizeDbResult r = build_localization_db(ctx.engine, req, {.cancel = ctx.options.cancel});
+    RunOptions run;
+    run.cancel = ctx.options.cancel;
+    const LocalizeDbResult r = build_localization_db(ctx.engine, req, run);
     if (!r.ok) throw bad_input("the region references could not be collected", {.file = ctx.request.site});
   }
   auto impl = std::make_unique<Impl>();

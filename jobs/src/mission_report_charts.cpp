@@ -49,7 +49,7 @@ struct Label {
 }  // namespace
 
 std::string coverage_svg(const Json& summary, const std::vector<View>& views) {
-  const double W = 940, H = 330, L = 58, R = 230, T = 26, B = 46;
+  const double W = 940, H = 330, L = 58, R = 300, T = 26, B = 46;  // R: the labels
   const double pw = W - L - R, ph = H - T - B;
   const Json* coverage = field(summary, "coverage");
   Json derived;  // a summary written before the curves: this mission's from its views
@@ -60,7 +60,7 @@ std::string coverage_svg(const Json& summary, const std::vector<View>& views) {
     for (const View& v : views)
       if (const auto c = number(v.json, "coverage_after"); c && !v.skipped)
         pts.push_back({{"views", ++n}, {"stage", v.stage}, {"coverage", *c}});
-    derived = {{"vantage", pts}};
+    derived = {{"mission", pts}};
     curves = &derived;
   }
   const auto ceiling = number(coverage, "ceiling");
@@ -71,7 +71,9 @@ std::string coverage_svg(const Json& summary, const std::vector<View>& views) {
     return number(&p, "coverage");
   };
   struct Series { const char* key; const char* name; const char* colour; };
-  const Series series[] = {{"vantage", "Vantage", "#1a73e8"}, {"seed_method", "seed's method", "#9334e6"}};
+  const std::string method = text(&summary, "method");
+  const char* own = method == "seed" ? "seed's method" : method == "stage1" ? "stage 1 alone" : "Vantage";
+  const Series series[] = {{"mission", own, "#1a73e8"}, {"seed_method", "seed's method (true poses)", "#9334e6"}};
   double xmax = 1;
   for (const Series& c : series)
     if (const Json* pts = field(curves, c.key); pts && pts->is_array() && !pts->empty())

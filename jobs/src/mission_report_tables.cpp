@@ -144,7 +144,7 @@ std::string baseline_table(const Json& summary, const std::vector<View>& views) 
       "<th>Distance</th><th>Time</th></tr></thead>\n<tbody>\n";
   out += "<tr><td><b>this mission</b> (both stages)</td>" + td(std::to_string(scanned), "num") +
          td(pct(number(coverage, "surface")), "num") + td(pct(number(coverage, "of_ceiling")), "num") +
-         views_to("vantage") + td(fmt(number(&summary, "distance_m"), 1, "m"), "num") +
+         views_to("mission") + td(fmt(number(&summary, "distance_m"), 1, "m"), "num") +
          td(duration(number(field(summary, "time_s"), "total")), "num") + "</tr>\n";
   const struct { const char* key; const char* name; } rows[] = {
       {"stage1_only", "stage 1 alone"},

@@ -123,6 +123,8 @@ bool run_stage1(Context& ctx) {
   const auto t0 = std::chrono::steady_clock::now();
   step_graph(ctx, "", {});
   s.stage1_coverage = ctx.model->coverage();
+  if (s.stop_reason.empty() && ctx.request.method != "vantage")
+    s.stop_reason = "method " + ctx.request.method + ": no stage 2";
   s.phase = s.stop_reason.empty() ? "stage2" : "model";
   s.add_time("stage1", seconds_since(t0));
   save_checkpoint(ctx);
@@ -244,6 +246,8 @@ void MissionRequest::validate() const {
   if (!(stall_gain >= 0 && stall_gain <= 1)) throw bad_input("mission: --stall-gain must be in 0..100 points");
   if (samples < 10) throw bad_input("mission: --samples must be >= 10");
   if (!(speed > 0)) throw bad_input("mission: speed must be > 0 m/s");
+  if (method != "vantage" && method != "stage1" && method != "seed")
+    throw bad_input("mission: --method must be vantage, stage1 or seed, got '" + method + "'");
   scan.validate();
 }
 

@@ -103,6 +103,7 @@ std::string request_key(const MissionRequest& r) {
   k << "seed=" << r.seed << ";voxel=" << r.voxel_size << ";inject=" << r.inject
     << ";samples=" << r.samples << ";h_res=" << r.scan.h_resolution
     << ";v_res=" << r.scan.v_resolution << ";range=" << r.scan.max_range;
+  if (r.method != "vantage") k << ";method=" << r.method;  // older checkpoints name none
   return k.str();
 }
 
@@ -115,6 +116,10 @@ planning::InitialViewConfig stage1_view_config(const MissionRequest& request) {
   cfg.scanner.max_range = std::min(request.scan.max_range, kPlannerRange);
   cfg.scanner.min_range = request.scan.min_range;
   cfg.robot_radius = hw::SimConfig{}.drive_clearance();
+  if (request.method == "seed") {  // as written: the uniform samples' greedy cover
+    cfg.targeted_rounds = 0;
+    cfg.improve = false;
+  }
   return cfg;
 }
 

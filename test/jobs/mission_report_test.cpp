@@ -78,7 +78,7 @@ const char* kSummary = R"({
  "obstacles_added": [{"at": [85, 30], "radius": 1.5, "what": "vehicle '<van>'"}],
  "coverage": {"surface": 0.93, "stage1": 0.70, "patch_m": 0.25, "tolerance_m": 0.05, "ceiling": 0.96875,
               "of_ceiling": 0.96,
-              "curve": {"vantage": [{"views": 1, "stage": 1, "coverage": 0.40, "of_ceiling": 0.4129, "distance_m": 10},
+              "curve": {"mission": [{"views": 1, "stage": 1, "coverage": 0.40, "of_ceiling": 0.4129, "distance_m": 10},
                                     {"views": 2, "stage": 1, "coverage": 0.70, "of_ceiling": 0.7226, "distance_m": 90},
                                     {"views": 3, "stage": 2, "coverage": 0.85, "of_ceiling": 0.8774, "distance_m": 130},
                                     {"views": 4, "stage": 2, "coverage": 0.93, "of_ceiling": 0.96, "distance_m": 160.5}],
@@ -88,7 +88,7 @@ const char* kSummary = R"({
                                         {"views": 4, "coverage": 0.7, "of_ceiling": 0.7226, "distance_m": 150},
                                         {"views": 5, "coverage": 0.8, "of_ceiling": 0.8258, "distance_m": 200},
                                         {"views": 6, "coverage": 0.88, "of_ceiling": 0.9084, "distance_m": 300}]},
-              "views_to": {"vantage": {"90": 4, "95": 4, "98": null, "99": null},
+              "views_to": {"mission": {"90": 4, "95": 4, "98": null, "99": null},
                            "seed_method": {"90": 6, "95": null, "98": null, "99": null}}},
  "model": null,
  "distance_m": 160.5,
@@ -209,7 +209,7 @@ TEST_F(MissionReport, HasOneMarkerAndOneTableRowPerViewAndAnImagePerNbvStep) {
   EXPECT_EQ(count(html, "stroke=\"#d93025\" stroke-width=\"2.2\" stroke-dasharray=\"6 4\""), 1u);
   EXPECT_EQ(count(html, "<g class=\"obstacle\">"), 1u);
   EXPECT_EQ(count(html, "<circle class=\"pt\""), 10u);  // this mission's 4 views and the seed's 6
-  EXPECT_NE(html.find("seed's method 90.8&#8239;% &#183; 6 views"), std::string::npos);
+  EXPECT_NE(html.find("seed's method (true poses) 90.8&#8239;% &#183; 6 views"), std::string::npos);
   EXPECT_NE(html.find("Vantage 96.0&#8239;% &#183; 4 views (2 + 2)"), std::string::npos);
   EXPECT_NE(html.find("ceiling: 96.9&#8239;% of the facade"), std::string::npos);
   EXPECT_NE(html.find("share of the coverage ceiling"), std::string::npos);

@@ -62,6 +62,10 @@ struct MissionRequest {
   /// Where the facade coverage ceiling is cached per site; empty: $VANTAGE_CACHE_DIR,
   /// $XDG_CACHE_HOME/vantage or ~/.cache/vantage.
   std::string cache_dir;
+  /// "vantage": both stages; "stage1": stage 1 alone; "seed": the seed's method as
+  /// written (random samples only, no targeting or pruning) and no stage 2. The same
+  /// robot, noise, faults and registration in each: `vantage evaluate` compares them.
+  std::string method = "vantage";
   hw::ScanSettings scan = mission_scan_settings();
   std::function<void(const MissionProgress&)> on_progress;
 
