@@ -25,6 +25,9 @@ PlanViewsResult plan_views(Engine& engine, const PlanViewsRequest& request,
   const JobId read_job = graph.add("read map", ResourceClass::io, {}, [&](JobContext& ctx) {
     ctx.throw_if_cancelled();
     result.map = read_site_map(request.map_path, read);
+    // One geometry with the mission's: footprints closer than the robot's width are one
+    // block, their shared walls and the slivers between them no boundary to cover.
+    dissolve_footprints(result.map, 2 * request.planner.robot_radius);
   });
   const JobId plan_job =
       graph.add("plan views", ResourceClass::cpu, {read_job}, [&](JobContext& ctx) {

@@ -21,12 +21,17 @@ bool blocks(const MapFeature& f) {
   return f.kind == FeatureKind::building || f.kind == FeatureKind::obstacle;
 }
 
-BMulti buffered(const BMulti& shape, double distance) {
+BMulti buffered(const BMulti& shape, double distance, bool round = false) {
   namespace bs = bg::strategy::buffer;
   BMulti out;
-  // Mitred joins keep the corners of buildings square through the grow and the shrink.
-  bg::buffer(shape, out, bs::distance_symmetric<double>(distance), bs::side_straight(),
-             bs::join_miter(4.0), bs::end_flat(), bs::point_square());
+  // Mitred joins keep the corners of buildings square through the grow and the shrink;
+  // round ones are the fallback where Boost's mitres fail.
+  if (round)
+    bg::buffer(shape, out, bs::distance_symmetric<double>(distance), bs::side_straight(), bs::join_round(16),
+               bs::end_flat(), bs::point_square());
+  else
+    bg::buffer(shape, out, bs::distance_symmetric<double>(distance), bs::side_straight(), bs::join_miter(4.0),
+               bs::end_flat(), bs::point_square());
   return out;
 }
 
@@ -47,19 +52,36 @@ bool sound(const BMulti& shape, const std::vector<BPolygon>& members) {
 }
 
 /// The closing of a cluster's union; the plain union when the closing is not sound
-/// (Boost's buffer is not robust on every input); empty when neither is.
+/// (Boost's buffer is not robust on every input); empty when neither is. Where a union
+/// touches itself in a point (two houses meeting corner to corner round a yard), Boost
+/// calls it invalid: the union grown by a millimetre is tried then.
 BMulti closed_union(const std::vector<BPolygon>& members, double min_gap) {
+  constexpr double kWeld = 1e-3;  // metres
   std::vector<BMulti> parts;
   for (const BPolygon& p : members) parts.push_back(BMulti{p});
   const BMulti united = union_all(parts);
+  const BMulti welded = buffered(united, kWeld);
+  if (min_gap > 0) {
+    for (bool round : {false, true}) {
+      std::vector<BMulti> grown;
+      for (const BMulti& p : parts) grown.push_back(buffered(p, min_gap / 2, round));
+      const BMulti closed = buffered(union_all(std::move(grown)), -min_gap / 2, round);
+      // The closing must hold every member: the shrink can cut a mitre a hair short.
+      for (const BMulti* with : {&united, &welded}) {
+        BMulti with_members;
+        bg::union_(closed, *with, with_members);
+        if (sound(with_members, members) && with_members.size() <= united.size()) return with_members;
+      }
+    }
+  }
+  if (sound(united, members) && (min_gap <= 0 || united.size() == 1)) return united;
+  if (sound(welded, members) && (min_gap <= 0 || welded.size() == 1)) return welded;
+  // Last: the members grown by half the gap, united (a block a little fatter than its
+  // footprints, the same in the planner's map and the scene).
   if (min_gap > 0) {
     std::vector<BMulti> grown;
-    for (const BMulti& p : parts) grown.push_back(buffered(p, min_gap / 2));
-    const BMulti closed = buffered(union_all(std::move(grown)), -min_gap / 2);
-    // The closing must hold every member: the shrink can cut a mitre a hair short.
-    BMulti with_members;
-    bg::union_(closed, united, with_members);
-    if (sound(with_members, members)) return with_members;
+    for (const BMulti& p : parts) grown.push_back(buffered(p, min_gap / 2, true));
+    if (const BMulti dilated = union_all(std::move(grown)); sound(dilated, members)) return dilated;
   }
   return sound(united, members) ? united : BMulti{};
 }

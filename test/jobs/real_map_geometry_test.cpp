@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "test_support.hpp"
 #include "vantage/hw/simulator.hpp"
@@ -15,6 +16,7 @@
 #include "vantage/planning/roadmap.hpp"
 #include "vantage/planning/tour.hpp"
 #include "vantage/planning/view_planner.hpp"
+#include "vantage/storage/site_map_crop.hpp"
 #include "vantage/storage/site_map_io.hpp"
 
 namespace vantage {
@@ -80,10 +82,36 @@ std::string scene_conflict(const hw::Scene& scene, const Point2& p, double clear
   return {};
 }
 
+double segment_distance(const Point2& a, const Point2& b, const Point2& p) {
+  const Point2 d = b - a;
+  const double t = d.squaredNorm() > 0 ? std::clamp((p - a).dot(d) / d.squaredNorm(), 0.0, 1.0) : 0.0;
+  return (a + t * d - p).norm();
+}
+
+/// The least distance between the outlines of two footprints (0 when they cross).
+double ring_distance(const Ring2& r, const Ring2& q) {
+  double best = std::numeric_limits<double>::infinity();
+  for (int pass = 0; pass < 2; ++pass) {
+    const Ring2& a = pass ? q : r;
+    const Ring2& b = pass ? r : q;
+    for (std::size_t i = 0; i < a.size(); ++i)
+      for (const Point2& p : b) best = std::min(best, segment_distance(a[i], a[(i + 1) % a.size()], p));
+  }
+  return best;
+}
+
 /// The checks of one piece (the test's name says which extract).
 void check_piece(SiteMap map) {
   const hw::SimConfig robot;
   dissolve_footprints(map, robot.width());
+  // Every cluster dissolved: no two blocks touch (a union that touched itself in a point
+  // once left Porto's terraces as separate houses with shared walls). Blocks may stand
+  // nearer than the robot's width corner to corner, where the closing opens again.
+  const auto blockers = map.obstacles();
+  for (std::size_t i = 0; i < blockers.size(); ++i)
+    for (std::size_t j = i + 1; j < blockers.size(); ++j)
+      ASSERT_GT(ring_distance(blockers[i]->polygon.outer, blockers[j]->polygon.outer), 0.01)
+          << blockers[i]->id << " and " << blockers[j]->id << " were not dissolved (" << blockers[i]->parts.size() << " and " << blockers[j]->parts.size() << " parts, " << ring_distance(blockers[i]->polygon.outer, blockers[j]->polygon.outer) << " m apart)";
   if (map.obstacles().size() < 5) return;  // a piece of open land
   const hw::Scene scene(hw::build_scene_mesh(map, hw::SceneDescription{}));
 
@@ -185,6 +213,26 @@ TEST(DissolveFootprints, TouchingAndNearFootprintsBecomeOneBlockWithTheirParts) 
   ASSERT_EQ(map.warnings.size(), 1u);
   EXPECT_NE(map.warnings[0].find("3 footprints"), std::string::npos) << map.warnings[0];
   EXPECT_THROW(dissolve_footprints(map, -1), Error);
+}
+
+/// Porto's terraces round their yards: houses meeting corner to corner made a union that
+/// touches itself in a point, which Boost calls invalid; the houses then stayed apart, their
+/// shared walls boundary to cover (81.4 % stage-1 coverage from `plan-views`, now 100 %).
+TEST(DissolveFootprints, TerracesRoundAYardBecomeBlocksThatTouchNothing) {
+  const auto path = test::shared_data("osm/terraced-centre-porto.osm");
+  if (!std::filesystem::exists(path)) GTEST_SKIP() << "shared data missing: " << path;
+  test::TempDir dir;
+  const std::string crop = dir.file("porto.osm");
+  crop_site_map(path.string(), parse_crop_box("-8.6262,41.1501,-8.6228,41.1527"), crop);  // bench/real_sites.sh
+  SiteMap map = read_site_map(crop);
+  const std::size_t footprints = map.obstacles().size();
+  ASSERT_GT(dissolve_footprints(map, 1.0), 0u);
+  const auto blockers = map.obstacles();
+  EXPECT_LT(blockers.size(), footprints);
+  for (std::size_t i = 0; i < blockers.size(); ++i)
+    for (std::size_t j = i + 1; j < blockers.size(); ++j)
+      ASSERT_GT(ring_distance(blockers[i]->polygon.outer, blockers[j]->polygon.outer), 0.01)
+          << blockers[i]->id << " and " << blockers[j]->id << " still touch";
 }
 
 }  // namespace
