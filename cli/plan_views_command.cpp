@@ -30,7 +30,7 @@ struct PlanViewsArgs {
   double max_grazing_deg = 70, fov_deg = 360, heading_deg = 0;
   double overlap = 0, min_gain = planning::InitialViewConfig{}.min_gain;
   double robot_radius = planning::InitialViewConfig{}.robot_radius;
-  bool json = false;
+  bool json = false, all_free_space = false;
 };
 
 // A number in [lo, hi], or (lo, hi] when lo_open; the message names the unit.
@@ -63,6 +63,7 @@ int run_plan_views(const PlanViewsArgs& a, const GlobalOptions& globals) {
   c.overlap = a.overlap;
   c.min_gain = a.min_gain;
   c.robot_radius = a.robot_radius;
+  req.reachable_only = !a.all_free_space;
   req.views_path = a.output;
   req.svg_path = a.svg;
 
@@ -160,6 +161,9 @@ void register_plan_views_command(CLI::App& app, const GlobalOptions& globals) {
   cmd->add_option(
       "--svg", a->svg,
       "Write a figure of the map, views and covered boundary (SVG file; default: none)");
+  cmd->add_flag("--all-free-space", a->all_free_space,
+                "Place views anywhere in free space, closed courtyards included (default: only where the robot "
+                "can drive on the site's street network, the roadmap's main component)");
   cmd->add_flag("--json", a->json, "Print one JSON summary object on stdout");
   add_command(cmd, [a, &globals] { return run_plan_views(*a, globals); });
 }

@@ -9,6 +9,8 @@
 #include "vantage/engine/error.hpp"
 #include "vantage/storage/atomic_file.hpp"
 #include "vantage/planning/plan_output.hpp"
+#include "vantage/planning/planning_scene.hpp"
+#include "vantage/planning/roadmap.hpp"
 #include "vantage/storage/site_projection.hpp"
 
 namespace vantage::jobs {
@@ -35,7 +37,17 @@ PlanViewsResult plan_views(Engine& engine, const PlanViewsRequest& request,
         hooks.cancelled = [&ctx] { return ctx.cancelled(); };
         hooks.add_done = [&ctx](std::uint64_t n) { ctx.add_done(n); };
         hooks.set_total = [&ctx](std::uint64_t n) { ctx.set_total(n); };
-        result.plan = planning::plan_initial_views(result.map, request.planner, hooks);
+        if (!request.reachable_only) {
+          result.plan = planning::plan_initial_views(result.map, request.planner, hooks);
+          return;
+        }
+        const planning::Roadmap roadmap = planning::Roadmap::build(result.map, {.robot_radius = request.planner.robot_radius});
+        const std::uint32_t component = roadmap.main_component();
+        const planning::PlanningScene scene(
+            result.map, request.planner.robot_radius, request.planner.scanner.max_range, [&](const Point2& p) {
+              return component == planning::Roadmap::kNoVertex || roadmap.reaches(p, component);
+            });
+        result.plan = planning::plan_initial_views(scene, request.planner, hooks);
       });
   if (!request.views_path.empty() || !request.svg_path.empty()) {
     graph.add("write views", ResourceClass::io, {plan_job}, [&](JobContext& ctx) {

@@ -104,6 +104,41 @@ TEST(PlanViewsCli, LonLatMapGetsLonLatViews) {
   }
 }
 
+TEST(PlanViewsCli, AClosedCourtyardIsUnreachableUnlessEveryFreeSpaceIsAsked) {
+  // A 100 m x 100 m site with a 40 m x 40 m block round a 16 m x 16 m courtyard: the robot
+  // on the streets cannot enter it, so its 64 m of walls are unreachable, not uncovered.
+  TempDir dir;
+  const std::string map = dir.file("courtyard.geojson"), views = dir.file("views.geojson");
+  write_text(map, R"({"type":"FeatureCollection","features":[
+    {"type":"Feature","properties":{"kind":"site"},"geometry":{"type":"Polygon","coordinates":[[[0,0],[100,0],[100,100],[0,100],[0,0]]]}},
+    {"type":"Feature","properties":{"kind":"building","id":"block"},"geometry":{"type":"Polygon","coordinates":[
+      [[30,30],[70,30],[70,70],[30,70],[30,30]],[[42,42],[42,58],[58,58],[58,42],[42,42]]]}}]})");
+  const CommandResult r = run_vantage("plan-views '" + map + "' --samples 400 --max-range 60 --json -o '" + views + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_NEAR(j["boundary_length_m"].get<double>(), 160 + 64 + 400, 1e-6);  // block, courtyard, site
+  EXPECT_GE(j["unreachable_length_m"].get<double>(), 64 - 1e-6);
+  EXPECT_GT(j["reachable_coverage"].get<double>(), 0.99);
+  const nlohmann::json street = nlohmann::json::parse(slurp(views));
+  ASSERT_FALSE(street["features"].empty());
+  for (const auto& f : street["features"]) {
+    const double x = f["geometry"]["coordinates"][0], y = f["geometry"]["coordinates"][1];
+    EXPECT_FALSE(x > 42 && x < 58 && y > 42 && y < 58) << "a view in the courtyard: " << x << ", " << y;
+  }
+  // Asked to, the planner puts a view in the courtyard and covers its walls too.
+  const CommandResult all =
+      run_vantage("plan-views '" + map + "' --samples 400 --max-range 60 --all-free-space --json -o '" + views + "'");
+  ASSERT_EQ(all.exit_code, 0) << all.err;
+  EXPECT_LT(nlohmann::json::parse(all.out)["unreachable_length_m"].get<double>(), 1.0);
+  bool inside = false;
+  const nlohmann::json anywhere = nlohmann::json::parse(slurp(views));
+  for (const auto& f : anywhere["features"]) {
+    const double x = f["geometry"]["coordinates"][0], y = f["geometry"]["coordinates"][1];
+    inside = inside || (x > 42 && x < 58 && y > 42 && y < 58);
+  }
+  EXPECT_TRUE(inside);
+}
+
 TEST(PlanViewsCli, BadInputExitsTwoAndWritesNothing) {
   TempDir dir;
   const std::string views = dir.file("views.geojson");

@@ -19,6 +19,10 @@ struct PlanViewsRequest {
   SiteMapReadOptions read;
   bool site_margin_from_range = true;
   planning::InitialViewConfig planner;
+  /// Views only where a robot can drive on the site's street network (the roadmap's main
+  /// component at the robot radius, as the mission does), and boundary only they can see
+  /// counted as reachable; false: anywhere in free space (closed courtyards included).
+  bool reachable_only = true;
   std::string views_path;  ///< views.geojson to write; empty: none
   std::string svg_path;    ///< SVG figure to write; empty: none
 };
