@@ -1,5 +1,5 @@
 // The bundled example site (examples/quad) runs through the main job's commands:
-// the map loads, stage 1 covers every facade, the tour drives to every reachable view,
+// the map loads, stage 1 covers every facade the streets see, the tour drives to every view,
 // and the simulator builds and scans its scene.
 #include <nlohmann/json.hpp>
 
@@ -20,15 +20,18 @@ TEST(ExampleSite, QuadPlansAFullCoverAndATourOfItsReachableViews) {
                              "' --json");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto plan = nlohmann::json::parse(r.out);
-  EXPECT_EQ(plan["coverage"], 1.0);
+  // Everything the streets see is covered; the walls of hall b-7's closed courtyard are
+  // what no reachable position sees.
+  EXPECT_EQ(plan["reachable_coverage"], 1.0);
+  EXPECT_GT(plan["coverage"], 0.98);
+  EXPECT_GT(plan["unreachable_length_m"], 0.0);
   EXPECT_GT(plan["views"], 10);
   r = test::run_vantage("tour '" + kQuad + "/site.geojson' '" + views + "' --json");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto tour = nlohmann::json::parse(r.out);
-  // Only views inside the closed courtyard of hall b-7 cannot be driven to.
-  EXPECT_EQ(tour["views"].get<int>() + static_cast<int>(tour["skipped_views"].size()),
-            plan["views"].get<int>());
-  EXPECT_LE(tour["skipped_views"].size(), 2u);
+  // Every view is where the robot can drive.
+  EXPECT_EQ(tour["views"].get<int>(), plan["views"].get<int>());
+  EXPECT_EQ(tour["skipped_views"].size(), 0u);
   EXPECT_GT(tour["length_m"], 500.0);
 }
 
