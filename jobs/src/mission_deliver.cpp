@@ -114,6 +114,8 @@ json summary_json(const Context& ctx) {
   int s1 = 0, s1_scanned = 0, s1_skipped = 0, s2 = 0;
   double d1 = 0, d2 = 0;
   std::vector<hw::PoseError> errors;
+  constexpr const char* kAxes[3] = {"dx_m", "dy_m", "dz_m"};
+  std::vector<double> axis_errors[3];  // |registered - true| per axis, for the height target
   for (const auto& v : s.views) {
     views.push_back(view_json(v));
     if (v.index < 0) continue;
@@ -123,6 +125,8 @@ json summary_json(const Context& ctx) {
     // null, or NaN (a pose that was not finite): no error to count
     const double t = number_in(v.pose_error, "translation_m"), r = number_in(v.pose_error, "rotation_deg");
     if (std::isfinite(t) && std::isfinite(r)) errors.push_back({t, r * M_PI / 180});
+    for (int k = 0; k < 3; ++k)
+      if (const double d = number_in(v.pose_error, kAxes[k]); std::isfinite(d)) axis_errors[k].push_back(std::abs(d));
   }
   int regions_checked = 0, regions_correct = 0;
   for (const auto& v : s.views) {
@@ -210,7 +214,10 @@ json summary_json(const Context& ctx) {
           {"pose_errors",
            {{"scans", e.count}, {"mean_translation_m", e.mean_translation},
             {"p95_translation_m", e.p95_translation}, {"max_translation_m", e.max_translation},
-            {"mean_rotation_deg", e.mean_rotation * 180 / M_PI}}},
+            {"mean_rotation_deg", e.mean_rotation * 180 / M_PI},
+            {"p95_abs_m", {{"x", hw::nearest_rank_percentile(axis_errors[0], 0.95)},
+                           {"y", hw::nearest_rank_percentile(axis_errors[1], 0.95)},
+                           {"z", hw::nearest_rank_percentile(axis_errors[2], 0.95)}}}}},
           {"regions",
            {{"checked", regions_checked}, {"correct", regions_correct},
             {"accuracy", regions_checked ? json(static_cast<double>(regions_correct) / regions_checked) : json(nullptr)},

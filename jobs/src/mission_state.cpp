@@ -96,7 +96,9 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
 
 json pose_error_json(const Pose& truth, const Pose& estimate) {
   const hw::PoseError e = hw::pose_error(truth, estimate);
-  return {{"translation_m", e.translation}, {"rotation_deg", e.rotation_deg()}};
+  const Eigen::Vector3d d = estimate.translation() - truth.translation();
+  return {{"translation_m", e.translation}, {"rotation_deg", e.rotation_deg()},
+          {"dx_m", d.x()}, {"dy_m", d.y()}, {"dz_m", d.z()}};
 }
 
 json obstacle_json(const AddedObstacle& o) {

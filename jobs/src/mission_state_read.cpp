@@ -156,8 +156,8 @@ ViewRecord view_from(const CV& j) {
   v.points = j["points"].count();
   v.region = member(j, "region", {"probability"});
   v.registration = member(j, "registration", {"rmse", "inlier_fraction"});
-  v.pose_error = member(j, "pose_error", {"translation_m", "rotation_deg"});
-  v.pose_error_initial = member(j, "pose_error_initial", {"translation_m", "rotation_deg"});
+  v.pose_error = member(j, "pose_error", {"translation_m", "rotation_deg", "dx_m", "dy_m", "dz_m"});
+  v.pose_error_initial = member(j, "pose_error_initial", {"translation_m", "rotation_deg", "dx_m", "dy_m", "dz_m"});
   v.coverage_after = j["coverage_after"].number();
   v.nbv = member(j, "nbv", {"gain", "score", "frontier", "candidates", "time_s"});
   v.map_match = member(j, "map_match", {"rmse_m"});

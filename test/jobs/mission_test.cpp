@@ -68,6 +68,12 @@ TEST(Mission, RunsBothStagesAndDeliversEveryOutput) {
   // Registered poses are close to the truth (metres, degrees).
   EXPECT_LT(s.at("pose_errors").at("mean_translation_m").get<double>(), 0.1);
   EXPECT_LT(s.at("pose_errors").at("mean_rotation_deg").get<double>(), 0.5);
+  // Per axis too (issue 15's height target is on each axis).
+  for (const char* axis : {"x", "y", "z"}) {
+    const double p95 = s.at("pose_errors").at("p95_abs_m").at(axis).get<double>();
+    EXPECT_GE(p95, 0.0) << axis;
+    EXPECT_LE(p95, s.at("pose_errors").at("max_translation_m").get<double>() + 1e-12) << axis;
+  }
   // Every scanned view asked which region it is in (images + WiFi, at 15 h against
   // noon references) and mostly got it right.
   for (const auto& v : s.at("views"))
