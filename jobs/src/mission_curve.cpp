@@ -17,12 +17,16 @@ json point(int views, int stage, double coverage, double distance, double ceilin
 
 json coverage_curve(const std::vector<ViewRecord>& views, double ceiling) {
   json out = json::array();
-  double distance = 0;
+  double distance = 0, before = 0;
   int n = 0;
   for (const ViewRecord& v : views) {
     distance += v.distance_m;
     if (v.status != "scanned") continue;
-    out.push_back(point(++n, v.stage, v.coverage_after, distance, ceiling));
+    json p = point(++n, v.stage, v.coverage_after, distance, ceiling);
+    p["added"] = v.coverage_after - before;
+    before = v.coverage_after;
+    if (v.nbv.is_object() && v.nbv.contains("gain")) p["predicted_gain"] = v.nbv["gain"];
+    out.push_back(p);
   }
   return out;
 }

@@ -11,8 +11,9 @@
 namespace vantage::jobs::mission {
 
 /// One point per scanned view, in the order taken: {"views", "stage", "coverage",
-/// "of_ceiling" (null without a ceiling), "distance_m"}. Distance counts every leg driven,
-/// also to views that were then skipped.
+/// "of_ceiling" (null without a ceiling), "distance_m", "added" (coverage this view added),
+/// and for a next-best view "predicted_gain" (the frontier voxels it was chosen for)}.
+/// Distance counts every leg driven, also to views that were then skipped.
 nlohmann::json coverage_curve(const std::vector<ViewRecord>& views, double ceiling);
 
 /// The same point layout for a sequence of coverages and cumulative distances.

@@ -34,10 +34,17 @@ std::string nbv_grid(const std::vector<View>& views, const fs::path& outdir, con
                      MissionReportResult& result) {
   std::string out;
   int step = 0;
+  std::optional<double> before;  // coverage after the view scanned before this one
   for (const View& v : views) {
+    const auto after = v.skipped ? std::nullopt : number(v.json, "coverage_after");
+    const std::optional<double> prior = before;
+    if (after) before = after;
     const Json* nbv = field(v.json, "nbv");
     if (!nbv || !nbv->is_object()) continue;
     ++step;
+    // What the view was chosen for against what it added (issue 15: every view adds).
+    const std::string added =
+        after && prior ? " &#183; added " + fixed(100 * (*after - *prior), 2) + " points" : std::string();
     out += "<figure class=\"nbv\">";
     const std::string fig = text(nbv, "figure");
     std::error_code ec;
@@ -53,7 +60,7 @@ std::string nbv_grid(const std::vector<View>& views, const fs::path& outdir, con
       if (!fig.empty()) result.warnings.push_back("next-best-view figure not found: " + file.string());
     }
     out += "<figcaption><b>Step " + std::to_string(step) + "</b> &#183; view " + view_ref(v.number) +
-           "<br />gain " + fmt(number(nbv, "gain"), 0) + " &#183; score " + fmt(number(nbv, "score"), 1) +
+           "<br />gain " + fmt(number(nbv, "gain"), 0) + added + " &#183; score " + fmt(number(nbv, "score"), 1) +
            "<br />frontier " + fmt(number(nbv, "frontier"), 0) + "<br /><span class=\"muted\">" +
            fmt(number(nbv, "candidates"), 0) + " candidates &#183; " + duration(number(nbv, "time_s")) +
            "</span></figcaption></figure>\n";

@@ -198,7 +198,7 @@ TEST_F(MissionReport, HasOneMarkerAndOneTableRowPerViewAndAnImagePerNbvStep) {
   EXPECT_EQ(count(html, "<img "), 2u);
   EXPECT_NE(html.find("<img src=\"nbv/step-01.png\""), std::string::npos);
   EXPECT_NE(html.find("<img src=\"nbv/step%2002.png\""), std::string::npos);  // percent-encoded space
-  EXPECT_NE(html.find("gain 1,200 &#183; score 1,300.5<br />frontier 5,400"), std::string::npos);
+  EXPECT_NE(html.find("gain 1,200 &#183; added 15.00 points &#183; score 1,300.5<br />frontier 5,400"), std::string::npos);
   const std::size_t table = html.find("<table class=\"reg\">");
   ASSERT_NE(table, std::string::npos);
   const std::string body = html.substr(table, html.find("</table>", table) - table);
