@@ -8,6 +8,7 @@
 
 #include "vantage/engine/error.hpp"
 #include "vantage/hw/site_scene.hpp"
+#include "vantage/storage/json_limits.hpp"
 #include "vantage/storage/site_map_io.hpp"
 
 namespace vantage::hw {
@@ -54,8 +55,19 @@ struct Reader {
     }
     return out;
   }
+  // Positions, metres in the map's local frame: bounded as map vertices are
+  // (kMaxLocalCoordinate), for the grids built over the scene.
+  std::vector<double> position(const json& j, const char* key, std::size_t n, const std::string& where,
+                               bool required) const {
+    auto v = numbers(j, key, n, where, required);
+    for (double x : v)
+      if (std::abs(x) > kMaxLocalCoordinate)
+        fail(where, std::string("'") + key + "' holds " + std::to_string(x) +
+                        ", beyond the bound of local coordinates (1e7 m)");
+    return v;
+  }
   Point2 point(const json& j, const char* key, const std::string& where) const {
-    const auto v = numbers(j, key, 2, where, true);
+    const auto v = position(j, key, 2, where, true);
     return {v[0], v[1]};
   }
   std::string id(const json& j, const std::string& fallback, const std::string& where) const {
@@ -79,6 +91,7 @@ std::string entry(const char* list, std::size_t i) {
 
 SceneDescription parse_scene_description(const std::string& text, const std::string& source) {
   Reader r{source};
+  check_json_depth(text, source);
   json root;
   try {
     root = json::parse(text);
@@ -168,7 +181,7 @@ SceneDescription parse_scene_description(const std::string& text, const std::str
     if (!meshes[i].contains("file") || !meshes[i].at("file").is_string()) r.fail(w, "missing 'file'");
     const std::filesystem::path f = meshes[i].at("file").get<std::string>();
     m.file = f.is_absolute() ? f.string() : (base / f).string();
-    if (auto o = r.numbers(meshes[i], "offset", 3, w, false); !o.empty()) m.offset = {o[0], o[1], o[2]};
+    if (auto o = r.position(meshes[i], "offset", 3, w, false); !o.empty()) m.offset = {o[0], o[1], o[2]};
     m.scale = r.number(meshes[i], "scale", 1, w, 1e-6, 1e6);
     m.heading = r.number(meshes[i], "heading", 0, w) * kDeg;
     d.meshes.push_back(m);
@@ -178,7 +191,7 @@ SceneDescription parse_scene_description(const std::string& text, const std::str
     const std::string w = entry("access_points", i);
     AccessPoint a;
     a.id = r.id(aps[i], "ap-" + std::to_string(i), w);
-    const auto p = r.numbers(aps[i], "at", 3, w, true);
+    const auto p = r.position(aps[i], "at", 3, w, true);
     a.position = {p[0], p[1], p[2]};
     a.power_dbm = r.number(aps[i], "power", a.power_dbm, w, -100, 30);
     d.access_points.push_back(a);

@@ -2,8 +2,10 @@
 // the ground truth.
 #include <unistd.h>
 
+#include <charconv>
 #include <cstdio>
 #include <filesystem>
+#include <limits>
 #include <fstream>
 #include <sstream>
 
@@ -45,12 +47,19 @@ void read_obj(const std::string& path, std::istream& in, std::vector<Eigen::Vect
       std::vector<int> ids;
       std::string tok;
       while (s >> tok) {
-        try {
-          const int i = std::stoi(tok.substr(0, tok.find('/')));
-          ids.push_back(i < 0 ? static_cast<int>(vs.size()) + i : i - 1);
-        } catch (const std::exception&) {
+        // The index is the whole of `tok` up to the first '/': std::stoi would read
+        // "1e3" as 1 and "12x" as 12.
+        const std::string_view index(tok.data(), std::min(tok.size(), tok.find('/')));
+        long long i = 0;
+        const auto [end, ec] = std::from_chars(index.data(), index.data() + index.size(), i);
+        if (index.empty() || ec != std::errc() || end != index.data() + index.size())
           throw bad_input("malformed face index '" + tok + "'", {.file = path, .line = lineno});
-        }
+        const long long resolved = i < 0 ? static_cast<long long>(vs.size()) + i : i - 1;
+        if (i == 0 || resolved < 0 || resolved > std::numeric_limits<int>::max())
+          throw bad_input("face index " + std::string(index) + " names no vertex (" +
+                              std::to_string(vs.size()) + " so far; OBJ counts from 1)",
+                          {.file = path, .line = lineno});
+        ids.push_back(static_cast<int>(resolved));
       }
       if (ids.size() < 3) throw bad_input("a face needs 3 vertices", {.file = path, .line = lineno});
       for (std::size_t k = 1; k + 1 < ids.size(); ++k) ts.emplace_back(ids[0], ids[k], ids[k + 1]);
@@ -76,8 +85,12 @@ void read_ply_ascii(const std::string& path, std::istream& in, std::vector<Eigen
       s >> f;
       ascii = f == "ascii";
     } else if (tag == "element") {
+      std::string count;
       std::size_t n = 0;
-      s >> current >> n;
+      s >> current >> count;
+      const auto [end, ec] = std::from_chars(count.data(), count.data() + count.size(), n);
+      if (count.empty() || ec != std::errc() || end != count.data() + count.size())
+        throw bad_input("bad element count '" + count + "' (a whole number)", {.file = path, .line = lineno});
       if (current == "vertex") nv = n;
       if (current == "face") nf = n;
     } else if (tag == "property" && current == "vertex") {
@@ -101,9 +114,11 @@ void read_ply_ascii(const std::string& path, std::istream& in, std::vector<Eigen
     std::istringstream s(line);
     int n = 0;
     s >> n;
-    std::vector<int> ids(std::max(n, 0));
-    for (int& id : ids) s >> id;
-    if (n < 3 || !s) throw bad_input("malformed face", {.file = path, .line = lineno});
+    // The indices are read from the line, not allocated from its count: a count of
+    // 2^31 - 1 on a short line is a malformed face, not 8 GB.
+    std::vector<int> ids;
+    for (int id = 0; n >= 3 && static_cast<int>(ids.size()) < n && s >> id;) ids.push_back(id);
+    if (n < 3 || static_cast<int>(ids.size()) != n) throw bad_input("malformed face", {.file = path, .line = lineno});
     for (int k = 1; k + 1 < n; ++k) ts.emplace_back(ids[0], ids[k], ids[k + 1]);
   }
 }

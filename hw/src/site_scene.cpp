@@ -6,6 +6,7 @@
 #include "vantage/engine/error.hpp"
 #include "vantage/hw/site_scene.hpp"
 #include "vantage/storage/polygon2.hpp"
+#include "vantage/storage/site_map_io.hpp"
 
 namespace vantage::hw {
 
@@ -241,7 +242,12 @@ SceneMesh build_scene_mesh(const SiteMap& map, const SceneDescription& d) {
     const double c = std::cos(m.heading), s = std::sin(m.heading);
     for (const Eigen::Vector3f& v : vs) {
       const Eigen::Vector3d p = v.cast<double>() * m.scale;
-      mesh.add_vertex(m.offset + Eigen::Vector3d(c * p.x() - s * p.y(), s * p.x() + c * p.y(), p.z()));
+      const Eigen::Vector3d at = m.offset + Eigen::Vector3d(c * p.x() - s * p.y(), s * p.x() + c * p.y(), p.z());
+      if (!at.allFinite() || at.cwiseAbs().maxCoeff() > kMaxLocalCoordinate)
+        throw bad_input("mesh '" + m.id + "': vertex " + std::to_string(&v - vs.data()) +
+                            " lands beyond the bound of local coordinates (1e7 m) or is not finite",
+                        {.file = m.file});
+      mesh.add_vertex(at);
     }
     for (const Eigen::Vector3i& t : ts) {
       mesh.add_triangle(first + t[0], first + t[1], first + t[2], obj);

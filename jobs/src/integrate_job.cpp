@@ -1,5 +1,6 @@
 #include "vantage/jobs/integrate_job.hpp"
 
+#include <charconv>
 #include <filesystem>
 #include <set>
 #include <sstream>
@@ -11,12 +12,20 @@ namespace vantage::jobs {
 
 namespace {
 
-std::set<std::int64_t> parse_ids(const std::string& text) {
+// The grid's "integrated_scans" metadata: a .vdb file is outside bytes, so a damaged
+// list is a BadInput naming the file and the key (std::stoll threw invalid_argument).
+std::set<std::int64_t> parse_ids(const std::string& text, const std::string& grid_path) {
   std::set<std::int64_t> ids;
   std::stringstream ss(text);
   std::string item;
-  while (std::getline(ss, item, ','))
-    if (!item.empty()) ids.insert(std::stoll(item));
+  while (std::getline(ss, item, ',')) {
+    std::int64_t id = 0;
+    const auto [end, ec] = std::from_chars(item.data(), item.data() + item.size(), id);
+    if (item.empty() || ec != std::errc() || end != item.data() + item.size() || id < 1)
+      throw bad_input("damaged grid metadata 'integrated_scans': '" + item + "' is not a scan id",
+                      {.file = grid_path});
+    ids.insert(id);
+  }
   return ids;
 }
 
@@ -44,7 +53,7 @@ std::vector<std::int64_t> integrate_store(mapping::VoxelGrid& grid, const std::s
                                           const mapping::IntegrateConfig& config, JobContext* ctx,
                                           std::uint64_t* points) {
   const ScanStore store(store_path, {.read_only = true});
-  std::set<std::int64_t> done = parse_ids(grid.meta("integrated_scans"));
+  std::set<std::int64_t> done = parse_ids(grid.meta("integrated_scans"), "the voxel grid");
   std::vector<ScanInfo> pending;
   std::uint64_t total = 0;
   for (const ScanInfo& s : store.scans())
@@ -90,6 +99,7 @@ IntegrateResult integrate(Engine& engine, const IntegrateRequest& request, const
   const JobId load = graph.add("load grid", ResourceClass::io, {}, [&](JobContext&) {
     if (!std::filesystem::exists(request.grid_path)) return;
     *grid = mapping::VoxelGrid::load(request.grid_path);
+    parse_ids(grid->meta("integrated_scans"), request.grid_path);
     if (grid->voxel_size() != request.voxel_size)
       throw bad_input("the grid has voxel size " + std::to_string(grid->voxel_size()) + " m, not the requested " +
                           std::to_string(request.voxel_size) + " m",

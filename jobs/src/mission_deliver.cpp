@@ -125,8 +125,9 @@ json summary_json(const Context& ctx) {
   const hw::PoseErrorStats e = hw::summarize_pose_errors(errors);
   const auto& cov = ctx.model->facade_coverage();
   json model = nullptr, baseline = nullptr;
-  if (const auto m = ctx.store->checkpoint("mission_model")) model = json::parse(*m);
-  if (const auto b = ctx.store->checkpoint("mission_baseline")) baseline = json::parse(*b);
+  if (const auto m = ctx.store->checkpoint("mission_model")) model = checkpoint_json(*m, ctx.paths.store, "mission_model");
+  if (const auto b = ctx.store->checkpoint("mission_baseline"))
+    baseline = checkpoint_json(*b, ctx.paths.store, "mission_baseline");
   double total = 0;
   for (const auto& [k, t] : s.times.items())
     if (t.is_number()) total += t.get<double>();

@@ -216,13 +216,7 @@ void set_up(Context& ctx) {
     ctx.store = std::make_unique<ScanStore>(ctx.paths.store);
     const auto saved = ctx.store->checkpoint(kCheckpointKey);
     if (!saved) throw bad_input("the store holds no mission checkpoint", {.file = ctx.paths.store});
-    nlohmann::json j;
-    try {
-      j = nlohmann::json::parse(*saved);
-    } catch (const nlohmann::json::exception& e) {
-      throw bad_input(std::string("the mission checkpoint is not JSON: ") + e.what(), {.file = ctx.paths.store});
-    }
-    ctx.state = state_from_json(j);
+    ctx.state = state_from_text(*saved, ctx.paths.store);
     if (ctx.state.request_key != request_key(req)) {
       throw bad_input("the mission here was started with other settings (" + ctx.state.request_key +
                           "); resume it with the same --seed, --voxel and --inject",

@@ -113,6 +113,12 @@ nlohmann::json to_json(const MissionState& state);
 /// another version (the message names it), a missing key or a wrong type (the message
 /// names its path, e.g. "views[3].target").
 MissionState state_from_json(const nlohmann::json& j);
+/// The checkpoint's stored text to a state: depth-limited JSON (json_limits.hpp), then
+/// state_from_json(); BadInput naming the store otherwise.
+MissionState state_from_text(const std::string& text, const std::string& store_path);
+/// A JSON checkpoint other than the state ("mission_model", ...), parsed the same way;
+/// BadInput naming the store and the key.
+nlohmann::json checkpoint_json(const std::string& text, const std::string& store_path, const std::string& key);
 
 /// The number `key` of a JSON member of the state (a view's pose_error, registration,
 /// ...), NaN when `j` is not an object, or the member is missing, null or not a number:

@@ -7,6 +7,8 @@
 
 #include "mission_state.hpp"
 #include "vantage/engine/error.hpp"
+#include "vantage/jobs/mission.hpp"
+#include "vantage/storage/json_limits.hpp"
 
 namespace vantage::jobs::mission {
 
@@ -160,7 +162,9 @@ ViewRecord view_from(const CV& j) {
   v.pose_error_initial = member(j, "pose_error_initial", {"translation_m", "rotation_deg"});
   v.coverage_after = j["coverage_after"].number();
   v.nbv = member(j, "nbv", {"gain", "score", "frontier", "candidates", "time_s"});
-  v.map_match = member(j, "map_match", {"rmse_m"});
+  v.map_match = member(j, "map_match", {"rmse_m", "inliers", "returns"});
+  for (const char* flag : {"strong", "accepted"})  // read by json::value(), which throws on a wrong type
+    if (v.map_match.is_object() && v.map_match.contains(flag)) v.map_match[flag] = j["map_match"][flag].boolean();
   return v;
 }
 
@@ -253,4 +257,33 @@ MissionState state_from_json(const json& root) {
   return s;
 }
 
+json checkpoint_json(const std::string& text, const std::string& store_path, const std::string& key) {
+  try {
+    check_json_depth(text, store_path);
+    return json::parse(text);
+  } catch (const json::exception& e) {
+    throw bad_input("the checkpoint '" + key + "' is not JSON: " + e.what(), {.file = store_path});
+  } catch (const Error& e) {
+    throw bad_input("the checkpoint '" + key + "' is damaged: " + e.detail(), e.where());
+  }
+}
+
+MissionState state_from_text(const std::string& text, const std::string& store_path) {
+  const json j = checkpoint_json(text, store_path, kCheckpointKey);
+  try {
+    return state_from_json(j);
+  } catch (const Error& e) {
+    if (e.kind() != ErrorKind::BadInput || !e.where().file.empty()) throw;
+    throw bad_input(e.detail(), {.file = store_path});
+  }
+}
+
 }  // namespace vantage::jobs::mission
+
+namespace vantage::jobs {
+
+void check_mission_checkpoint(const std::string& text, const std::string& store_path) {
+  mission::state_from_text(text, store_path);
+}
+
+}  // namespace vantage::jobs

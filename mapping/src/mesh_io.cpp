@@ -1,6 +1,7 @@
 // Mesh area and the binary little-endian PLY format of mesh.hpp.
 #include <Eigen/Geometry>
 #include <bit>
+#include <charconv>
 #include <cstdint>
 #include <cstring>
 #include <fstream>
@@ -61,12 +62,25 @@ void write_mesh_ply(const std::string& path, const Mesh& mesh) {
   });
 }
 
+namespace {
+
+// A count in a header: a whole decimal number (">> size_t" would read "-1" as 2^64 - 1
+// and "1e3" as 1).
+bool parse_count(const std::string& text, std::size_t& n) {
+  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), n);
+  return !text.empty() && ec == std::errc() && end == text.data() + text.size();
+}
+
+}  // namespace
+
 Mesh read_mesh_ply(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw bad_input("cannot open the mesh file", {.file = path});
   std::string line;
   std::size_t nv = 0, nf = 0;
-  bool binary_le = false;
+  bool binary_le = false, ended = false;
+  std::string element;
+  std::vector<std::string> props[2];  // the vertex and face property lines, as written
   std::int64_t line_no = 0;
   auto fail = [&](const std::string& what) { return bad_input(what, {.file = path, .line = line_no}); };
   while (std::getline(in, line)) {
@@ -80,15 +94,42 @@ Mesh read_mesh_ply(const std::string& path) {
       ls >> f;
       binary_le = f == "binary_little_endian";
     } else if (word == "element") {
-      std::string name;
+      std::string count, extra;
+      ls >> element >> count;
       std::size_t n = 0;
-      ls >> name >> n;
-      (name == "vertex" ? nv : nf) = n;
+      if (!parse_count(count, n) || (ls >> extra))
+        throw fail("bad element line (expected 'element vertex|face <count>')");
+      if (element == "vertex") nv = n;
+      else if (element == "face") nf = n;
+      else throw fail("element '" + element + "' is not one write_mesh_ply writes (vertex, face)");
+    } else if (word == "property") {
+      if (element != "vertex" && element != "face") throw fail("property before any element");
+      std::string rest;
+      std::getline(ls, rest);
+      props[element == "face"].push_back(rest);
     } else if (word == "end_header") {
+      ended = true;
       break;
     }
   }
+  if (!ended) throw fail("the header has no end_header");
   if (!binary_le) throw fail("only binary little-endian meshes (as write_mesh_ply writes) are read");
+  const std::vector<std::string> vertex_props{" float x", " float y", " float z"};
+  const std::vector<std::string> face_props{" list uchar int vertex_indices"};
+  if ((nv > 0 && props[0] != vertex_props) || (nf > 0 && props[1] != face_props))
+    throw fail("the properties are not write_mesh_ply's (vertex: float x y z; face: list uchar int "
+               "vertex_indices)");
+  // The counts must fit the bytes that follow before anything is allocated for them.
+  const std::streamoff data = in.tellg();
+  in.seekg(0, std::ios::end);
+  const auto remaining = static_cast<std::uint64_t>(in.tellg() - data);
+  in.seekg(data);
+  constexpr std::uint64_t kVertexBytes = 12, kFaceBytes = 13;
+  if (nv > remaining / kVertexBytes || nf > (remaining - nv * kVertexBytes) / kFaceBytes)
+    throw bad_input(std::to_string(nv) + " vertices and " + std::to_string(nf) + " faces need " +
+                        std::to_string(nv) + " x 12 + " + std::to_string(nf) + " x 13 bytes, but " +
+                        std::to_string(remaining) + " follow the header: the mesh file is truncated",
+                    {.file = path});
   Mesh mesh;
   mesh.vertices.resize(nv);
   for (auto& v : mesh.vertices) in.read(reinterpret_cast<char*>(v.data()), 3 * sizeof(float));
@@ -101,7 +142,10 @@ Mesh read_mesh_ply(const std::string& path) {
     in.read(reinterpret_cast<char*>(idx), sizeof idx);
     t = Eigen::Vector3i(idx[0], idx[1], idx[2]);
     for (int k = 0; k < 3; ++k)
-      if (idx[k] < 0 || static_cast<std::size_t>(idx[k]) >= nv) throw bad_input("a face names a missing vertex", {.file = path});
+      if (idx[k] < 0 || static_cast<std::size_t>(idx[k]) >= nv)
+        throw bad_input("face " + std::to_string(&t - mesh.triangles.data()) + " names vertex " +
+                            std::to_string(idx[k]) + " of " + std::to_string(nv),
+                        {.file = path});
   }
   if (!in) throw bad_input("the mesh file is truncated", {.file = path});
   return mesh;

@@ -187,6 +187,10 @@ VoxelGrid VoxelGrid::load(const std::string& path) {
   if (!grid) throw bad_input(std::string("no Int32 grid named ") + kGridName, {.file = path});
   const auto size = grid->getMetadata<openvdb::DoubleMetadata>("voxel_size");
   if (!size) throw bad_input("grid has no voxel_size metadata", {.file = path});
+  if (!(size->value() > 0) || !std::isfinite(size->value()))
+    throw bad_input("damaged grid metadata 'voxel_size': " + std::to_string(size->value()) +
+                        " is not a positive number of metres",
+                    {.file = path});
   VoxelGrid out(size->value());
   for (auto v = grid->tree().cbeginValueOn(); v; ++v)
     if (*v < 1 || *v > 2) throw bad_input("voxel state out of range", {.file = path});
@@ -198,7 +202,11 @@ VoxelGrid VoxelGrid::load(const std::string& path) {
   // Files written before the index offset store index i at coordinate i: move them.
   const auto offset = grid->getMetadata<openvdb::Int32Metadata>("index_offset");
   const int file_offset = offset ? offset->value() : 0;
-  if (file_offset % 8 != 0) throw bad_input("index_offset metadata is not a multiple of 8", {.file = path});
+  // Bounded so that moving the leaves cannot overflow (only 0 and kIndexOffset were written).
+  if (file_offset % 8 != 0 || file_offset < -(1 << 20) || file_offset > (1 << 20))
+    throw bad_input("damaged grid metadata 'index_offset': " + std::to_string(file_offset) +
+                        " is not a multiple of 8 within +-2^20",
+                    {.file = path});
   if (file_offset != kIndexOffset) {
     const int d = kIndexOffset - file_offset;
     Accessor acc(out.impl_->grid->tree());

@@ -56,6 +56,10 @@ std::string TourResult::brief_report() const {
 DistanceMatrix path_length_matrix(const Roadmap& roadmap, const Point2& start,
                                   const std::vector<Point2>& views, bool smooth, bool parallel) {
   const std::size_t n = views.size() + 1;
+  // Before n^2 / 2 path lengths are computed, not after (DistanceMatrix's own check).
+  if (n > DistanceMatrix::kMaxNodes)
+    throw bad_input(std::to_string(views.size()) + " views are too many for a tour (at most " +
+                    std::to_string(DistanceMatrix::kMaxNodes - 1) + ": its distance matrix is dense)");
   auto node = [&](std::size_t k) -> const Point2& { return k == 0 ? start : views[k - 1]; };
   // Failures are recorded per entry and the first in (row, column) order is reported,
   // so the error does not depend on which thread met one first.

@@ -11,6 +11,7 @@
 
 #include "vantage/engine/error.hpp"
 #include "vantage/planning/tour.hpp"
+#include "vantage/storage/json_limits.hpp"
 
 namespace vantage::planning {
 
@@ -95,13 +96,19 @@ std::vector<Point2> read_view_points(const std::string& path) {
   if (!in) throw bad_input("cannot open the views file", {.file = path});
   std::ostringstream text;
   text << in.rdbuf();
+  check_json_depth(text.str(), path);
   nlohmann::json doc;
   try {
     doc = nlohmann::json::parse(text.str());
   } catch (const nlohmann::json::parse_error& e) {
     throw bad_input(std::string("not valid JSON: ") + e.what(), {.file = path});
   }
-  if (!doc.is_object() || doc.value("type", "") != "FeatureCollection" ||
+  // json::value() throws a type_error for a "type" that is not a string.
+  auto type_of = [](const nlohmann::json& j) {
+    const auto it = j.find("type");
+    return it != j.end() && it->is_string() ? it->get<std::string>() : std::string();
+  };
+  if (!doc.is_object() || type_of(doc) != "FeatureCollection" ||
       !doc.contains("features") || !doc["features"].is_array())
     throw bad_input("expected a GeoJSON FeatureCollection of Point features", {.file = path});
   std::vector<Point2> points;
@@ -112,7 +119,7 @@ std::vector<Point2> read_view_points(const std::string& path) {
     if (!f.is_object() || !f.contains("geometry") || !f["geometry"].is_object())
       throw bad_input("feature without a geometry object", at);
     const auto& g = f["geometry"];
-    if (g.value("type", "") != "Point") continue;
+    if (type_of(g) != "Point") continue;
     const auto& c = g.contains("coordinates") ? g["coordinates"] : nlohmann::json();
     if (!c.is_array() || c.size() < 2 || !c[0].is_number() || !c[1].is_number())
       throw bad_input("a Point's coordinates must be an array [x, y] of numbers", at);

@@ -115,6 +115,13 @@ RestartResult run_restart(const DistanceMatrix& d, const DistanceMatrix& m, cons
 
 }  // namespace
 
+DistanceMatrix::DistanceMatrix(std::size_t n) : n_(n) {
+  if (n > kMaxNodes)
+    throw bad_input(std::to_string(n) + " nodes are too many for a dense distance matrix (at most " +
+                    std::to_string(kMaxNodes) + ", 800 MB)");
+  d_.assign(n * n, 0.0);
+}
+
 void DistanceMatrix::validate() const {
   for (std::size_t i = 0; i < n_; ++i)
     for (std::size_t j = 0; j < n_; ++j) {

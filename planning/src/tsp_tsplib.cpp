@@ -1,6 +1,7 @@
 // TSPLIB95 reader (Reinelt, "TSPLIB - a traveling salesman problem library", 1991) for
 // symmetric instances with EDGE_WEIGHT_TYPE EUC_2D, whose distance is
 // nint(sqrt(dx^2 + dy^2)) (TSPLIB95 documentation, section 2.1).
+#include <charconv>
 #include <cmath>
 #include <fstream>
 #include <sstream>
@@ -45,11 +46,17 @@ TsplibInstance read_tsplib(const std::string& path) {
     if (t == "EOF") break;
     if (coords) {
       std::istringstream ss(t);
+      std::string id_text;
       std::int64_t id = 0;
       double x = 0, y = 0;
       std::string extra;
-      if (!(ss >> id >> x >> y) || (ss >> extra) || !std::isfinite(x) || !std::isfinite(y))
+      // The node number is read as a word first: ">> id" would read "1.5 2" as node 1 at
+      // (0.5, 2).
+      if (!(ss >> id_text >> x >> y) || (ss >> extra) || !std::isfinite(x) || !std::isfinite(y))
         throw fail("expected 'node x y' in NODE_COORD_SECTION, got '" + t + "'");
+      const auto [end, ec] = std::from_chars(id_text.data(), id_text.data() + id_text.size(), id);
+      if (ec != std::errc() || end != id_text.data() + id_text.size())
+        throw fail("node number '" + id_text + "' is not a whole number");
       if (id < 1 || id > dimension)
         throw fail("node " + std::to_string(id) + " is outside 1.." + std::to_string(dimension));
       if (seen[static_cast<std::size_t>(id - 1)]) throw fail("node " + std::to_string(id) + " given twice");
@@ -81,8 +88,10 @@ TsplibInstance read_tsplib(const std::string& path) {
       } catch (const std::exception&) {
         used = 0;
       }
-      if (used != value.size() || dimension < 1 || dimension > 100000)
-        throw fail("DIMENSION must be an integer in [1, 100000], got '" + value + "'");
+      const auto max = static_cast<std::int64_t>(DistanceMatrix::kMaxNodes);
+      if (used != value.size() || dimension < 1 || dimension > max)
+        throw fail("DIMENSION must be an integer in [1, " + std::to_string(max) + "] (the dense "
+                   "distance matrix's limit), got '" + value + "'");
     } else if (key == "EDGE_WEIGHT_TYPE") {
       if (value != "EUC_2D")
         throw fail("EDGE_WEIGHT_TYPE " + value + " is not supported (only EUC_2D)");

@@ -175,10 +175,30 @@ void bind_pose(sqlite::Stmt& stmt, int first, const Pose& pose) {
 }
 
 namespace {
+// The scans table is not covered by the chunks' checksums: every value read from it is
+// checked before it sizes an allocation or a loop (issue 17), and a damaged record is a
+// BadInput naming the scan and the column.
+[[noreturn]] void damaged_record(const sqlite::Stmt& row, const std::string& what) {
+  throw bad_input("damaged scan record: " + what, {.file = row.db().path(), .scan = row.int64(0)});
+}
+
+std::int64_t integer_in(const sqlite::Stmt& row, int col, const char* name, std::int64_t lo,
+                        std::int64_t hi) {
+  const std::int64_t v = row.int64(col);
+  if (row.type(col) != SQLITE_INTEGER || v < lo || v > hi)
+    damaged_record(row, std::string(name) + " is " + row.text(col) + ", not a whole number in " +
+                            std::to_string(lo) + ".." + std::to_string(hi));
+  return v;
+}
+
 Pose pose_from_columns(const sqlite::Stmt& row, int first) {
   Pose pose = Pose::Identity();
   const Eigen::Quaterniond q(row.real(first + 6), row.real(first + 3), row.real(first + 4),
                              row.real(first + 5));
+  const Eigen::Vector3d t(row.real(first), row.real(first + 1), row.real(first + 2));
+  if (!q.coeffs().allFinite() || !t.allFinite() || q.norm() < 1e-9)
+    damaged_record(row, std::string(first == 4 ? "the initial" : "the registered") +
+                            " pose is not a finite translation and a non-zero quaternion");
   pose.linear() = q.normalized().toRotationMatrix();
   pose.translation() = Eigen::Vector3d(row.real(first), row.real(first + 1), row.real(first + 2));
   return pose;
@@ -193,10 +213,12 @@ ScanInfo scan_from_row(const sqlite::Stmt& row) {
   s.meta.acquired_at = row.real(3);
   s.meta.T_world_scan = pose_from_columns(row, 4);
   if (!row.is_null(11)) s.T_world_scan_registered = pose_from_columns(row, 11);
-  s.point_count = static_cast<std::uint64_t>(row.int64(18));
-  s.chunk_count = static_cast<std::uint32_t>(row.int64(19));
-  s.chunk_size = static_cast<std::uint32_t>(row.int64(20));
-  const auto fields = static_cast<std::uint32_t>(row.int64(21));
+  s.chunk_size = static_cast<std::uint32_t>(integer_in(row, 20, "chunk_size", 1, 1 << 24));
+  s.chunk_count = static_cast<std::uint32_t>(integer_in(row, 19, "chunk_count", 0, UINT32_MAX));
+  s.point_count = static_cast<std::uint64_t>(
+      integer_in(row, 18, "point_count", 0, static_cast<std::int64_t>(s.chunk_count) * s.chunk_size));
+  const auto fields = static_cast<std::uint32_t>(integer_in(
+      row, 21, "fields", 0, chunk_codec::kIntensity | chunk_codec::kNormals));
   s.has_intensity = fields & chunk_codec::kIntensity;
   s.has_normals = fields & chunk_codec::kNormals;
   if (!row.is_null(22)) {

@@ -38,6 +38,29 @@ std::uint32_t fields_of(const ScanInfo& s) {
          (s.has_normals ? chunk_codec::kNormals : 0u);
 }
 
+// The chunk rows must agree with the scan record before its counts size anything: the
+// record is not covered by the chunks' checksums.
+void verify_counts(sqlite::Db& db, const ScanInfo& info) {
+  const ErrorLocation at{.file = db.path(), .scan = info.id};
+  sqlite::Stmt q(db,
+                 "SELECT count(*), coalesce(sum(point_count), 0), coalesce(max(point_count), 0), "
+                 "coalesce(min(point_count), 0) FROM chunks WHERE scan_id = ?");
+  q.bind(1, info.id);
+  q.step();
+  const std::int64_t chunks = q.int64(0), points = q.int64(1), largest = q.int64(2), smallest = q.int64(3);
+  if (smallest < 0 || largest > static_cast<std::int64_t>(info.chunk_size))
+    throw bad_input("damaged scan record: a chunk claims " +
+                        std::to_string(smallest < 0 ? smallest : largest) +
+                        " points, outside 0.." + std::to_string(info.chunk_size) + " (the scan's chunk size)",
+                    at);
+  if (chunks != static_cast<std::int64_t>(info.chunk_count) ||
+      points != static_cast<std::int64_t>(info.point_count))
+    throw bad_input("damaged scan record: it lists " + std::to_string(info.point_count) + " points in " +
+                        std::to_string(info.chunk_count) + " chunks, its chunks hold " +
+                        std::to_string(points) + " points in " + std::to_string(chunks),
+                    at);
+}
+
 }  // namespace
 
 void ScanStore::for_each_chunk(
@@ -50,6 +73,7 @@ void ScanStore::stream_chunks(
   const Impl& impl = *impl_;
   const std::int64_t id = info.id;
   const std::uint32_t fields = fields_of(info);
+  verify_counts(*impl.db, info);
   sqlite::Stmt q(*impl.db,
                  "SELECT idx, point_count, crc32c, data FROM chunks WHERE scan_id = ? "
                  "ORDER BY idx");
@@ -110,13 +134,29 @@ StoreCheckReport ScanStore::check(
       if (line != "ok") report.problems.push_back(path() + ": sqlite: " + line);
     }
   }
-  const auto all = scans();
+  // Scan by scan, so that a damaged record is one problem naming its scan, not the end
+  // of the check.
+  std::vector<std::int64_t> ids;
+  {
+    sqlite::Stmt q(*impl_->db, "SELECT id FROM scans ORDER BY id");
+    while (q.step()) ids.push_back(q.int64(0));
+  }
+  std::vector<std::optional<ScanInfo>> all;
   std::uint64_t total = 0, done = 0;
-  for (const auto& s : all) total += s.point_count;
+  for (const std::int64_t id : ids) {
+    try {
+      all.push_back(scan(id));
+      total += all.back()->point_count;
+    } catch (const Error& e) {
+      all.emplace_back();
+      report.problems.push_back(e.what());
+    }
+  }
   for (const auto& s : all) {
     ++report.scans;
+    if (!s) continue;
     try {
-      stream_chunks(s, [&](std::uint32_t, const PointCloud& chunk) {
+      stream_chunks(*s, [&](std::uint32_t, const PointCloud& chunk) {
         ++report.chunks;
         report.points += chunk.size();
         done += chunk.size();

@@ -7,6 +7,7 @@
 #include <cstdlib>
 
 #include "site_map_internal.hpp"
+#include "vantage/storage/json_limits.hpp"
 
 namespace vantage::site_map_detail {
 
@@ -63,6 +64,7 @@ std::string quote_non_finite(const std::string& text, std::vector<std::size_t>& 
 }
 
 json parse_json(const std::string& text, const std::string& path) {
+  check_json_depth(text, path);
   std::vector<std::size_t> shifts;
   const std::string quoted = quote_non_finite(text, shifts);
   try {

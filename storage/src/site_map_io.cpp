@@ -163,6 +163,18 @@ void project_to_local(std::vector<MapFeature>& features, const MapProjection& pr
   });
 }
 
+// Local coordinates so large that voxel and grid indices would overflow int.
+void check_local_bound(std::vector<MapFeature>& features, const MapProjection& projection,
+                       const std::string& path) {
+  for_each_vertex(features, [&](const MapFeature& feature, Point2& p) {
+    if (std::abs(p.x()) > kMaxLocalCoordinate || std::abs(p.y()) > kMaxLocalCoordinate)
+      throw bad_input("coordinate " + format_point(projection.to_input(p)) +
+                          " lies more than 10,000 km (1e7 m) from the local frame's origin, the "
+                          "bound of map coordinates",
+                      feature_location(path, feature));
+  });
+}
+
 // Checks and orients every polygon: a fault is an error, or for lenient input (OSM)
 // a warning that drops the feature.
 void check_features(ParsedMap& parsed, const MapProjection& projection, const std::string& path) {
@@ -204,6 +216,11 @@ SiteMap read_site_map(const std::string& path, const SiteMapReadOptions& options
   return read_site_map_text(read_map_file(path), path, options);
 }
 
+SiteMap parse_site_map(const std::string& text, const std::string& path,
+                       const SiteMapReadOptions& options) {
+  return read_site_map_text(text, path, options);
+}
+
 namespace site_map_detail {
 
 SiteMap read_site_map_text(const std::string& text, const std::string& path,
@@ -238,6 +255,7 @@ SiteMap read_site_map_text(const std::string& text, const std::string& path,
   }
   const MapProjection projection(frame);
   if (!projection.is_identity()) project_to_local(parsed.features, projection, path);
+  check_local_bound(parsed.features, projection, path);
 
   check_features(parsed, projection, path);
   if (parsed.features.empty())

@@ -5,6 +5,7 @@
 #include <pugixml.hpp>
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <limits>
 #include <unordered_map>
@@ -35,29 +36,45 @@ bool is_barrier(const pugi::xml_node& element) {
   return b == "wall" || b == "fence";
 }
 
+// An OSM id or reference: a whole decimal number, as the API writes it (JOSM gives
+// new objects negative ids). pugixml's as_llong() would read "", "12abc" and "1e3" as
+// 0, 12 and 1: ways without ids would share way 0 and be merged into one ring.
+std::optional<std::int64_t> parse_id(const pugi::xml_attribute& a) {
+  const std::string_view text = a.value();
+  std::int64_t v = 0;
+  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
+  if (!a || text.empty() || ec != std::errc() || end != text.data() + text.size()) return std::nullopt;
+  return v;
+}
+
 class OsmReader {
  public:
-  OsmReader(const std::string& path, ParsedMap& out) : path_(path), out_(out) {}
+  OsmReader(const std::string& text, const std::string& path, ParsedMap& out)
+      : text_(text), path_(path), out_(out) {}
 
   void read(const pugi::xml_node& osm) {
     std::unordered_set<std::int64_t> claimed;  // outer ways of building relations
     for (const pugi::xml_node e : osm.children()) {
       const std::string_view name = e.name();
-      const std::int64_t id = e.attribute("id").as_llong();
+      if (name != "node" && name != "way" && name != "relation") continue;
+      const std::int64_t id = id_of(e);
       if (name == "node") {
         const auto lat = parse_number(e.attribute("lat").value());
         const auto lon = parse_number(e.attribute("lon").value());
         const double nan = std::numeric_limits<double>::quiet_NaN();
-        nodes_[id] = lat && lon ? Point2(*lon, *lat) : Point2(nan, nan);
+        if (!nodes_.emplace(id, lat && lon ? Point2(*lon, *lat) : Point2(nan, nan)).second)
+          fail(e, "node " + std::to_string(id) + " appears twice (OSM ids are unique per type)");
       } else if (name == "way") {
-        NodeIds& refs = ways_[id];
-        for (const pugi::xml_node nd : e.children("nd"))
-          refs.push_back(nd.attribute("ref").as_llong());
-      } else if (name == "relation" && tag(e, "type") == "multipolygon" && is_building(e)) {
+        const auto [it, added] = ways_.try_emplace(id);
+        if (!added) fail(e, "way " + std::to_string(id) + " appears twice (OSM ids are unique per type)");
+        for (const pugi::xml_node nd : e.children("nd")) it->second.push_back(ref_of(nd, e));
+      } else if (!relations_.insert(id).second) {
+        fail(e, "relation " + std::to_string(id) + " appears twice (OSM ids are unique per type)");
+      } else if (tag(e, "type") == "multipolygon" && is_building(e)) {
         for (const pugi::xml_node m : e.children("member"))
           if (std::string_view(m.attribute("type").value()) == "way" &&
               std::string_view(m.attribute("role").value()) != "inner")
-            claimed.insert(m.attribute("ref").as_llong());
+            claimed.insert(ref_of(m, e));
       }
     }
     std::int64_t index = 0, open_barriers = 0;
@@ -66,7 +83,7 @@ class OsmReader {
       if (name != "way" && name != "relation") continue;
       MapFeature proto;
       proto.source_index = index++;
-      const std::int64_t id = e.attribute("id").as_llong();
+      const std::int64_t id = id_of(e);
       proto.id = std::string(name) + "/" + std::to_string(id);
       proto.name = tag(e, "name");
       if (name == "way") {
@@ -97,6 +114,32 @@ class OsmReader {
   }
 
  private:
+  [[noreturn]] void fail(const pugi::xml_node& e, const std::string& what) const {
+    const TextPosition pos = text_position(text_, static_cast<std::size_t>(std::max<std::ptrdiff_t>(0, e.offset_debug())));
+    throw bad_input(what, {.file = path_, .line = pos.line});
+  }
+
+  std::int64_t id_of(const pugi::xml_node& e) const {
+    const auto id = parse_id(e.attribute("id"));
+    if (!id)
+      fail(e, std::string("<") + e.name() + "> has " +
+                  (e.attribute("id") ? "id '" + std::string(e.attribute("id").value()) + "', not a whole number"
+                                     : std::string("no id")));
+    return *id;
+  }
+
+  // The ref of an <nd> or <member> of element e.
+  std::int64_t ref_of(const pugi::xml_node& child, const pugi::xml_node& e) const {
+    const auto ref = parse_id(child.attribute("ref"));
+    if (!ref)
+      fail(child, std::string(e.name()) + " " + std::to_string(id_of(e)) + ": <" + child.name() +
+                      "> has " +
+                      (child.attribute("ref") ? "ref '" + std::string(child.attribute("ref").value()) +
+                                                    "', not a whole number"
+                                              : std::string("no ref")));
+    return *ref;
+  }
+
   void warn(const MapFeature& f, const std::string& what) {
     out_.warnings.push_back(located(feature_location(path_, f), what));
   }
@@ -167,7 +210,7 @@ class OsmReader {
     std::vector<const NodeIds*> outer_parts, inner_parts;
     for (const pugi::xml_node m : e.children("member")) {
       if (std::string_view(m.attribute("type").value()) != "way") continue;
-      const std::int64_t ref = m.attribute("ref").as_llong();
+      const std::int64_t ref = ref_of(m, e);
       const std::string_view role = m.attribute("role").value();
       const auto it = ways_.find(ref);
       if (it == ways_.end()) {
@@ -209,10 +252,12 @@ class OsmReader {
     }
   }
 
+  const std::string& text_;
   const std::string& path_;
   ParsedMap& out_;
   std::unordered_map<std::int64_t, Point2> nodes_;
   std::unordered_map<std::int64_t, NodeIds> ways_;
+  std::unordered_set<std::int64_t> relations_;
 };
 
 }  // namespace
@@ -232,7 +277,7 @@ ParsedMap parse_osm(const std::string& text, const std::string& path) {
   ParsedMap out;
   out.always_wgs84 = true;
   out.lenient_geometry = true;
-  OsmReader(path, out).read(osm);
+  OsmReader(text, path, out).read(osm);
   return out;
 }
 

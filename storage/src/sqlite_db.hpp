@@ -33,6 +33,9 @@ class Stmt {
   std::int64_t int64(int col) const { return sqlite3_column_int64(stmt_, col); }
   double real(int col) const { return sqlite3_column_double(stmt_, col); }
   bool is_null(int col) const { return sqlite3_column_type(stmt_, col) == SQLITE_NULL; }
+  /// SQLITE_INTEGER, SQLITE_FLOAT, SQLITE_TEXT, SQLITE_BLOB or SQLITE_NULL.
+  int type(int col) const { return sqlite3_column_type(stmt_, col); }
+  Db& db() const { return db_; }
   std::string text(int col) const;
   const void* blob(int col) const { return sqlite3_column_blob(stmt_, col); }
   std::size_t blob_size(int col) const {

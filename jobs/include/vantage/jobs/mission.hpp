@@ -86,4 +86,8 @@ struct MissionResult {
 MissionResult run_mission(Engine& engine, const MissionRequest& request,
                           const RunOptions& options = {});
 
+/// Reads a mission checkpoint's text as --resume does (the fuzz target's entry);
+/// BadInput naming `store_path` and the damaged key when it is not one to continue.
+void check_mission_checkpoint(const std::string& text, const std::string& store_path);
+
 }  // namespace vantage::jobs

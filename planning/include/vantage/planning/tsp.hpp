@@ -35,8 +35,12 @@ namespace vantage::planning {
 /// A dense symmetric matrix of non-negative finite distances, row-major.
 class DistanceMatrix {
  public:
+  /// The most nodes a matrix may have: 10,000^2 doubles are 800 MB (issue 17).
+  static constexpr std::size_t kMaxNodes = 10000;
+
   DistanceMatrix() = default;
-  explicit DistanceMatrix(std::size_t n) : n_(n), d_(n * n, 0.0) {}
+  /// n x n zeros; BadInput for more than kMaxNodes nodes.
+  explicit DistanceMatrix(std::size_t n);
   std::size_t size() const noexcept { return n_; }
   double operator()(std::size_t i, std::size_t j) const noexcept { return d_[i * n_ + j]; }
   /// Sets both (i, j) and (j, i).

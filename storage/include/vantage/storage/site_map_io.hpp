@@ -24,6 +24,10 @@
 // projected (MapProjection, site_projection.hpp) to a transverse Mercator frame
 // centred on the centre of the map's bounding box, recorded in SiteMap::frame.
 //
+// Local coordinates (read as metres, or projected from lon/lat) beyond
+// kMaxLocalCoordinate of the frame's origin are an error naming the feature: voxel and
+// grid indices downstream are ints, and 10,000 km at 5 mm per voxel still fits one.
+//
 // Overlapping buildings and obstacles (interiors sharing area) are merged into one
 // feature, the lowest-indexed one's id and kind (building when either is) and the
 // larger height, with a warning naming them.
@@ -33,6 +37,9 @@
 #include "vantage/storage/site_map.hpp"
 
 namespace vantage {
+
+/// The largest |x| or |y| of a map vertex in its local frame, metres (UTM northings fit).
+inline constexpr double kMaxLocalCoordinate = 1e7;
 
 struct SiteMapReadOptions {
   /// Force the input CRS instead of detecting it from the coordinate values.
@@ -47,5 +54,8 @@ struct SiteMapReadOptions {
 };
 
 SiteMap read_site_map(const std::string& path, const SiteMapReadOptions& options = {});
+/// read_site_map() on the file's text already in memory; `path` names it in errors.
+SiteMap parse_site_map(const std::string& text, const std::string& path,
+                       const SiteMapReadOptions& options = {});
 
 }  // namespace vantage
