@@ -13,6 +13,7 @@
 #include "vantage/engine/error.hpp"
 #include "vantage/jobs/localize_coverage_job.hpp"
 #include "vantage/jobs/localize_job.hpp"
+#include "vantage/storage/pose.hpp"
 
 namespace vantage::cli {
 
@@ -190,11 +191,9 @@ void add_coverage(CLI::App& localize, const GlobalOptions& globals) {
 
 // "X,Y[,HEADING]": metres in the map frame, heading in degrees.
 void parse_at(const std::string& text, jobs::LocalizeQueryRequest& req) {
-  double v[3] = {0, 0, 0};
-  char tail = 0;
-  const int n = std::sscanf(text.c_str(), "%lf,%lf,%lf%c", &v[0], &v[1], &v[2], &tail);
-  if ((n != 2 && n != 3) || !std::isfinite(v[0]) || !std::isfinite(v[1]) || !std::isfinite(v[2]))
-    throw bad_input("--at must be X,Y[,HEADING] (metres, metres, degrees), got '" + text + "'");
+  // sscanf("%lf,%lf,%lf%c") took "1,2abc" and "1,2," as the point (1, 2).
+  auto v = parse_numbers(text, "--at", 2, 3, "X,Y[,HEADING] (metres, metres, degrees)");
+  v.resize(3, 0.0);
   req.x = v[0];
   req.y = v[1];
   req.heading = v[2] * M_PI / 180;

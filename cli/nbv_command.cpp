@@ -9,6 +9,7 @@
 #include "run_support.hpp"
 #include "vantage/engine/error.hpp"
 #include "vantage/jobs/nbv_job.hpp"
+#include "vantage/storage/pose.hpp"
 
 namespace vantage::cli {
 
@@ -25,11 +26,8 @@ struct NbvArgs {
 };
 
 Point2 parse_xy(const std::string& text) {
-  double x = 0, y = 0;
-  char tail = 0;
-  if (std::sscanf(text.c_str(), "%lf,%lf%c", &x, &y, &tail) != 2 || !std::isfinite(x) || !std::isfinite(y))
-    throw bad_input("--from must be X,Y in metres, got '" + text + "'");
-  return {x, y};
+  const auto v = parse_numbers(text, "--from", 2, 2, "X,Y in metres");
+  return {v[0], v[1]};
 }
 
 int run_nbv(NbvArgs& a, const GlobalOptions& globals) {

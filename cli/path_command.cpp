@@ -11,6 +11,7 @@
 #include "run_support.hpp"
 #include "vantage/engine/error.hpp"
 #include "vantage/jobs/path_job.hpp"
+#include "vantage/storage/pose.hpp"
 
 namespace vantage::cli {
 
@@ -28,18 +29,8 @@ struct PathArgs {
 
 // "X,Y" -> point; BadInput naming the flag otherwise.
 Point2 parse_point(const std::string& text, const char* flag) {
-  const auto comma = text.find(',');
-  try {
-    if (comma != std::string::npos) {
-      std::size_t n1 = 0, n2 = 0;
-      const std::string xs = text.substr(0, comma), ys = text.substr(comma + 1);
-      const double x = std::stod(xs, &n1), y = std::stod(ys, &n2);
-      if (n1 == xs.size() && n2 == ys.size() && std::isfinite(x) && std::isfinite(y))
-        return Point2(x, y);
-    }
-  } catch (const std::exception&) {
-  }
-  throw bad_input(std::string(flag) + " '" + text + "': expected X,Y (two numbers)");
+  const auto v = parse_numbers(text, flag, 2, 2, "X,Y (two numbers)");
+  return Point2(v[0], v[1]);
 }
 
 int run_path(const PathArgs& a, const GlobalOptions& globals) {

@@ -13,6 +13,7 @@
 #include "vantage/hw/simulator.hpp"
 #include "vantage/hw/site_scene.hpp"
 #include "vantage/storage/point_io.hpp"
+#include "vantage/storage/pose.hpp"
 
 namespace vantage::cli {
 
@@ -26,23 +27,7 @@ struct Where {
 
 // "X,Y[,HEADING]": metres in the map's local frame, heading in degrees.
 Where parse_at(const std::string& text) {
-  std::vector<double> v;
-  std::stringstream s(text);
-  std::string item;
-  while (std::getline(s, item, ',')) {
-    std::size_t used = 0;
-    double x = 0;
-    try {
-      x = std::stod(item, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (used == 0 || used != item.size() || !std::isfinite(x)) {
-      throw bad_input("--at: '" + text + "' is not X,Y[,HEADING] (metres, metres, degrees)");
-    }
-    v.push_back(x);
-  }
-  if (v.size() != 2 && v.size() != 3) throw bad_input("--at: '" + text + "' needs 2 or 3 numbers: X,Y[,HEADING]");
+  const auto v = parse_numbers(text, "--at", 2, 3, "X,Y[,HEADING] (metres, metres, degrees)");
   return {v[0], v[1], v.size() == 3 ? v[2] * kDeg : 0.0};
 }
 

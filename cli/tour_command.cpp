@@ -16,6 +16,7 @@
 #include "vantage/engine/error.hpp"
 #include "vantage/jobs/tour_job.hpp"
 #include "vantage/storage/site_projection.hpp"
+#include "vantage/storage/pose.hpp"
 
 namespace vantage::cli {
 
@@ -32,13 +33,8 @@ struct TourArgs {
 };
 
 Point2 parse_xy(const std::string& text) {
-  std::istringstream in(text);
-  double x = 0, y = 0;
-  char comma = 0;
-  std::string rest;
-  if (!(in >> x >> comma >> y) || comma != ',' || (in >> rest) || !std::isfinite(x) || !std::isfinite(y))
-    throw bad_input("--start must be X,Y (two numbers in the map's coordinates), got '" + text + "'");
-  return {x, y};
+  const auto v = parse_numbers(text, "--start", 2, 2, "X,Y (two numbers in the map's coordinates)");
+  return {v[0], v[1]};
 }
 
 planning::TspConfig tsp_config(const TourArgs& a, bool closed) {

@@ -36,6 +36,21 @@ struct Reader {
     }
     return x;
   }
+  // A count or index: a whole number in [lo, hi]. static_cast<int>(number(...)) read
+  // "trees": 2.7 as 2 and "edge": 1.5 as edge 1 (issue 17).
+  std::int64_t integer(const json& j, const char* key, std::int64_t fallback, const std::string& where,
+                       std::int64_t lo, std::int64_t hi) const {
+    const double x = number(j, key, static_cast<double>(fallback), where, static_cast<double>(lo),
+                            static_cast<double>(hi));
+    if (x != std::floor(x)) {
+      std::ostringstream s;
+      s << "'" << key << "' = " << x << " is not a whole number";
+      fail(where, s.str());
+    }
+    if (j.contains(key) && j.at(key).is_number_unsigned()) return static_cast<std::int64_t>(j.at(key).get<std::uint64_t>());
+    if (j.contains(key) && j.at(key).is_number_integer()) return j.at(key).get<std::int64_t>();
+    return static_cast<std::int64_t>(x);
+  }
   std::vector<double> numbers(const json& j, const char* key, std::size_t n,
                               const std::string& where, bool required) const {
     if (!j.contains(key)) {
@@ -101,7 +116,7 @@ SceneDescription parse_scene_description(const std::string& text, const std::str
   if (!root.is_object()) r.fail("scene", "the top level must be a JSON object");
   SceneDescription d;
   d.source_path = source;
-  d.seed = static_cast<std::uint64_t>(r.number(root, "seed", 1, "seed", 0, 1e18));
+  d.seed = static_cast<std::uint64_t>(r.integer(root, "seed", 1, "seed", 0, 1000000000000000000));
   if (auto h = r.numbers(root, "building_height", 2, "building_height", false); !h.empty()) {
     if (!(h[0] > 0 && h[1] >= h[0])) r.fail("building_height", "must be [min, max] with 0 < min <= max");
     d.min_height = h[0];
@@ -116,9 +131,9 @@ SceneDescription parse_scene_description(const std::string& text, const std::str
   if (root.contains("generate")) {
     const json& g = root.at("generate");
     if (!g.is_object()) r.fail("generate", "must be an object");
-    d.generate.trees = static_cast<int>(r.number(g, "trees", 0, "generate", 0, 100000));
-    d.generate.vehicles = static_cast<int>(r.number(g, "vehicles", 0, "generate", 0, 100000));
-    d.generate.walls = static_cast<int>(r.number(g, "walls", 0, "generate", 0, 100000));
+    d.generate.trees = static_cast<int>(r.integer(g, "trees", 0, "generate", 0, 100000));
+    d.generate.vehicles = static_cast<int>(r.integer(g, "vehicles", 0, "generate", 0, 100000));
+    d.generate.walls = static_cast<int>(r.integer(g, "walls", 0, "generate", 0, 100000));
     d.generate.overhang_fraction = r.number(g, "overhangs", 0, "generate", 0, 1);
   }
   const json& trees = r.list(root, "trees");
@@ -165,7 +180,7 @@ SceneDescription parse_scene_description(const std::string& text, const std::str
     OverhangSpec s;
     if (!o.contains("building") || !o.at("building").is_string()) r.fail(w, "missing 'building' (a feature id)");
     s.building = o.at("building").get<std::string>();
-    s.edge = static_cast<int>(r.number(o, "edge", -1, w, -1, 1e6));
+    s.edge = static_cast<int>(r.integer(o, "edge", -1, w, -1, 1000000));
     s.depth = r.number(o, "depth", s.depth, w, 0.1, 50);
     s.height = r.number(o, "height", s.height, w, 0.5, 200);
     s.thickness = r.number(o, "thickness", s.thickness, w, 0.05, 10);

@@ -41,6 +41,31 @@ Pose parse_pose(const std::string& text, const std::string& what) {
   return pose;
 }
 
+std::vector<double> parse_numbers(const std::string& text, const std::string& what, std::size_t min_count,
+                                  std::size_t max_count, const std::string& form) {
+  std::vector<double> values;
+  std::size_t start = 0;
+  while (start <= text.size() && values.size() <= max_count) {
+    std::size_t comma = text.find(',', start);
+    if (comma == std::string::npos) comma = text.size();
+    const char* first = text.data() + start;
+    const char* last = text.data() + comma;
+    while (first < last && *first == ' ') ++first;
+    while (last > first && last[-1] == ' ') --last;
+    double v = 0;
+    const auto [ptr, ec] = std::from_chars(first, last, v);
+    if (first == last || ec != std::errc() || ptr != last || !std::isfinite(v)) {
+      values.clear();
+      break;
+    }
+    values.push_back(v);
+    start = comma + 1;
+  }
+  if (values.size() < min_count || values.size() > max_count)
+    throw bad_input(what + " '" + text + "': expected " + form);
+  return values;
+}
+
 std::string format_pose(const Pose& pose) {
   const Eigen::Quaterniond q(pose.rotation());
   const Eigen::Vector3d t = pose.translation();

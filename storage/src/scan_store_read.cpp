@@ -4,6 +4,8 @@
 // the file, the scan and the chunk.
 #include <tbb/parallel_for.h>
 
+#include <algorithm>
+
 #include "chunk_codec.hpp"
 #include "scan_store_impl.hpp"
 #include "vantage/engine/error.hpp"
@@ -38,27 +40,16 @@ std::uint32_t fields_of(const ScanInfo& s) {
          (s.has_normals ? chunk_codec::kNormals : 0u);
 }
 
-// The chunk rows must agree with the scan record before its counts size anything: the
-// record is not covered by the chunks' checksums.
-void verify_counts(sqlite::Db& db, const ScanInfo& info) {
-  const ErrorLocation at{.file = db.path(), .scan = info.id};
+// The points the scan's chunk rows hold, each row counted at most chunk_size: what
+// read_scan() may reserve. The scan record is not covered by the chunks' checksums, so
+// its point_count alone must not size an allocation (a damaged one gave
+// std::length_error); stream_chunks() then compares the record with the chunks.
+std::uint64_t chunk_points(sqlite::Db& db, const ScanInfo& info) {
   sqlite::Stmt q(db,
-                 "SELECT count(*), coalesce(sum(point_count), 0), coalesce(max(point_count), 0), "
-                 "coalesce(min(point_count), 0) FROM chunks WHERE scan_id = ?");
-  q.bind(1, info.id);
+                 "SELECT coalesce(sum(min(max(point_count, 0), ?)), 0) FROM chunks WHERE scan_id = ?");
+  q.bind(1, static_cast<std::int64_t>(info.chunk_size)).bind(2, info.id);
   q.step();
-  const std::int64_t chunks = q.int64(0), points = q.int64(1), largest = q.int64(2), smallest = q.int64(3);
-  if (smallest < 0 || largest > static_cast<std::int64_t>(info.chunk_size))
-    throw bad_input("damaged scan record: a chunk claims " +
-                        std::to_string(smallest < 0 ? smallest : largest) +
-                        " points, outside 0.." + std::to_string(info.chunk_size) + " (the scan's chunk size)",
-                    at);
-  if (chunks != static_cast<std::int64_t>(info.chunk_count) ||
-      points != static_cast<std::int64_t>(info.point_count))
-    throw bad_input("damaged scan record: it lists " + std::to_string(info.point_count) + " points in " +
-                        std::to_string(info.chunk_count) + " chunks, its chunks hold " +
-                        std::to_string(points) + " points in " + std::to_string(chunks),
-                    at);
+  return static_cast<std::uint64_t>(q.int64(0));
 }
 
 }  // namespace
@@ -73,7 +64,6 @@ void ScanStore::stream_chunks(
   const Impl& impl = *impl_;
   const std::int64_t id = info.id;
   const std::uint32_t fields = fields_of(info);
-  verify_counts(*impl.db, info);
   sqlite::Stmt q(*impl.db,
                  "SELECT idx, point_count, crc32c, data FROM chunks WHERE scan_id = ? "
                  "ORDER BY idx");
@@ -89,7 +79,12 @@ void ScanStore::stream_chunks(
     while (raws.size() < batch && (more = q.step())) {
       RawChunk r;
       r.index = static_cast<std::uint32_t>(q.int64(0));
-      r.count = static_cast<std::uint64_t>(q.int64(1));
+      const std::int64_t count = q.int64(1);
+      if (count < 0 || count > static_cast<std::int64_t>(info.chunk_size))
+        throw bad_input("damaged chunk: it claims " + std::to_string(count) + " points, outside 0.." +
+                            std::to_string(info.chunk_size) + " (the scan's chunk size)",
+                        impl.at_chunk(id, q.int64(0)));
+      r.count = static_cast<std::uint64_t>(count);
       r.crc = static_cast<std::uint32_t>(q.int64(2));
       const auto* b = static_cast<const std::uint8_t*>(q.blob(3));
       r.blob.assign(b, b + q.blob_size(3));
@@ -119,7 +114,8 @@ void ScanStore::stream_chunks(
 PointCloud ScanStore::read_scan(std::int64_t id) const {
   const ScanInfo info = scan(id);
   PointCloud out;
-  out.reserve(info.point_count, info.has_intensity, info.has_normals);
+  out.reserve(std::min(info.point_count, chunk_points(*impl_->db, info)), info.has_intensity,
+              info.has_normals);
   stream_chunks(info, [&](std::uint32_t, const PointCloud& chunk) { out.append(chunk); });
   return out;
 }

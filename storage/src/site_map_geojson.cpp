@@ -178,6 +178,8 @@ std::string id_of(const json& feature) {
     id = &feature["properties"]["id"];
   if (!id || id->is_null()) return "";
   if (id->is_string()) return id->get<std::string>();
+  // Unsigned first: get<std::int64_t>() wraps 18446744073709551615 to -1.
+  if (id->is_number_unsigned()) return std::to_string(id->get<std::uint64_t>());
   if (id->is_number_integer()) return std::to_string(id->get<std::int64_t>());
   return id->dump();
 }

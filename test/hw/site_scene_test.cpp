@@ -102,6 +102,127 @@ TEST(SceneDescription, ExternalObjMeshIsAdded) {
   EXPECT_THROW(read_mesh_file(dir.file("bad.obj"), v, t), Error);
 }
 
+// The BadInput message of reading a mesh file, or "" when it reads.
+std::string mesh_error(const std::string& path) {
+  std::vector<Eigen::Vector3f> v;
+  std::vector<Eigen::Vector3i> t;
+  try {
+    read_mesh_file(path, v, t);
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::BadInput);
+    return e.what();
+  }
+  return "";
+}
+
+// Issue 17: std::stoi read the OBJ index "1e3" as 1 and "2x" as 2.
+TEST(SceneDescription, ObjFaceIndicesAreWholeNumbersNamingTheLine) {
+  vantage::test::TempDir dir;
+  const std::string path = dir.file("m.obj");
+  const std::string v = "v 0 0 0\nv 1 0 0\nv 0 1 0\n";
+  const std::pair<std::string, const char*> cases[] = {
+      {v + "f 1 2 1e3\n", "m.obj:4: malformed face index '1e3'"},
+      {v + "f 1 2x 3\n", "m.obj:4: malformed face index '2x'"},
+      {v + "f 1 2 3.0/1\n", "malformed face index '3.0/1'"},
+      {v + "f 1 2 99999999999\n", "malformed face index '99999999999'"},
+      {v + "f 0 1 2\n", "m.obj:4: face index 0 names no vertex"},
+      {v + "f 1 2 -4\n", "face index -4 names no vertex (3 so far"},
+  };
+  for (const auto& [text, expected] : cases) {
+    vantage::test::write_text(path, text);
+    const std::string m = mesh_error(path);
+    EXPECT_NE(m.find(expected), std::string::npos) << m << " / " << expected;
+  }
+  vantage::test::write_text(path, v + "f 1/1/1 2//2 -1\n");
+  EXPECT_EQ(mesh_error(path), "");
+}
+
+// Issue 17: a face's vertex count sized a vector before the line was read (a count of
+// 2^31 - 1 was 8 GB, std::bad_alloc); element counts "1e3" and "-1" read as 1 and 2^64 - 1.
+TEST(SceneDescription, PlyMeshCountsAreCheckedAgainstTheLine) {
+  vantage::test::TempDir dir;
+  const std::string path = dir.file("m.ply");
+  auto ply = [](const std::string& nv, const std::string& nf, const std::string& body) {
+    return "ply\nformat ascii 1.0\nelement vertex " + nv + "\nproperty float x\nproperty float y\n"
+           "property float z\nelement face " + nf + "\nproperty list uchar int vertex_indices\nend_header\n" + body;
+  };
+  const std::string verts = "0 0 0\n1 0 0\n0 1 0\n";
+  const std::pair<std::string, const char*> cases[] = {
+      {ply("3", "1", verts + "2147483647 0 1 2\n"), "m.ply:13: malformed face"},
+      {ply("1e3", "1", verts + "3 0 1 2\n"), "m.ply:3: bad element count '1e3'"},
+      {ply("-1", "1", verts + "3 0 1 2\n"), "m.ply:3: bad element count '-1'"},
+      {ply("3", "1", verts + "3 0 1\n"), "m.ply:13: malformed face"},
+  };
+  for (const auto& [text, expected] : cases) {
+    vantage::test::write_text(path, text);
+    const std::string m = mesh_error(path);
+    EXPECT_NE(m.find(expected), std::string::npos) << m << " / " << expected;
+  }
+  vantage::test::write_text(path, ply("3", "1", verts + "3 0 1 2\n"));
+  EXPECT_EQ(mesh_error(path), "");
+}
+
+// Issue 17: positions in scene.json and mesh vertices after offset and scale are
+// bounded as map coordinates are (grid dimensions over the scene are ints).
+TEST(SceneDescription, PositionsBeyondTheLocalBoundNameTheEntry) {
+  const std::pair<std::string, const char*> cases[] = {
+      {R"({"trees": [{"at": [1, 2]}, {"at": [1e12, 0]}]})", "trees[1]: 'at' holds 1000000000000.000000, beyond the bound"},
+      {R"({"walls": [{"from": [0, 0], "to": [0, -2e7]}]})", "walls[0]: 'to' holds"},
+      {R"({"meshes": [{"file": "m.obj", "offset": [0, 0, 1e9]}]})", "meshes[0]: 'offset' holds"},
+      {R"({"access_points": [{"at": [0, 0, -1e300]}]})", "access_points[0]: 'at' holds"},
+      {R"({"trees": )" + std::string(200, '[') + std::string(200, ']') + "}", "deeper than 100 levels"},
+  };
+  for (const auto& [text, expected] : cases) {
+    try {
+      parse_scene_description(text, "scene.json");
+      ADD_FAILURE() << text;
+    } catch (const Error& e) {
+      EXPECT_EQ(e.kind(), ErrorKind::BadInput);
+      EXPECT_NE(std::string(e.what()).find(expected), std::string::npos) << e.what() << " / " << expected;
+    }
+  }
+  vantage::test::TempDir dir;
+  vantage::test::write_text(dir.file("tri.obj"), "v 0 0 0\nv 1 0 0\nv 0 3e13 0\nf 1 2 3\n");
+  vantage::test::write_text(dir.file("scene.json"), R"({"meshes": [{"id": "far", "file": "tri.obj", "scale": 2}]})");
+  SiteMap map;
+  map.features.push_back(building("b", 20, 20, 21, 21, 5));
+  try {
+    build_scene_mesh(map, read_scene_description(dir.file("scene.json")));
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::BadInput);
+    EXPECT_NE(std::string(e.what()).find("tri.obj: mesh 'far': vertex 2 lands beyond the bound"), std::string::npos)
+        << e.what();
+  }
+}
+
+// Issue 17: counts and indices were read as doubles and cast, so "trees": 2.7 made 2
+// trees and "edge": 1.5 named edge 1 without a word.
+TEST(SceneDescription, CountsAndIndicesAreWholeNumbers) {
+  const std::pair<std::string, const char*> cases[] = {
+      {R"({"generate": {"trees": 2.7}})", "generate: 'trees' = 2.7 is not a whole number"},
+      {R"({"generate": {"walls": 1e-3}})", "generate: 'walls' = 0.001 is not a whole number"},
+      {R"({"overhangs": [{"building": "b", "edge": 1.5}]})", "overhangs[0]: 'edge' = 1.5 is not a whole number"},
+      {R"({"seed": 3.25})", "seed: 'seed' = 3.25 is not a whole number"},
+      {R"({"seed": 18446744073709551615})", "'seed' = 1.84467e+19 is out of range"},
+  };
+  for (const auto& [text, expected] : cases) {
+    try {
+      parse_scene_description(text, "scene.json");
+      ADD_FAILURE() << text;
+    } catch (const Error& e) {
+      EXPECT_EQ(e.kind(), ErrorKind::BadInput);
+      EXPECT_NE(std::string(e.what()).find(expected), std::string::npos) << e.what() << " / " << expected;
+    }
+  }
+  const SceneDescription d = parse_scene_description(
+      R"({"seed": 1000000000000000000, "generate": {"trees": 3.0}, "overhangs": [{"building": "b", "edge": 2}]})",
+      "scene.json");
+  EXPECT_EQ(d.seed, 1000000000000000000u);
+  EXPECT_EQ(d.generate.trees, 3);
+  EXPECT_EQ(d.overhangs[0].edge, 2);
+}
+
 TEST(ExampleSite, CampusLoadsWithBuildingsOverhangsAndTrees) {
   const SiteInput site = load_site(std::string(VANTAGE_SOURCE_DIR) + "/examples/campus");
   const SceneMesh m = build_scene_mesh(site.map, site.scene);

@@ -387,6 +387,41 @@ TEST(MissionState, ADamagedCheckpointNamesTheKey) {
   }
 }
 
+// Issue 17: the checkpoint text is stored bytes: deep nesting (copied and dumped
+// recursively on the next save) is refused before parsing, and the members a later
+// step reads with json::value() are type-checked here, not met as a raw type_error.
+TEST(MissionState, CheckpointTextIsDepthLimitedAndTypeChecked) {
+  auto text_error = [](const std::string& text) {
+    try {
+      state_from_text(text, "site.vantage");
+    } catch (const Error& e) {
+      EXPECT_EQ(e.kind(), ErrorKind::BadInput) << e.what();
+      return std::string(e.what());
+    }
+    ADD_FAILURE() << "no error for " << text.substr(0, 80);
+    return std::string();
+  };
+  EXPECT_NE(text_error(std::string(5000, '[') + std::string(5000, ']'))
+                .find("site.vantage:1: the checkpoint 'mission' is damaged: JSON nests arrays and objects deeper than 100"),
+            std::string::npos);
+  EXPECT_NE(text_error("{\"version\": ").find("site.vantage: the checkpoint 'mission' is not JSON"), std::string::npos);
+  EXPECT_NE(text_error("{}").find("site.vantage: mission checkpoint is damaged: version is missing"), std::string::npos);
+  EXPECT_NE(error_after([](json& j) { j["views"][0]["map_match"] = {{"strong", "yes"}}; })
+                .find("views[0].map_match.strong must be true or false, not a string"),
+            std::string::npos);
+  EXPECT_NE(error_after([](json& j) { j["views"][0]["map_match"] = {{"inliers", "many"}}; })
+                .find("views[0].map_match.inliers must be a number, not a string"),
+            std::string::npos);
+  try {
+    checkpoint_json("{\"a\": nul", "site.vantage", "mission_model");
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::BadInput);
+    EXPECT_NE(std::string(e.what()).find("site.vantage: the checkpoint 'mission_model' is not JSON"), std::string::npos)
+        << e.what();
+  }
+}
+
 TEST(MissionState, NumberInIsNaNForAnythingButANumber) {
   EXPECT_EQ(number_in(json{{"a", 2.5}}, "a"), 2.5);
   for (const json& j : {json(nullptr), json{{"a", nullptr}}, json{{"a", "1"}}, json{{"b", 1}}, json::array({1})})

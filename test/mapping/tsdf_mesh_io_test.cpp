@@ -67,5 +67,40 @@ TEST(MeshPly, ReadingANonPlyFileNamesIt) {
   }
 }
 
+// Issue 17: the header's counts sized the vectors before the bytes behind them were
+// looked at (std::bad_alloc for 10^12 vertices), "-1" read as 2^64 - 1 and "1e3" as 1.
+TEST(MeshPly, CountsAreCheckedAgainstTheBytesBeforeAllocating) {
+  test::TempDir dir;
+  const std::string path = dir.file("m.ply");
+  write_mesh_ply(path, two_triangles());
+  std::ifstream in(path, std::ios::binary);
+  const std::string good((std::istreambuf_iterator<char>(in)), {});
+  auto with = [&](const std::string& from, const std::string& to) {
+    std::string text = good;
+    text.replace(text.find(from), from.size(), to);
+    return text;
+  };
+  const std::pair<std::string, const char*> cases[] = {
+      {with("element vertex 4\n", "element vertex 1000000000000\n"),
+       "1000000000000 vertices and 2 faces need 1000000000000 x 12 + 2 x 13 bytes, but 74 follow the header"},
+      {with("element face 2\n", "element face 7\n"), "4 vertices and 7 faces need"},
+      {with("element vertex 4\n", "element vertex -1\n"), "m.ply:4: bad element line"},
+      {with("element vertex 4\n", "element vertex 4e0\n"), "m.ply:4: bad element line"},
+      {with("element face 2\n", "element edge 2\n"), "m.ply:8: element 'edge' is not one write_mesh_ply writes"},
+      {with("property float y\n", "property double y\n"), "the properties are not write_mesh_ply's"},
+      {good.substr(0, good.find("end_header")), "the header has no end_header"},
+  };
+  for (const auto& [text, expected] : cases) {
+    test::write_text(path, text);
+    try {
+      read_mesh_ply(path);
+      ADD_FAILURE() << expected;
+    } catch (const Error& e) {
+      EXPECT_EQ(e.kind(), ErrorKind::BadInput);
+      EXPECT_NE(std::string(e.what()).find(expected), std::string::npos) << e.what() << " / " << expected;
+    }
+  }
+}
+
 }  // namespace
 }  // namespace vantage::mapping

@@ -85,6 +85,43 @@ TEST(TourOfViews, MatrixIsSymmetricAndTheSameSerialOrParallel) {
     }
 }
 
+// Issue 17: the views file's size made a dense n x n matrix of path lengths; beyond the
+// limit it is refused before the n^2 / 2 paths are searched.
+TEST(TourOfViews, TooManyViewsForTheDenseMatrixAreRefusedFirst) {
+  const Roadmap roadmap = Roadmap::build(small_campus(), RoadmapConfig{});
+  const std::vector<Point2> views(DistanceMatrix::kMaxNodes, Point2(5, 5));
+  try {
+    path_length_matrix(roadmap, {50, 2}, views, false, false);
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::BadInput);
+    EXPECT_NE(std::string(e.what()).find("10000 views are too many for a tour (at most 9999"), std::string::npos)
+        << e.what();
+  }
+}
+
+// Issue 17: json::value("type", "") threw a raw type_error (exit 1) for a "type" that
+// is not a string; deep nesting is refused before parsing.
+TEST(TourOfViews, ViewsFileOfTheWrongShapeIsBadInput) {
+  test::TempDir dir;
+  const std::string path = dir.file("views.geojson");
+  const std::pair<std::string, const char*> cases[] = {
+      {R"({"type": 5, "features": []})", "expected a GeoJSON FeatureCollection"},
+      {R"({"type": "FeatureCollection", "features": [{"geometry": {"type": [1]}}]})", "has no Point feature"},
+      {std::string(1000, '[') + std::string(1000, ']'), "deeper than 100 levels"},
+  };
+  for (const auto& [text, expected] : cases) {
+    test::write_text(path, text);
+    try {
+      read_view_points(path);
+      ADD_FAILURE() << text;
+    } catch (const Error& e) {
+      EXPECT_EQ(e.kind(), ErrorKind::BadInput);
+      EXPECT_NE(std::string(e.what()).find(expected), std::string::npos) << e.what();
+    }
+  }
+}
+
 TEST(TourOfViews, SameTourAtOneTwoAndFourThreads) {
   const Roadmap roadmap = Roadmap::build(small_campus(), RoadmapConfig{});
   std::vector<Point2> views;  // 30 views: the heuristic, not Held-Karp

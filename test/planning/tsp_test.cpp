@@ -207,5 +207,33 @@ TEST(TspTsplib, ReaderErrorsNameFileLineAndFault) {
   EXPECT_NE(reader_error("TYPE : ATSP\n").find("ATSP"), std::string::npos);
 }
 
+// Issue 17: DIMENSION up to 100,000 made a dense 100,000^2 matrix (std::bad_alloc,
+// exit 1), and ">> id" read the node number "1.5" as node 1 at x = 0.5.
+TEST(TspTsplib, DimensionIsBoundedByTheDenseMatrixAndNodeNumbersAreWhole) {
+  EXPECT_NE(reader_error("NAME : t\nTYPE : TSP\nDIMENSION : 100000\nEDGE_WEIGHT_TYPE : EUC_2D\n")
+                .find("bad.tsp:3: DIMENSION must be an integer in [1, 10000] (the dense distance matrix's limit)"),
+            std::string::npos);
+  const std::string head = "NAME : t\nTYPE : TSP\nDIMENSION : 2\nEDGE_WEIGHT_TYPE : EUC_2D\nNODE_COORD_SECTION\n";
+  EXPECT_NE(reader_error(head + "1.5 2\n2 1 1\nEOF\n").find("bad.tsp:6: expected 'node x y'"), std::string::npos);
+  EXPECT_NE(reader_error(head + "1.5 2 3\n2 1 1\nEOF\n").find("bad.tsp:6: node number '1.5' is not a whole number"),
+            std::string::npos);
+  EXPECT_NE(reader_error(head + "1e0 2 3\n2 1 1\nEOF\n").find("node number '1e0'"), std::string::npos);
+  EXPECT_NE(reader_error(head + "99999999999999999999 2 3\n2 1 1\nEOF\n").find("not a whole number"),
+            std::string::npos);
+}
+
+TEST(TspTsplib, DenseMatrixBeyondItsLimitIsBadInput) {
+  try {
+    DistanceMatrix d(DistanceMatrix::kMaxNodes + 1);
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::BadInput);
+    EXPECT_NE(std::string(e.what()).find("10001 nodes are too many for a dense distance matrix (at most 10000"),
+              std::string::npos)
+        << e.what();
+  }
+  EXPECT_EQ(DistanceMatrix(3).size(), 3u);
+}
+
 }  // namespace
 }  // namespace vantage::planning

@@ -239,6 +239,75 @@ TEST(ScanStore, CorruptChunkIsNamedOnReadAndByCheck) {
   EXPECT_NE(gap.find("chunk 1"), std::string::npos) << gap;
 }
 
+// Issue 17: the scans table is not covered by the chunk checksums; its counts sized
+// a reserve() (std::length_error, exit 1) and were cast without a range check.
+TEST(ScanStore, DamagedScanRecordIsNamedNotTrustedForAllocation) {
+  const std::pair<const char*, const char*> cases[] = {
+      {"point_count = 9223372036854775807", "point_count is 9223372036854775807, not a whole number in 0..500"},
+      {"point_count = -5", "point_count is -5"},
+      {"point_count = 'many'", "point_count is many"},
+      {"chunk_count = -1", "chunk_count is -1"},
+      {"chunk_count = 4294967296", "chunk_count is 4294967296"},
+      {"chunk_size = 0", "chunk_size is 0, not a whole number in 1..16777216"},
+      {"chunk_size = 2.5", "chunk_size is 2.5"},
+      {"fields = 99", "fields is 99, not a whole number in 0..3"},
+      {"init_qx = 0, init_qy = 0, init_qz = 0, init_qw = 0", "the initial pose is not a finite translation"},
+  };
+  for (const auto& [damage, expected] : cases) {
+    TempDir dir;
+    const auto path = dir.file("s.vantage");
+    {
+      ScanStore store(path, create(100));
+      store.add_scan({.name = "hit"}, random_cloud(450, 10, false, false));
+      store.add_scan({.name = "fine"}, random_cloud(250, 9, false, false));
+    }
+    sql(path, std::string("UPDATE scans SET ") + damage + " WHERE id = 1");
+    ScanStore store(path);
+    const auto msg = bad_input_message([&] { store.read_scan(1); });
+    EXPECT_NE(msg.find(path + ", scan 1: damaged scan record: "), std::string::npos) << msg;
+    EXPECT_NE(msg.find(expected), std::string::npos) << msg << " / " << expected;
+    // check() names the scan and still checks the others.
+    const auto report = store.check();
+    ASSERT_EQ(report.problems.size(), 1u) << damage;
+    EXPECT_NE(report.problems[0].find("scan 1: damaged scan record"), std::string::npos) << report.problems[0];
+    EXPECT_EQ(report.points, 250u);
+    const test::CommandResult r = test::run_vantage("store ls '" + path + "'");
+    EXPECT_EQ(r.exit_code, 2) << r.err;
+    EXPECT_NE(r.err.find("scan 1: damaged scan record"), std::string::npos) << r.err;
+  }
+}
+
+// The record's counts against the chunk rows: a point_count the chunks do not hold
+// is reserved no further than the chunks go and named by check(); a chunk row that
+// claims more points than the scan's chunk size is a damaged chunk.
+TEST(ScanStore, CountsAreVerifiedAgainstTheChunks) {
+  TempDir dir;
+  const auto path = dir.file("s.vantage");
+  {
+    ScanStore store(path, create(100));
+    store.add_scan({.name = "a"}, random_cloud(450, 10, false, false));
+  }
+  sql(path, "UPDATE scans SET point_count = 480 WHERE id = 1");
+  {
+    ScanStore store(path);
+    const auto msg = bad_input_message([&] { store.read_scan(1); });
+    EXPECT_NE(msg.find("scan 1: scan is incomplete: 5 of 5 chunks, 450 of 480 points"), std::string::npos) << msg;
+    const auto report = store.check();
+    ASSERT_EQ(report.problems.size(), 1u);
+    EXPECT_NE(report.problems[0].find("450 of 480 points"), std::string::npos) << report.problems[0];
+    const test::CommandResult r = test::run_vantage("store check '" + path + "'");
+    EXPECT_EQ(r.exit_code, 2) << r.err;
+    EXPECT_NE(r.err.find("450 of 480 points"), std::string::npos) << r.err;
+  }
+  sql(path, "UPDATE scans SET point_count = 450 WHERE id = 1");
+  sql(path, "UPDATE chunks SET point_count = 1000000000000 WHERE scan_id = 1 AND idx = 3");
+  ScanStore store(path);
+  const auto msg = bad_input_message([&] { store.read_scan(1); });
+  EXPECT_NE(msg.find("scan 1, chunk 3: damaged chunk: it claims 1000000000000 points, outside 0..100"),
+            std::string::npos)
+      << msg;
+}
+
 TEST(ScanStore, ValidatesOptionsNamingTheField) {
   StoreOptions o;
   o.chunk_size = 0;

@@ -200,6 +200,57 @@ TEST(SiteMapCli, InfoWarnsOnStderrAndHonoursCrs) {
   EXPECT_EQ(r.err.rfind("vantage: error:", 0), 0u) << r.err;
 }
 
+// Issue 17: nlohmann parses deep nesting, but describing or copying it recursed once a
+// level (SIGSEGV on 100,000 '['); the reader now refuses it first.
+TEST(SiteMapErrors, DeeplyNestedJsonIsRefusedNamingTheLine) {
+  test::TempDir dir;
+  const std::string path = dir.file("deep.geojson");
+  test::write_text(path, "{\"type\": \"FeatureCollection\",\n\"features\": [{\"type\": \"Feature\", "
+                         "\"properties\": {\"kind\": \"building\"}, \"geometry\": {\"type\": \"Polygon\", "
+                         "\"coordinates\": " + std::string(100000, '[') + std::string(100000, ']') + "}}]}\n");
+  const std::string message = read_error(path);
+  EXPECT_NE(message.find(path + ":2: JSON nests arrays and objects deeper than 100 levels"), std::string::npos)
+      << message;
+  expect_cli_error(path, "deeper than 100 levels");
+  // Brackets inside strings are not nesting.
+  test::write_text(path, "{\"type\": \"FeatureCollection\", \"name\": \"" + std::string(500, '[') +
+                         "\", \"features\": [{\"type\": \"Feature\", \"properties\": {\"kind\": \"building\"}, "
+                         "\"geometry\": {\"type\": \"Polygon\", \"coordinates\": [[[0,0],[10,0],[10,10],[0,0]]]}}]}");
+  EXPECT_EQ(read_error(path), "");
+}
+
+// Issue 17: grid indices of local coordinates are ints; 1e12 m overflowed them.
+TEST(SiteMapErrors, CoordinatesBeyondTheLocalBoundNameTheFeature) {
+  test::TempDir dir;
+  const std::string path = dir.file("far.geojson");
+  auto square = [](const std::string& id, double x) {
+    const std::string a = std::to_string(x), b = std::to_string(x + 10);
+    return "{\"type\": \"Feature\", \"id\": \"" + id + "\", \"properties\": {\"kind\": \"building\"}, "
+           "\"geometry\": {\"type\": \"Polygon\", \"coordinates\": [[[" + a + ",0],[" + b + ",0],[" + b +
+           ",10],[" + a + ",10],[" + a + ",0]]]}}";
+  };
+  test::write_text(path, "{\"type\": \"FeatureCollection\", \"features\": [" + square("near", 0) + ", " +
+                         square("far", 1e12) + "]}");
+  const std::string message = read_error(path);
+  EXPECT_NE(message.find("feature 1 (id far): coordinate (1e+12, 0) lies more than 10,000 km"), std::string::npos)
+      << message;
+  expect_cli_error(path, "the bound of map coordinates");
+  // UTM-sized coordinates stay within the bound.
+  test::write_text(path, "{\"type\": \"FeatureCollection\", \"features\": [" + square("utm", 5.0e6) + "]}");
+  EXPECT_EQ(read_error(path), "");
+}
+
+// Issue 17: a numeric id beyond int64 was read with get<std::int64_t>() and named the
+// feature "-1" in every message.
+TEST(SiteMapErrors, LargeNumericIdsAreNamedAsWritten) {
+  test::TempDir dir;
+  const std::string path = dir.file("ids.geojson");
+  test::write_text(path, R"({"type": "FeatureCollection", "features": [{"type": "Feature", "id": 18446744073709551615,
+    "properties": {"kind": "building"}, "geometry": {"type": "Polygon", "coordinates": [[[0,0],[10,0],[0,0]]]}}]})");
+  const std::string message = read_error(path);
+  EXPECT_NE(message.find("feature 0 (id 18446744073709551615)"), std::string::npos) << message;
+}
+
 TEST(SiteMapCli, InfoHumanSummary) {
   const test::CommandResult r =
       test::run_vantage("map info '" + map_fixture("local_site.geojson") + "'");

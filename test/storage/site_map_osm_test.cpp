@@ -240,6 +240,43 @@ TEST(SiteMapOsm, IncompleteDataIsSkippedWithAWarning) {
   EXPECT_NE(map.warnings[2].find("outer ring does not close"), std::string::npos);
 }
 
+// Issue 17: pugixml's as_llong() read a missing id as 0 and "7x" as 7, so two ways
+// without ids were one way whose node lists were joined into one ring.
+TEST(SiteMapOsm, WaysWithMissingOrDuplicateIdsAreErrorsNotOneRing) {
+  const std::string head = "<?xml version=\"1.0\"?>\n<osm version=\"0.6\">\n"
+                           " <node id=\"1\" lat=\"0\" lon=\"0\"/>\n <node id=\"2\" lat=\"0\" lon=\"0.0001\"/>\n"
+                           " <node id=\"3\" lat=\"0.0001\" lon=\"0.0001\"/>\n <node id=\"4\" lat=\"0.0001\" lon=\"0\"/>\n";
+  const std::string ring = "  <nd ref=\"1\"/><nd ref=\"2\"/><nd ref=\"3\"/><nd ref=\"4\"/><nd ref=\"1\"/>\n"
+                           "  <tag k=\"building\" v=\"yes\"/>\n";
+  const std::pair<std::string, const char*> cases[] = {
+      {head + " <way>\n" + ring + " </way>\n <way>\n" + ring + " </way>\n</osm>\n", ":7: <way> has no id"},
+      {head + " <way id=\"9\">\n" + ring + " </way>\n <way id=\"9\">\n" + ring + " </way>\n</osm>\n",
+       ":11: way 9 appears twice"},
+      {head + " <way id=\"7x\">\n" + ring + " </way>\n</osm>\n", "<way> has id '7x', not a whole number"},
+      {head + " <way id=\"1e3\">\n" + ring + " </way>\n</osm>\n", "<way> has id '1e3', not a whole number"},
+      {head + " <node id=\"4\" lat=\"1\" lon=\"1\"/>\n</osm>\n", ":7: node 4 appears twice"},
+      {head + " <way id=\"5\">\n  <nd ref=\"1\"/><nd ref=\"2.5\"/>\n </way>\n</osm>\n",
+       "way 5: <nd> has ref '2.5', not a whole number"},
+      {head + " <relation id=\"8\"/>\n <relation id=\"8\"/>\n</osm>\n", ":8: relation 8 appears twice"},
+  };
+  test::TempDir dir;
+  const std::string path = dir.file("ids.osm");
+  for (const auto& [xml, expected] : cases) {
+    test::write_text(path, xml);
+    try {
+      read_site_map(path);
+      ADD_FAILURE() << "read without error: " << expected;
+    } catch (const Error& e) {
+      EXPECT_EQ(e.kind(), ErrorKind::BadInput);
+      EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find(expected), std::string::npos) << e.what() << " / " << expected;
+    }
+  }
+  // Negative ids (JOSM's new objects) are ids like any other.
+  test::write_text(path, head + " <way id=\"-3\">\n" + ring + " </way>\n</osm>\n");
+  EXPECT_EQ(read_site_map(path).of_kind(FeatureKind::building).size(), 1u);
+}
+
 TEST(SiteMapOsm, InvalidBuildingIsSkippedNotFatal) {
   OsmWriter osm;
   osm.way({{0, 0}, {10, 10}, {10, 0}, {0, 10}}, true, {{"building", "yes"}});  // bow-tie
