@@ -11,6 +11,7 @@ endif()
 
 option(VANTAGE_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(VANTAGE_BUILD_BENCH "Build the benchmarks in bench/" OFF)
+option(VANTAGE_FUZZ "Build the libFuzzer targets of fuzz/ with ASan and UBSan (clang; scripts/fuzz.sh)" OFF)
 set(VANTAGE_SHARED_DATA "${CMAKE_SOURCE_DIR}/../shared/data" CACHE PATH
     "Folder with the shared reference data (TSPLIB, registration scans, ...)")
 
@@ -21,6 +22,17 @@ endif()
 
 include(GNUInstallDirs)
 include(cmake/VantageModule.cmake)
+
+# The fuzz build (scripts/fuzz.sh): every target instrumented for libFuzzer's coverage,
+# ASan and UBSan (undefined behaviour aborts, so libFuzzer reports it as a crash).
+if(VANTAGE_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "VANTAGE_FUZZ needs clang (libFuzzer): configure with -DCMAKE_CXX_COMPILER=clang++-14")
+  endif()
+  add_compile_options(-fsanitize=address,undefined,fuzzer-no-link -fno-sanitize-recover=undefined
+                      -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 # Warnings for every target of the project, through one INTERFACE target.
 add_library(vantage_warnings INTERFACE)
@@ -46,9 +58,12 @@ add_subdirectory(hw)
 add_subdirectory(jobs)
 add_subdirectory(cli)
 
-if(VANTAGE_BUILD_TESTS)
+if(VANTAGE_FUZZ)
+  add_subdirectory(fuzz)
+elseif(VANTAGE_BUILD_TESTS)
   enable_testing()
   add_subdirectory(test)
+  add_subdirectory(fuzz)  # the replay drivers of the fuzz corpora and regressions
 endif()
 if(VANTAGE_BUILD_BENCH)
   add_subdirectory(bench)

@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
-# Installs every Debian package Vantage needs. Idempotent: when all packages are
-# present it does nothing (no apt-get update, no network).
+# Installs every Debian package Vantage needs, and the extra packages named as arguments
+# (scripts/fuzz.sh passes clang-14 and libfuzzer-14-dev; the normal build needs no
+# clang). Idempotent: when all packages are present it does nothing (no apt-get update,
+# no network).
 set -euo pipefail
 
 PACKAGES=(
@@ -15,6 +17,7 @@ PACKAGES=(
   libcli11-dev nlohmann-json3-dev libspdlog-dev
   liboctomap-dev
   libgtest-dev libgmock-dev libbenchmark-dev
+  "$@"
 )
 
 missing=()
