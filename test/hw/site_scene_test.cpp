@@ -124,7 +124,8 @@ TEST(SceneDescription, ObjFaceIndicesAreWholeNumbersNamingTheLine) {
       {v + "f 1 2 1e3\n", "m.obj:4: malformed face index '1e3'"},
       {v + "f 1 2x 3\n", "m.obj:4: malformed face index '2x'"},
       {v + "f 1 2 3.0/1\n", "malformed face index '3.0/1'"},
-      {v + "f 1 2 99999999999\n", "malformed face index '99999999999'"},
+      {v + "f 1 2 99999999999\n", "m.obj:4: face index 99999999999 names no vertex"},
+      {v + "f 1 2 99999999999999999999\n", "malformed face index '99999999999999999999'"},
       {v + "f 0 1 2\n", "m.obj:4: face index 0 names no vertex"},
       {v + "f 1 2 -4\n", "face index -4 names no vertex (3 so far"},
   };
