@@ -6,6 +6,8 @@
 #include <nlohmann/json.hpp>
 
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <functional>
 #include <limits>
 #include <random>
@@ -420,6 +422,20 @@ TEST(MissionState, CheckpointTextIsDepthLimitedAndTypeChecked) {
     EXPECT_NE(std::string(e.what()).find("site.vantage: the checkpoint 'mission_model' is not JSON"), std::string::npos)
         << e.what();
   }
+}
+
+// The fuzz target's seeds (fuzz/corpus/checkpoint) are checkpoints this version
+// continues, so that fuzzing starts from inputs that reach every field.
+TEST(MissionState, FuzzSeedsAreCheckpointsThisVersionContinues) {
+  const std::filesystem::path dir = std::filesystem::path(VANTAGE_SOURCE_DIR) / "fuzz/corpus/checkpoint";
+  int seeds = 0;
+  for (const auto& e : std::filesystem::directory_iterator(dir)) {
+    std::ifstream in(e.path(), std::ios::binary);
+    const std::string text((std::istreambuf_iterator<char>(in)), {});
+    EXPECT_NO_THROW(state_from_text(text, e.path().string())) << e.path();
+    ++seeds;
+  }
+  EXPECT_GE(seeds, 2);
 }
 
 TEST(MissionState, NumberInIsNaNForAnythingButANumber) {
