@@ -36,7 +36,10 @@ function(vantage_fuzz_target name)
     add_executable(${target} ${name}.cpp fuzz_support.cpp replay_main.cpp)
     target_link_libraries(${target} PRIVATE ${ARG_LIBS} ${ARG_MODULES})
     set(inputs "${VANTAGE_FUZZ_DIR}/corpus/${name}")
-    if(EXISTS "${VANTAGE_FUZZ_DIR}/regressions/${name}")
+    # Globbed at every build, so that a regression added later is replayed without a
+    # manual re-configure.
+    file(GLOB regressions CONFIGURE_DEPENDS "${VANTAGE_FUZZ_DIR}/regressions/${name}/*")
+    if(regressions)
       list(APPEND inputs "${VANTAGE_FUZZ_DIR}/regressions/${name}")
     endif()
     add_test(NAME Fuzz.${name} COMMAND ${target} ${inputs})

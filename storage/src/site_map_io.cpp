@@ -144,8 +144,9 @@ MapFrame::Crs detect_crs(const Bounds& b) {
                                                    : MapFrame::Crs::local_metres;
 }
 
-void project_to_local(std::vector<MapFeature>& features, const MapProjection& projection,
-                      const std::string& path) {
+// Before the projection is built: its origin is the centre of these values, and PROJ
+// refuses a latitude beyond 90 degrees (a Runtime error, found by fuzzing).
+void check_wgs84(std::vector<MapFeature>& features, const std::string& path) {
   for_each_vertex(features, [&](const MapFeature& feature, Point2& p) {
     if (std::abs(p.x()) > 180 || std::abs(p.y()) > 90)
       throw bad_input("coordinate " + format_point(p) +
@@ -153,6 +154,10 @@ void project_to_local(std::vector<MapFeature>& features, const MapProjection& pr
                           "wgs84; use --crs local for metres)",
                       feature_location(path, feature));
   });
+}
+
+void project_to_local(std::vector<MapFeature>& features, const MapProjection& projection,
+                      const std::string& path) {
   for_each_vertex(features, [&](const MapFeature& feature, Point2& p) {
     const Point2 local = projection.to_local(p);
     if (!std::isfinite(local.x()) || !std::isfinite(local.y()))
@@ -244,6 +249,7 @@ SiteMap read_site_map_text(const std::string& text, const std::string& path,
     frame.crs = options.crs ? *options.crs : detect_crs(input_bounds);
   }
   if (frame.crs == MapFrame::Crs::wgs84) {
+    check_wgs84(parsed.features, path);
     const Point2 span = input_bounds.hi - input_bounds.lo;
     if (span.maxCoeff() > 1)
       parsed.warnings.push_back(located(

@@ -26,12 +26,18 @@ void Db::fail(const std::string& what, int code) const {
   const std::string msg = what + ": " + (db_ ? sqlite3_errmsg(db_) : sqlite3_errstr(code));
   const int primary = code & 0xff;
   // A file that is not a database, or is damaged, is bad input; anything else (disk
-  // full, I/O error, a lock held too long) is a failure at run time.
+  // full, I/O error, a lock held too long) is a failure at run time. The statements are
+  // the store's own, fixed and tested, so a plain SQL error ("malformed database
+  // schema", "unsupported file format", "no such table: chunks") or a datatype mismatch
+  // comes from the file: a damaged store, or one of another schema (issue 17's fuzzing).
   if (primary == SQLITE_NOTADB || primary == SQLITE_CORRUPT) {
     throw bad_input(primary == SQLITE_NOTADB ? "not a Vantage store (not an SQLite database)"
                                              : "store is corrupt: " + msg,
                     {.file = path_});
   }
+  if (primary == SQLITE_ERROR || primary == SQLITE_SCHEMA || primary == SQLITE_MISMATCH ||
+      primary == SQLITE_FORMAT)
+    throw bad_input("store is damaged or not of this schema: " + msg, {.file = path_});
   throw runtime_failure(msg, {.file = path_});
 }
 
