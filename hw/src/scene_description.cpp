@@ -110,7 +110,7 @@ SceneDescription parse_scene_description(const std::string& text, const std::str
   json root;
   try {
     root = json::parse(text);
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {  // parse_error, and out_of_range for a number like 1e99999
     throw bad_input(std::string("not valid JSON: ") + e.what(), {.file = source});
   }
   if (!root.is_object()) r.fail("scene", "the top level must be a JSON object");

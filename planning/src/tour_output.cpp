@@ -100,7 +100,7 @@ std::vector<Point2> read_view_points(const std::string& path) {
   nlohmann::json doc;
   try {
     doc = nlohmann::json::parse(text.str());
-  } catch (const nlohmann::json::parse_error& e) {
+  } catch (const nlohmann::json::exception& e) {  // parse_error, and out_of_range for 1e99999
     throw bad_input(std::string("not valid JSON: ") + e.what(), {.file = path});
   }
   // json::value() throws a type_error for a "type" that is not a string.

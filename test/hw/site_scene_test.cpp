@@ -172,6 +172,8 @@ TEST(SceneDescription, PositionsBeyondTheLocalBoundNameTheEntry) {
       {R"({"meshes": [{"file": "m.obj", "offset": [0, 0, 1e9]}]})", "meshes[0]: 'offset' holds"},
       {R"({"access_points": [{"at": [0, 0, -1e300]}]})", "access_points[0]: 'at' holds"},
       {R"({"trees": )" + std::string(200, '[') + std::string(200, ']') + "}", "deeper than 100 levels"},
+      // Found by fuzzing: nlohmann's out_of_range for a number that overflows escaped (terminate).
+      {R"({"walls": [{"from": [-10e99999, 0]}]})", "scene.json: not valid JSON: [json.exception.out_of_range.406]"},
   };
   for (const auto& [text, expected] : cases) {
     try {

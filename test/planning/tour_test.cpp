@@ -109,6 +109,8 @@ TEST(TourOfViews, ViewsFileOfTheWrongShapeIsBadInput) {
       {R"({"type": 5, "features": []})", "expected a GeoJSON FeatureCollection"},
       {R"({"type": "FeatureCollection", "features": [{"geometry": {"type": [1]}}]})", "has no Point feature"},
       {std::string(1000, '[') + std::string(1000, ']'), "deeper than 100 levels"},
+      // nlohmann throws out_of_range, not parse_error, for a number that overflows.
+      {R"({"type": "FeatureCollection", "features": [1e99999]})", "not valid JSON: [json.exception.out_of_range.406]"},
   };
   for (const auto& [text, expected] : cases) {
     test::write_text(path, text);
