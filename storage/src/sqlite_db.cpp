@@ -30,13 +30,16 @@ void Db::fail(const std::string& what, int code) const {
   // the store's own, fixed and tested, so a plain SQL error ("malformed database
   // schema", "unsupported file format", "no such table: chunks") or a datatype mismatch
   // comes from the file: a damaged store, or one of another schema (issue 17's fuzzing).
+  // So does "out of memory": SQLite reports a header it cannot believe (a freelist or
+  // schema cookie of 0xFF bytes) that way at 50 MB of use; a real exhaustion of memory
+  // would be std::bad_alloc in the store's own buffers first.
   if (primary == SQLITE_NOTADB || primary == SQLITE_CORRUPT) {
     throw bad_input(primary == SQLITE_NOTADB ? "not a Vantage store (not an SQLite database)"
                                              : "store is corrupt: " + msg,
                     {.file = path_});
   }
   if (primary == SQLITE_ERROR || primary == SQLITE_SCHEMA || primary == SQLITE_MISMATCH ||
-      primary == SQLITE_FORMAT)
+      primary == SQLITE_FORMAT || primary == SQLITE_NOMEM)
     throw bad_input("store is damaged or not of this schema: " + msg, {.file = path_});
   throw runtime_failure(msg, {.file = path_});
 }
