@@ -8,6 +8,7 @@
 
 #include "vantage/engine/error.hpp"
 #include "vantage/hw/site_scene.hpp"
+#include "vantage/storage/json_limits.hpp"
 #include "vantage/storage/site_map_io.hpp"
 
 namespace vantage::hw {
@@ -35,6 +36,21 @@ struct Reader {
     }
     return x;
   }
+  // A count or index: a whole number in [lo, hi]. static_cast<int>(number(...)) read
+  // "trees": 2.7 as 2 and "edge": 1.5 as edge 1 (issue 17).
+  std::int64_t integer(const json& j, const char* key, std::int64_t fallback, const std::string& where,
+                       std::int64_t lo, std::int64_t hi) const {
+    const double x = number(j, key, static_cast<double>(fallback), where, static_cast<double>(lo),
+                            static_cast<double>(hi));
+    if (x != std::floor(x)) {
+      std::ostringstream s;
+      s << "'" << key << "' = " << x << " is not a whole number";
+      fail(where, s.str());
+    }
+    if (j.contains(key) && j.at(key).is_number_unsigned()) return static_cast<std::int64_t>(j.at(key).get<std::uint64_t>());
+    if (j.contains(key) && j.at(key).is_number_integer()) return j.at(key).get<std::int64_t>();
+    return static_cast<std::int64_t>(x);
+  }
   std::vector<double> numbers(const json& j, const char* key, std::size_t n,
                               const std::string& where, bool required) const {
     if (!j.contains(key)) {
@@ -54,8 +70,19 @@ struct Reader {
     }
     return out;
   }
+  // Positions, metres in the map's local frame: bounded as map vertices are
+  // (kMaxLocalCoordinate), for the grids built over the scene.
+  std::vector<double> position(const json& j, const char* key, std::size_t n, const std::string& where,
+                               bool required) const {
+    auto v = numbers(j, key, n, where, required);
+    for (double x : v)
+      if (std::abs(x) > kMaxLocalCoordinate)
+        fail(where, std::string("'") + key + "' holds " + std::to_string(x) +
+                        ", beyond the bound of local coordinates (1e7 m)");
+    return v;
+  }
   Point2 point(const json& j, const char* key, const std::string& where) const {
-    const auto v = numbers(j, key, 2, where, true);
+    const auto v = position(j, key, 2, where, true);
     return {v[0], v[1]};
   }
   std::string id(const json& j, const std::string& fallback, const std::string& where) const {
@@ -79,16 +106,17 @@ std::string entry(const char* list, std::size_t i) {
 
 SceneDescription parse_scene_description(const std::string& text, const std::string& source) {
   Reader r{source};
+  check_json_depth(text, source);
   json root;
   try {
     root = json::parse(text);
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {  // parse_error, and out_of_range for a number like 1e99999
     throw bad_input(std::string("not valid JSON: ") + e.what(), {.file = source});
   }
   if (!root.is_object()) r.fail("scene", "the top level must be a JSON object");
   SceneDescription d;
   d.source_path = source;
-  d.seed = static_cast<std::uint64_t>(r.number(root, "seed", 1, "seed", 0, 1e18));
+  d.seed = static_cast<std::uint64_t>(r.integer(root, "seed", 1, "seed", 0, 1000000000000000000));
   if (auto h = r.numbers(root, "building_height", 2, "building_height", false); !h.empty()) {
     if (!(h[0] > 0 && h[1] >= h[0])) r.fail("building_height", "must be [min, max] with 0 < min <= max");
     d.min_height = h[0];
@@ -103,9 +131,9 @@ SceneDescription parse_scene_description(const std::string& text, const std::str
   if (root.contains("generate")) {
     const json& g = root.at("generate");
     if (!g.is_object()) r.fail("generate", "must be an object");
-    d.generate.trees = static_cast<int>(r.number(g, "trees", 0, "generate", 0, 100000));
-    d.generate.vehicles = static_cast<int>(r.number(g, "vehicles", 0, "generate", 0, 100000));
-    d.generate.walls = static_cast<int>(r.number(g, "walls", 0, "generate", 0, 100000));
+    d.generate.trees = static_cast<int>(r.integer(g, "trees", 0, "generate", 0, 100000));
+    d.generate.vehicles = static_cast<int>(r.integer(g, "vehicles", 0, "generate", 0, 100000));
+    d.generate.walls = static_cast<int>(r.integer(g, "walls", 0, "generate", 0, 100000));
     d.generate.overhang_fraction = r.number(g, "overhangs", 0, "generate", 0, 1);
   }
   const json& trees = r.list(root, "trees");
@@ -152,7 +180,7 @@ SceneDescription parse_scene_description(const std::string& text, const std::str
     OverhangSpec s;
     if (!o.contains("building") || !o.at("building").is_string()) r.fail(w, "missing 'building' (a feature id)");
     s.building = o.at("building").get<std::string>();
-    s.edge = static_cast<int>(r.number(o, "edge", -1, w, -1, 1e6));
+    s.edge = static_cast<int>(r.integer(o, "edge", -1, w, -1, 1000000));
     s.depth = r.number(o, "depth", s.depth, w, 0.1, 50);
     s.height = r.number(o, "height", s.height, w, 0.5, 200);
     s.thickness = r.number(o, "thickness", s.thickness, w, 0.05, 10);
@@ -168,7 +196,7 @@ SceneDescription parse_scene_description(const std::string& text, const std::str
     if (!meshes[i].contains("file") || !meshes[i].at("file").is_string()) r.fail(w, "missing 'file'");
     const std::filesystem::path f = meshes[i].at("file").get<std::string>();
     m.file = f.is_absolute() ? f.string() : (base / f).string();
-    if (auto o = r.numbers(meshes[i], "offset", 3, w, false); !o.empty()) m.offset = {o[0], o[1], o[2]};
+    if (auto o = r.position(meshes[i], "offset", 3, w, false); !o.empty()) m.offset = {o[0], o[1], o[2]};
     m.scale = r.number(meshes[i], "scale", 1, w, 1e-6, 1e6);
     m.heading = r.number(meshes[i], "heading", 0, w) * kDeg;
     d.meshes.push_back(m);
@@ -178,7 +206,7 @@ SceneDescription parse_scene_description(const std::string& text, const std::str
     const std::string w = entry("access_points", i);
     AccessPoint a;
     a.id = r.id(aps[i], "ap-" + std::to_string(i), w);
-    const auto p = r.numbers(aps[i], "at", 3, w, true);
+    const auto p = r.position(aps[i], "at", 3, w, true);
     a.position = {p[0], p[1], p[2]};
     a.power_dbm = r.number(aps[i], "power", a.power_dbm, w, -100, 30);
     d.access_points.push_back(a);

@@ -151,15 +151,21 @@ SiteCeiling site_ceiling(Context& ctx) {
   const std::filesystem::path file = dir.empty() ? std::filesystem::path() : dir / ("ceiling-" + key + ".json");
   SiteCeiling out;
   if (!file.empty()) {
-    std::ifstream in(file);
-    json cached = in ? json::parse(in, nullptr, /*allow_exceptions=*/false) : json();
-    if (cached.is_object() && cached.value("key", "") == key && cached.value("version", 0) == kCacheVersion &&
-        unpack_bits(cached.value("capturable", ""), patches.size(), out.capturable)) {
-      out.ceiling = cached.value("ceiling", 0.0);
-      out.info = cached.at("method");
-      out.info["cached"] = file.string();
-      return out;
+    try {
+      std::ifstream in(file);
+      json cached = in ? json::parse(in, nullptr, /*allow_exceptions=*/false) : json();
+      if (cached.is_object() && cached.value("key", "") == key && cached.value("version", 0) == kCacheVersion &&
+          unpack_bits(cached.value("capturable", ""), patches.size(), out.capturable) &&
+          cached.at("method").is_object()) {
+        out.ceiling = cached.at("ceiling").get<double>();
+        out.info = cached.at("method");
+        out.info["cached"] = file.string();
+        return out;
+      }
+    } catch (const json::exception&) {
+      // a cache of the wrong shape is recomputed (and rewritten) like a missing one
     }
+    out = {};
   }
   Eigen::AlignedBox2d bounds;
   for (const MapFeature& f : ctx.site.map.features)

@@ -141,10 +141,12 @@ json summary_json(const Context& ctx) {
   const hw::PoseErrorStats e = hw::summarize_pose_errors(errors);
   const auto& cov = ctx.model->facade_coverage();
   json model = nullptr, baseline = nullptr;
-  if (const auto m = ctx.store->checkpoint("mission_model")) model = json::parse(*m);
-  if (const auto b = ctx.store->checkpoint("mission_baseline")) baseline = json::parse(*b);
+  if (const auto m = ctx.store->checkpoint("mission_model")) model = checkpoint_json(*m, ctx.paths.store, "mission_model");
+  if (const auto b = ctx.store->checkpoint("mission_baseline"))
+    baseline = checkpoint_json(*b, ctx.paths.store, "mission_baseline");
   json ceiling_method = nullptr;
-  if (const auto c = ctx.store->checkpoint("mission_ceiling")) ceiling_method = json::parse(*c);
+  if (const auto c = ctx.store->checkpoint("mission_ceiling"))
+    ceiling_method = checkpoint_json(*c, ctx.paths.store, "mission_ceiling");
   const double ceiling = ceiling_method.is_object() ? ceiling_method.value("ceiling", 0.0) : 0.0;
   // A share of the ceiling; null where there is no ceiling (a site without facade).
   auto of_ceiling = [ceiling](const json& fraction) {

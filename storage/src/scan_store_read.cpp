@@ -4,6 +4,8 @@
 // the file, the scan and the chunk.
 #include <tbb/parallel_for.h>
 
+#include <algorithm>
+
 #include "chunk_codec.hpp"
 #include "scan_store_impl.hpp"
 #include "vantage/engine/error.hpp"
@@ -38,6 +40,18 @@ std::uint32_t fields_of(const ScanInfo& s) {
          (s.has_normals ? chunk_codec::kNormals : 0u);
 }
 
+// The points the scan's chunk rows hold, each row counted at most chunk_size: what
+// read_scan() may reserve. The scan record is not covered by the chunks' checksums, so
+// its point_count alone must not size an allocation (a damaged one gave
+// std::length_error); stream_chunks() then compares the record with the chunks.
+std::uint64_t chunk_points(sqlite::Db& db, const ScanInfo& info) {
+  sqlite::Stmt q(db,
+                 "SELECT coalesce(sum(min(max(point_count, 0), ?)), 0) FROM chunks WHERE scan_id = ?");
+  q.bind(1, static_cast<std::int64_t>(info.chunk_size)).bind(2, info.id);
+  q.step();
+  return static_cast<std::uint64_t>(q.int64(0));
+}
+
 }  // namespace
 
 void ScanStore::for_each_chunk(
@@ -65,7 +79,12 @@ void ScanStore::stream_chunks(
     while (raws.size() < batch && (more = q.step())) {
       RawChunk r;
       r.index = static_cast<std::uint32_t>(q.int64(0));
-      r.count = static_cast<std::uint64_t>(q.int64(1));
+      const std::int64_t count = q.int64(1);
+      if (count < 0 || count > static_cast<std::int64_t>(info.chunk_size))
+        throw bad_input("damaged chunk: it claims " + std::to_string(count) + " points, outside 0.." +
+                            std::to_string(info.chunk_size) + " (the scan's chunk size)",
+                        impl.at_chunk(id, q.int64(0)));
+      r.count = static_cast<std::uint64_t>(count);
       r.crc = static_cast<std::uint32_t>(q.int64(2));
       const auto* b = static_cast<const std::uint8_t*>(q.blob(3));
       r.blob.assign(b, b + q.blob_size(3));
@@ -95,7 +114,8 @@ void ScanStore::stream_chunks(
 PointCloud ScanStore::read_scan(std::int64_t id) const {
   const ScanInfo info = scan(id);
   PointCloud out;
-  out.reserve(info.point_count, info.has_intensity, info.has_normals);
+  out.reserve(std::min(info.point_count, chunk_points(*impl_->db, info)), info.has_intensity,
+              info.has_normals);
   stream_chunks(info, [&](std::uint32_t, const PointCloud& chunk) { out.append(chunk); });
   return out;
 }
@@ -110,13 +130,29 @@ StoreCheckReport ScanStore::check(
       if (line != "ok") report.problems.push_back(path() + ": sqlite: " + line);
     }
   }
-  const auto all = scans();
+  // Scan by scan, so that a damaged record is one problem naming its scan, not the end
+  // of the check.
+  std::vector<std::int64_t> ids;
+  {
+    sqlite::Stmt q(*impl_->db, "SELECT id FROM scans ORDER BY id");
+    while (q.step()) ids.push_back(q.int64(0));
+  }
+  std::vector<std::optional<ScanInfo>> all;
   std::uint64_t total = 0, done = 0;
-  for (const auto& s : all) total += s.point_count;
+  for (const std::int64_t id : ids) {
+    try {
+      all.push_back(scan(id));
+      total += all.back()->point_count;
+    } catch (const Error& e) {
+      all.emplace_back();
+      report.problems.push_back(e.what());
+    }
+  }
   for (const auto& s : all) {
     ++report.scans;
+    if (!s) continue;
     try {
-      stream_chunks(s, [&](std::uint32_t, const PointCloud& chunk) {
+      stream_chunks(*s, [&](std::uint32_t, const PointCloud& chunk) {
         ++report.chunks;
         report.points += chunk.size();
         done += chunk.size();

@@ -7,6 +7,7 @@
 #include <cstdlib>
 
 #include "site_map_internal.hpp"
+#include "vantage/storage/json_limits.hpp"
 
 namespace vantage::site_map_detail {
 
@@ -63,6 +64,7 @@ std::string quote_non_finite(const std::string& text, std::vector<std::size_t>& 
 }
 
 json parse_json(const std::string& text, const std::string& path) {
+  check_json_depth(text, path);
   std::vector<std::size_t> shifts;
   const std::string quoted = quote_non_finite(text, shifts);
   try {
@@ -176,6 +178,8 @@ std::string id_of(const json& feature) {
     id = &feature["properties"]["id"];
   if (!id || id->is_null()) return "";
   if (id->is_string()) return id->get<std::string>();
+  // Unsigned first: get<std::int64_t>() wraps 18446744073709551615 to -1.
+  if (id->is_number_unsigned()) return std::to_string(id->get<std::uint64_t>());
   if (id->is_number_integer()) return std::to_string(id->get<std::int64_t>());
   return id->dump();
 }

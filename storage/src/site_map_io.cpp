@@ -144,8 +144,9 @@ MapFrame::Crs detect_crs(const Bounds& b) {
                                                    : MapFrame::Crs::local_metres;
 }
 
-void project_to_local(std::vector<MapFeature>& features, const MapProjection& projection,
-                      const std::string& path) {
+// Before the projection is built: its origin is the centre of these values, and PROJ
+// refuses a latitude beyond 90 degrees (a Runtime error, found by fuzzing).
+void check_wgs84(std::vector<MapFeature>& features, const std::string& path) {
   for_each_vertex(features, [&](const MapFeature& feature, Point2& p) {
     if (std::abs(p.x()) > 180 || std::abs(p.y()) > 90)
       throw bad_input("coordinate " + format_point(p) +
@@ -153,6 +154,10 @@ void project_to_local(std::vector<MapFeature>& features, const MapProjection& pr
                           "wgs84; use --crs local for metres)",
                       feature_location(path, feature));
   });
+}
+
+void project_to_local(std::vector<MapFeature>& features, const MapProjection& projection,
+                      const std::string& path) {
   for_each_vertex(features, [&](const MapFeature& feature, Point2& p) {
     const Point2 local = projection.to_local(p);
     if (!std::isfinite(local.x()) || !std::isfinite(local.y()))
@@ -160,6 +165,18 @@ void project_to_local(std::vector<MapFeature>& features, const MapProjection& pr
                           " is too far from the map's centre to project to a local frame",
                       feature_location(path, feature));
     p = local;
+  });
+}
+
+// Local coordinates so large that voxel and grid indices would overflow int.
+void check_local_bound(std::vector<MapFeature>& features, const MapProjection& projection,
+                       const std::string& path) {
+  for_each_vertex(features, [&](const MapFeature& feature, Point2& p) {
+    if (std::abs(p.x()) > kMaxLocalCoordinate || std::abs(p.y()) > kMaxLocalCoordinate)
+      throw bad_input("coordinate " + format_point(projection.to_input(p)) +
+                          " lies more than 10,000 km (1e7 m) from the local frame's origin, the "
+                          "bound of map coordinates",
+                      feature_location(path, feature));
   });
 }
 
@@ -204,6 +221,11 @@ SiteMap read_site_map(const std::string& path, const SiteMapReadOptions& options
   return read_site_map_text(read_map_file(path), path, options);
 }
 
+SiteMap parse_site_map(const std::string& text, const std::string& path,
+                       const SiteMapReadOptions& options) {
+  return read_site_map_text(text, path, options);
+}
+
 namespace site_map_detail {
 
 SiteMap read_site_map_text(const std::string& text, const std::string& path,
@@ -227,6 +249,7 @@ SiteMap read_site_map_text(const std::string& text, const std::string& path,
     frame.crs = options.crs ? *options.crs : detect_crs(input_bounds);
   }
   if (frame.crs == MapFrame::Crs::wgs84) {
+    check_wgs84(parsed.features, path);
     const Point2 span = input_bounds.hi - input_bounds.lo;
     if (span.maxCoeff() > 1)
       parsed.warnings.push_back(located(
@@ -238,6 +261,7 @@ SiteMap read_site_map_text(const std::string& text, const std::string& path,
   }
   const MapProjection projection(frame);
   if (!projection.is_identity()) project_to_local(parsed.features, projection, path);
+  check_local_bound(parsed.features, projection, path);
 
   check_features(parsed, projection, path);
   if (parsed.features.empty())

@@ -6,6 +6,8 @@
 #include <nlohmann/json.hpp>
 
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <functional>
 #include <limits>
 #include <random>
@@ -385,6 +387,55 @@ TEST(MissionState, ADamagedCheckpointNamesTheKey) {
     const std::string m = error_after(damage);
     EXPECT_NE(m.find(expected), std::string::npos) << "expected \"" << expected << "\", got \"" << m << "\"";
   }
+}
+
+// Issue 17: the checkpoint text is stored bytes: deep nesting (copied and dumped
+// recursively on the next save) is refused before parsing, and the members a later
+// step reads with json::value() are type-checked here, not met as a raw type_error.
+TEST(MissionState, CheckpointTextIsDepthLimitedAndTypeChecked) {
+  auto text_error = [](const std::string& text) {
+    try {
+      state_from_text(text, "site.vantage");
+    } catch (const Error& e) {
+      EXPECT_EQ(e.kind(), ErrorKind::BadInput) << e.what();
+      return std::string(e.what());
+    }
+    ADD_FAILURE() << "no error for " << text.substr(0, 80);
+    return std::string();
+  };
+  EXPECT_NE(text_error(std::string(5000, '[') + std::string(5000, ']'))
+                .find("site.vantage:1: the checkpoint 'mission' is damaged: JSON nests arrays and objects deeper than 100"),
+            std::string::npos);
+  EXPECT_NE(text_error("{\"version\": ").find("site.vantage: the checkpoint 'mission' is not JSON"), std::string::npos);
+  EXPECT_NE(text_error("{}").find("site.vantage: mission checkpoint is damaged: version is missing"), std::string::npos);
+  EXPECT_NE(error_after([](json& j) { j["views"][0]["map_match"] = {{"strong", "yes"}}; })
+                .find("views[0].map_match.strong must be true or false, not a string"),
+            std::string::npos);
+  EXPECT_NE(error_after([](json& j) { j["views"][0]["map_match"] = {{"inliers", "many"}}; })
+                .find("views[0].map_match.inliers must be a number, not a string"),
+            std::string::npos);
+  try {
+    checkpoint_json("{\"a\": nul", "site.vantage", "mission_model");
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::BadInput);
+    EXPECT_NE(std::string(e.what()).find("site.vantage: the checkpoint 'mission_model' is not JSON"), std::string::npos)
+        << e.what();
+  }
+}
+
+// The fuzz target's seeds (fuzz/corpus/checkpoint) are checkpoints this version
+// continues, so that fuzzing starts from inputs that reach every field.
+TEST(MissionState, FuzzSeedsAreCheckpointsThisVersionContinues) {
+  const std::filesystem::path dir = std::filesystem::path(VANTAGE_SOURCE_DIR) / "fuzz/corpus/checkpoint";
+  int seeds = 0;
+  for (const auto& e : std::filesystem::directory_iterator(dir)) {
+    std::ifstream in(e.path(), std::ios::binary);
+    const std::string text((std::istreambuf_iterator<char>(in)), {});
+    EXPECT_NO_THROW(state_from_text(text, e.path().string())) << e.path();
+    ++seeds;
+  }
+  EXPECT_GE(seeds, 2);
 }
 
 TEST(MissionState, NumberInIsNaNForAnythingButANumber) {

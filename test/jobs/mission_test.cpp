@@ -126,13 +126,16 @@ TEST(Mission, TheCoverageCeilingBoundsTheCoverageAndIsCachedPerSite) {
   const json b = read_json(dir.file("b/summary.json")).at("coverage");
   EXPECT_EQ(b.at("ceiling").get<double>(), ceiling);
   EXPECT_TRUE(b.at("ceiling_method").at("cached").is_string()) << b.at("ceiling_method").dump();
-  // A damaged cache file is recomputed, not an error.
-  for (const auto& f : fs::directory_iterator(dir.file("cache"))) std::ofstream(f.path()) << "{not json";
-  req.out_dir = dir.file("c");
-  ASSERT_TRUE(run_mission(engine, req).finished);
-  const json c = read_json(dir.file("c/summary.json")).at("coverage");
-  EXPECT_EQ(c.at("ceiling").get<double>(), ceiling);
-  EXPECT_TRUE(c.at("ceiling_method").at("cached").is_null());
+  // A damaged cache file (not JSON, or JSON of the wrong shape) is recomputed, not an error.
+  int round = 0;
+  for (const char* damage : {"{not json", R"({"key": 5, "version": "1", "capturable": [], "method": 2})"}) {
+    for (const auto& f : fs::directory_iterator(dir.file("cache"))) std::ofstream(f.path()) << damage;
+    req.out_dir = dir.file("c" + std::to_string(++round));
+    ASSERT_TRUE(run_mission(engine, req).finished) << damage;
+    const json c = read_json(req.out_dir + "/summary.json").at("coverage");
+    EXPECT_EQ(c.at("ceiling").get<double>(), ceiling) << damage;
+    EXPECT_TRUE(c.at("ceiling_method").at("cached").is_null()) << damage;
+  }
 }
 
 TEST(Mission, ScannerFailuresAreRetriedThenTheViewIsSkipped) {
