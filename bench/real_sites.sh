@@ -6,7 +6,8 @@
 #
 #   bench/real_sites.sh [OUT] [SEEDS]      default OUT=out/real-sites, SEEDS="1 2 3"
 #
-# Needs a build (scripts/build.sh). Each mission takes 2-7 minutes on 2 cores.
+# Needs a build (scripts/build.sh). Each mission takes 2-7 minutes on 2 cores alone, the
+# first of a site more for its coverage ceiling (cached in OUT/cache for the other seeds).
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 vantage="${VANTAGE:-$root/build/cli/vantage}"
@@ -76,11 +77,13 @@ for name in sites:
             "stopped_by_itself": bool(s["finished"]) and "budget" not in s["stop_reason"] and "limit" not in s["stop_reason"],
             "stop_reason": s["stop_reason"],
             "wall_s": json.load(open(f"{d}.time.json"))["wall_s"],
+            # The mission itself: the evaluation's own work (the ceiling, the baselines) left out.
+            "mission_s": s["time_s"]["total"] - s["time_s"].get("ceiling", 0) - s["time_s"].get("baseline", 0),
         })
 keys = ["stage1_scanned_pct", "views", "registration_failed_pct", "graph_registered_pct", "map_registered_pct", "coverage_pct", "coverage_true_poses_pct",
-        "ceiling_pct", "of_ceiling_pct", "coverage_loss_points", "pose_error_p95_mm", "blocked_by_map", "obstacles_added", "views_inside_buildings", "wall_s"]
+        "ceiling_pct", "of_ceiling_pct", "coverage_loss_points", "pose_error_p95_mm", "blocked_by_map", "obstacles_added", "views_inside_buildings", "wall_s", "mission_s"]
 worst_is_max = {"registration_failed_pct", "map_registered_pct", "coverage_loss_points", "pose_error_p95_mm", "blocked_by_map",
-                "obstacles_added", "views_inside_buildings", "wall_s", "views"}
+                "obstacles_added", "views_inside_buildings", "wall_s", "mission_s", "views"}
 ok = [r for r in rows if "failed" not in r]
 summary = {}
 for k in keys:
@@ -89,7 +92,7 @@ for k in keys:
         summary[k] = {"mean": statistics.fmean(vals), "worst": (max if k in worst_is_max else min)(vals)}
 json.dump({"runs": rows, "summary": summary, "failed_runs": len(rows) - len(ok)}, open(f"{out}/real_sites.json", "w"), indent=1)
 head = ["site", "seed", "stage-1 scanned %", "views", "reg. failed %", "by graph %", "to map only %", "coverage %", "true poses %", "ceiling %", "of ceiling %", "loss pts",
-        "pose p95 mm", "blocked by map", "obstacles", "stopped by itself", "time s"]
+        "pose p95 mm", "blocked by map", "obstacles", "stopped by itself", "time s", "mission s"]
 lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
 f = lambda v, d=1: "-" if v is None else (f"{v:.{d}f}" if isinstance(v, float) else str(v))
 for r in rows:
@@ -100,7 +103,7 @@ for r in rows:
         f(r["registration_failed_pct"]), f(r["graph_registered_pct"]), f(r["map_registered_pct"]), f(r["coverage_pct"]), f(r["coverage_true_poses_pct"]),
         f(r["ceiling_pct"]), f(r["of_ceiling_pct"]), f(r["coverage_loss_points"], 2),
         f(r["pose_error_p95_mm"], 0), f(r["blocked_by_map"]), f(r["obstacles_added"]),
-        "yes" if r["stopped_by_itself"] else "no: " + r["stop_reason"], f(r["wall_s"], 0)]) + " |")
+        "yes" if r["stopped_by_itself"] else "no: " + r["stop_reason"], f(r["wall_s"], 0), f(r["mission_s"], 0)]) + " |")
 for label, pick in (("mean", "mean"), ("worst", "worst")):
     cells = [label, ""]
     for k in ["stage1_scanned_pct", "views", "registration_failed_pct", "graph_registered_pct", "map_registered_pct",
@@ -109,6 +112,7 @@ for label, pick in (("mean", "mean"), ("worst", "worst")):
         cells.append(f(summary[k][pick], 2 if k == "coverage_loss_points" else 1) if k in summary else "-")
     cells.append(f"{sum(r['stopped_by_itself'] for r in ok)}/{len(rows)}" if pick == "mean" else "")
     cells.append(f(summary["wall_s"][pick], 0) if "wall_s" in summary else "-")
+    cells.append(f(summary["mission_s"][pick], 0) if "mission_s" in summary else "-")
     lines.append("| **" + " | ".join(cells) + "** |")
 open(f"{out}/real_sites.md", "w").write("\n".join(lines) + "\n")
 print("\n".join(lines))
