@@ -65,14 +65,7 @@ int main(int argc, char** argv) {
     const ScanStore store(argv[a], StoreOptions{.read_only = true});
     const std::vector<Pose> truth = truth_of(store);
     std::vector<registration::ScanInput> scans;
-    for (const ScanInfo& info : store.scans()) {
-      registration::ScanInput in;
-      in.id = info.id;
-      in.points = store.read_scan(info.id);
-      in.T_world_scan = info.meta.T_world_scan;
-      in.covariance = info.meta.covariance;
-      scans.push_back(std::move(in));
-    }
+    for (const ScanInfo& info : store.scans()) scans.push_back(registration::scan_input(store, info));
     if (truth.size() != scans.size()) {
       std::printf("| %s | %zu | skipped: %zu true poses (looks at obstacles) |\n", argv[a], scans.size(), truth.size());
       continue;

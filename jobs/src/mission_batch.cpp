@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <map>
 
 #include "mission_model.hpp"
 #include "vantage/registration/batch.hpp"
@@ -31,6 +32,40 @@ bool registered_to_map(const ViewRecord& v) {
   return v.map_match.is_object() && v.map_match.value("strong", false) && v.map_match.value("accepted", false);
 }
 
+nlohmann::json registration_json(const RegistrationQuality& q) {
+  return {{"status", "registered"}, {"rmse", q.rmse}, {"inlier_fraction", q.inlier_fraction}, {"note", q.note}};
+}
+
+/// What places scan i, the first that holds: the graph; its registration against the
+/// model while driving; its match to the map. Writes the store and the view's record for
+/// the graph and the map, sets `pose`; returns "pose graph", "model", "map" or null.
+const char* place_scan(ScanStore& store, const ScanInfo& info, const registration::BatchResult& b, std::size_t i,
+                       ViewRecord* view, Pose& pose) {
+  if (b.ok && b.quality[i].status == RegistrationStatus::registered) {
+    store.set_registration(info.id, b.T_world_scan[i], b.quality[i]);
+    pose = b.T_world_scan[i];
+    if (view) view->registration = registration_json(b.quality[i]);
+    return "pose graph";
+  }
+  // No pair edge, but its registration against the model while the robot drove stands.
+  if (info.registration.status == RegistrationStatus::registered) return "model";
+  if (!view || !registered_to_map(*view)) return nullptr;
+  // Neither: its own returns on the map's walls fixed the pose it was taken at.
+  RegistrationQuality q;
+  q.status = RegistrationStatus::registered;
+  q.rmse = view->map_match.value("rmse_m", 0.0);
+  q.inlier_fraction = view->map_match.value("inliers", 0.0) / std::max(1.0, view->map_match.value("returns", 1.0));
+  char note[160];
+  std::snprintf(note, sizeof note,
+                "to the map: %.0f %% of its returns at body height on the map's walls, %.1f mm rmse; no scan registered it",
+                100 * q.inlier_fraction, 1000 * q.rmse);
+  q.note = note;
+  store.set_registration(info.id, info.meta.T_world_scan, q);
+  pose = info.meta.T_world_scan;
+  view->registration = registration_json(q);
+  return "map";
+}
+
 }  // namespace
 
 nlohmann::json register_all_scans(Context& ctx) {
@@ -38,14 +73,7 @@ nlohmann::json register_all_scans(Context& ctx) {
   ScanStore& store = *ctx.store;
   std::vector<registration::ScanInput> scans;
   const std::vector<ScanInfo> infos = store.scans();
-  for (const ScanInfo& info : infos) {
-    registration::ScanInput in;
-    in.id = info.id;
-    in.points = store.read_scan(info.id);
-    in.T_world_scan = info.meta.T_world_scan;
-    in.covariance = info.meta.covariance;
-    scans.push_back(std::move(in));
-  }
+  for (const ScanInfo& info : infos) scans.push_back(registration::scan_input(store, info));
   nlohmann::json out = {{"scans", scans.size()}};
   registration::BatchResult b;
   registration::BatchConfig cfg;
@@ -57,51 +85,17 @@ nlohmann::json register_all_scans(Context& ctx) {
   std::vector<std::int64_t> ids;
   std::vector<const PointCloud*> clouds;
   std::vector<Pose> poses;
-  std::size_t by_graph = 0, by_model = 0, by_map = 0;
+  std::map<std::string, std::size_t> by;  // "pose graph", "model", "map"
   {
     ScanStore::Transaction tx(store);
     for (std::size_t i = 0; i < scans.size(); ++i) {
-      ViewRecord* view = nullptr;
-      for (auto& v : ctx.state.views)
-        if (v.scan_id == scans[i].id) view = &v;
+      ViewRecord* view = view_of_scan(ctx.state, scans[i].id);
       Pose pose = final_pose(infos[i]);  // the incremental result, unless the graph does better
-      std::string by;
-      if (b.ok && b.quality[i].status == RegistrationStatus::registered) {
-        const RegistrationQuality& q = b.quality[i];
-        store.set_registration(scans[i].id, b.T_world_scan[i], q);
-        pose = b.T_world_scan[i];
-        ++by_graph;
-        by = "pose graph";
-        if (view)
-          view->registration = {{"status", "registered"}, {"rmse", q.rmse}, {"inlier_fraction", q.inlier_fraction},
-                                {"note", q.note}};
-      } else if (infos[i].registration.status == RegistrationStatus::registered) {
-        // No pair edge, but its registration against the model while the robot drove
-        // stands: it keeps that pose.
-        ++by_model;
-        by = "model";
-      } else if (view && registered_to_map(*view)) {
-        // Neither: its own returns on the map's walls fixed the pose it was taken at.
-        RegistrationQuality q;
-        q.status = RegistrationStatus::registered;
-        q.rmse = view->map_match.value("rmse_m", 0.0);
-        q.inlier_fraction = view->map_match.value("inliers", 0.0) / std::max(1.0, view->map_match.value("returns", 1.0));
-        char note[160];
-        std::snprintf(note, sizeof note,
-                      "to the map: %.0f %% of its returns at body height on the map's walls, %.1f mm rmse; no scan "
-                      "registered it",
-                      100 * q.inlier_fraction, 1000 * q.rmse);
-        q.note = note;
-        store.set_registration(scans[i].id, infos[i].meta.T_world_scan, q);
-        pose = infos[i].meta.T_world_scan;
-        ++by_map;
-        by = "map";
-        view->registration = {{"status", "registered"}, {"rmse", q.rmse}, {"inlier_fraction", q.inlier_fraction},
-                              {"note", q.note}};
-      }
+      const char* placed = place_scan(store, infos[i], b, i, view, pose);
+      if (placed) ++by[placed];
       if (view) {
-        if (!by.empty()) {
-          view->registration["by"] = by;
+        if (placed) {
+          view->registration["by"] = placed;
           if (const auto truth = ctx.model->truth(view->scan_id)) view->pose_error = pose_error_json(*truth, pose);
         } else if (view->registration.is_object()) {
           view->registration["status"] = "failed";
@@ -117,17 +111,17 @@ nlohmann::json register_all_scans(Context& ctx) {
   ctx.engine.execute([&] { after = ctx.model->rebuild(ids, clouds, poses); });
   // The coverage curve and stage 1's share, now at the final poses.
   for (std::size_t i = 0; i < ids.size() && i < after.size(); ++i)
-    for (auto& v : ctx.state.views)
-      if (v.scan_id == ids[i]) {
-        v.coverage_after = after[i];
-        if (v.stage == 1) ctx.state.stage1_coverage = after[i];
-      }
+    if (ViewRecord* v = view_of_scan(ctx.state, ids[i])) {
+      v->coverage_after = after[i];
+      if (v->stage == 1) ctx.state.stage1_coverage = after[i];
+    }
   // "registered": by any of the three; the others say by which.
-  out["registered"] = by_graph + by_model + by_map;
-  out["registered_by_graph"] = by_graph;
-  out["registered_by_model_only"] = by_model;
-  out["registered_to_map_only"] = by_map;
-  out["failed"] = scans.size() - by_graph - by_model - by_map;
+  const std::size_t registered = by["pose graph"] + by["model"] + by["map"];
+  out["registered"] = registered;
+  out["registered_by_graph"] = by["pose graph"];
+  out["registered_by_model_only"] = by["model"];
+  out["registered_to_map_only"] = by["map"];
+  out["failed"] = scans.size() - registered;
   out["pairs"] = b.pairs.size();
   out["edges"] = b.edges;
   out["solved"] = b.ok;

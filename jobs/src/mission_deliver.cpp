@@ -61,6 +61,63 @@ void stop_if_cancelled(const Context& ctx) {
   if (ctx.cancelled()) throw Error(ErrorKind::Cancelled, "the delivery was stopped on request");
 }
 
+/// summary.json's "coverage": surface coverage, at the true poses and after stage 1, the
+/// ceiling and each as a share of it, the curves and views_to; the baselines' shares of
+/// the ceiling are added to `baseline`.
+json coverage_json(const Context& ctx, const json& model, json& baseline) {
+  const MissionState& s = ctx.state;
+  const auto& cov = ctx.model->facade_coverage();
+  json ceiling_method = nullptr;
+  if (const auto c = ctx.store->checkpoint("mission_ceiling"))
+    ceiling_method = checkpoint_json(*c, ctx.paths.store, "mission_ceiling");
+  const double ceiling = ceiling_method.is_object() ? ceiling_method.value("ceiling", 0.0) : 0.0;
+  // A share of the ceiling; null where there is no ceiling (a site without facade).
+  auto of_ceiling = [ceiling](const json& fraction) {
+    return ceiling > 0 && fraction.is_number() ? json(fraction.get<double>() / ceiling) : json(nullptr);
+  };
+  if (baseline.is_object())
+    for (auto& [name, b] : baseline.items())
+      if (b.is_object() && b.contains("coverage")) {
+        b["coverage_of_ceiling"] = of_ceiling(b["coverage"]);
+        if (b.contains("coverage_true_poses")) b["coverage_true_poses_of_ceiling"] = of_ceiling(b["coverage_true_poses"]);
+      }
+  // The curves: this mission ("mission", whatever its method), its stage 1, and the
+  // seed's method of --compare-baseline where it ran.
+  const json curve = coverage_curve(s.views, ceiling);
+  json curves = {{"mission", curve}};
+  if (ctx.request.method == "vantage") {
+    json stage1_curve = json::array();
+    for (const json& p : curve)
+      if (p.value("stage", 1) == 1) stage1_curve.push_back(p);
+    curves["stage1_only"] = stage1_curve;
+  }
+  if (baseline.is_object() && baseline.contains("seed_method") && baseline["seed_method"].contains("curve")) {
+    json seed = baseline["seed_method"]["curve"];
+    for (json& p : seed) p["of_ceiling"] = of_ceiling(p.at("coverage"));
+    baseline["seed_method"]["curve"] = seed;
+    curves["seed_method"] = seed;
+  }
+  json to = json::object();
+  for (const auto& [name, c] : curves.items()) to[name] = views_to(c, ceiling);
+  json true_poses = ctx.model->coverage_at_truth() ? json(*ctx.model->coverage_at_truth()) : json(nullptr);
+  if (true_poses.is_null() && model.is_object() && model.contains("coverage_true_poses"))
+    true_poses = model["coverage_true_poses"];
+  const json stage1 = s.stage1_coverage >= 0 ? json(s.stage1_coverage) : json(nullptr);
+  return {{"surface", cov.covered_fraction()},
+          {"surface_true_poses", true_poses},
+          {"stage1", stage1},
+          {"ceiling", ceiling_method.is_object() ? json(ceiling) : json(nullptr)},
+          {"of_ceiling", of_ceiling(cov.covered_fraction())},
+          {"true_poses_of_ceiling", of_ceiling(true_poses)},
+          {"stage1_of_ceiling", of_ceiling(stage1)},
+          {"ceiling_method", ceiling_method},
+          {"curve", curves},
+          {"views_to", to},
+          {"patch_m", 0.25},
+          {"tolerance_m", 0.05},
+          {"facade_area_m2", cov.facade_area()}};
+}
+
 }  // namespace
 
 void deliver(Context& ctx) {
@@ -139,47 +196,11 @@ json summary_json(const Context& ctx) {
   for (const auto& p : s.paths) paths.push_back(path_json(p));
   for (const auto& o : s.obstacles) obstacles.push_back(obstacle_json(o));
   const hw::PoseErrorStats e = hw::summarize_pose_errors(errors);
-  const auto& cov = ctx.model->facade_coverage();
   json model = nullptr, baseline = nullptr;
   if (const auto m = ctx.store->checkpoint("mission_model")) model = checkpoint_json(*m, ctx.paths.store, "mission_model");
   if (const auto b = ctx.store->checkpoint("mission_baseline"))
     baseline = checkpoint_json(*b, ctx.paths.store, "mission_baseline");
-  json ceiling_method = nullptr;
-  if (const auto c = ctx.store->checkpoint("mission_ceiling"))
-    ceiling_method = checkpoint_json(*c, ctx.paths.store, "mission_ceiling");
-  const double ceiling = ceiling_method.is_object() ? ceiling_method.value("ceiling", 0.0) : 0.0;
-  // A share of the ceiling; null where there is no ceiling (a site without facade).
-  auto of_ceiling = [ceiling](const json& fraction) {
-    return ceiling > 0 && fraction.is_number() ? json(fraction.get<double>() / ceiling) : json(nullptr);
-  };
-  if (baseline.is_object())
-    for (auto& [name, b] : baseline.items())
-      if (b.is_object() && b.contains("coverage")) {
-        b["coverage_of_ceiling"] = of_ceiling(b["coverage"]);
-        if (b.contains("coverage_true_poses")) b["coverage_true_poses_of_ceiling"] = of_ceiling(b["coverage_true_poses"]);
-      }
-  // The curves: this mission ("mission", whatever its method), its stage 1, and the
-  // seed's method of --compare-baseline where it ran.
-  const json curve = coverage_curve(s.views, ceiling);
-  json curves = {{"mission", curve}};
-  if (ctx.request.method == "vantage") {
-    json stage1_curve = json::array();
-    for (const json& p : curve)
-      if (p.value("stage", 1) == 1) stage1_curve.push_back(p);
-    curves["stage1_only"] = stage1_curve;
-  }
-  if (baseline.is_object() && baseline.contains("seed_method") && baseline["seed_method"].contains("curve")) {
-    json seed = baseline["seed_method"]["curve"];
-    for (json& p : seed) p["of_ceiling"] = of_ceiling(p.at("coverage"));
-    baseline["seed_method"]["curve"] = seed;
-    curves["seed_method"] = seed;
-  }
-  json to = json::object();
-  for (const auto& [name, c] : curves.items()) to[name] = views_to(c, ceiling);
-  json true_poses = ctx.model->coverage_at_truth() ? json(*ctx.model->coverage_at_truth()) : json(nullptr);
-  if (true_poses.is_null() && model.is_object() && model.contains("coverage_true_poses"))
-    true_poses = model["coverage_true_poses"];
-  const json stage1 = s.stage1_coverage >= 0 ? json(s.stage1_coverage) : json(nullptr);
+  const json coverage = coverage_json(ctx, model, baseline);
   double total = 0;
   for (const auto& [k, t] : s.times.items())
     if (t.is_number()) total += t.get<double>();
@@ -200,18 +221,7 @@ json summary_json(const Context& ctx) {
           {"paths", paths},
           {"obstacles_added", obstacles},
           {"relocalizations", s.relocalizations},
-          {"coverage",
-           {{"surface", cov.covered_fraction()},
-            {"surface_true_poses", true_poses},
-            {"stage1", stage1},
-            {"ceiling", ceiling_method.is_object() ? json(ceiling) : json(nullptr)},
-            {"of_ceiling", of_ceiling(cov.covered_fraction())},
-            {"true_poses_of_ceiling", of_ceiling(true_poses)},
-            {"stage1_of_ceiling", of_ceiling(stage1)},
-            {"ceiling_method", ceiling_method},
-            {"curve", curves},
-            {"views_to", to},
-            {"patch_m", 0.25}, {"tolerance_m", 0.05}, {"facade_area_m2", cov.facade_area()}}},
+          {"coverage", coverage},
           {"model", model},
           {"pose_errors",
            {{"scans", e.count}, {"mean_translation_m", e.mean_translation},

@@ -41,10 +41,51 @@ int tick_step(double range, int n) {
   return static_cast<int>(10 * p);
 }
 
+constexpr const char* kStage2Colour = "#e8710a";
+
 struct Label {
   double y = 0;
   std::string colour, body;
 };
+
+/// One curve: a point per view (its tooltip: coverage and distance) joined by a line;
+/// points of stage 2 in their own colour, their line from the last stage-1 point.
+struct SeriesSvg {
+  std::string svg;
+  int stage1 = 0, stage2 = 0;  ///< points drawn of each stage
+};
+template <class XF, class YF, class ShareF>
+SeriesSvg series_svg(const Json& pts, const char* name, const char* base_colour, XF X, YF Y, ShareF share) {
+  SeriesSvg out;
+  std::string d[2];
+  std::optional<std::pair<double, double>> last1;
+  for (const Json& p : pts) {
+    const auto v = number(&p, "views");
+    const auto y = share(p);
+    if (!v || !y) continue;
+    const int stage = static_cast<int>(number(&p, "stage").value_or(1));
+    const std::string xy = fixed(X(*v), 1) + "," + fixed(Y(*y), 1);
+    const std::string tip = "<title>" + std::string(name) + ", view " + fixed(*v, 0) + ": " + pct(y) + ", " +
+                            fixed(number(&p, "distance_m").value_or(0), 0) + " m driven</title>";
+    if (stage == 2) {
+      if (d[1].empty()) d[1] = last1 ? "M" + fixed(last1->first, 1) + "," + fixed(last1->second, 1) + " L" : "M";
+      else d[1] += " L";
+      d[1] += xy;
+      ++out.stage2;
+    } else {
+      d[0] += (d[0].empty() ? "M" : " L") + xy;
+      last1 = std::make_pair(X(*v), Y(*y));
+      ++out.stage1;
+    }
+    out.svg += "<circle class=\"pt\" cx=\"" + fixed(X(*v), 1) + "\" cy=\"" + fixed(Y(*y), 1) + "\" r=\"2.4\" fill=\"" +
+               (stage == 2 ? kStage2Colour : base_colour) + "\">" + tip + "</circle>";
+  }
+  for (int k = 0; k < 2; ++k)
+    if (!d[k].empty())
+      out.svg += "<path d=\"" + d[k] + "\" fill=\"none\" stroke=\"" + (k ? kStage2Colour : base_colour) +
+                 "\" stroke-width=\"2\" stroke-linejoin=\"round\"/>";
+  return out;
+}
 
 }  // namespace
 
@@ -104,47 +145,20 @@ std::string coverage_svg(const Json& summary, const std::vector<View>& views) {
     const Json* pts = field(curves, c.key);
     if (!pts || !pts->is_array() || pts->empty()) continue;
     any = true;
-    // Vantage's stage 2 in its own colour, from the last stage-1 point.
-    std::string d[2];
-    std::optional<std::pair<double, double>> last1;
-    int n1 = 0, n2 = 0;
-    for (const Json& p : *pts) {
-      const auto v = number(&p, "views");
-      const auto y = share(p);
-      if (!v || !y) continue;
-      const int stage = static_cast<int>(number(&p, "stage").value_or(1));
-      const std::string xy = fixed(X(*v), 1) + "," + fixed(Y(*y), 1);
-      const std::string tip = "<title>" + std::string(c.name) + ", view " + fixed(*v, 0) + ": " + pct(y) + ", " +
-                              fixed(number(&p, "distance_m").value_or(0), 0) + " m driven</title>";
-      const char* colour = stage == 2 ? "#e8710a" : c.colour;
-      if (stage == 2) {
-        if (d[1].empty()) d[1] = last1 ? "M" + fixed(last1->first, 1) + "," + fixed(last1->second, 1) + " L" : "M";
-        else d[1] += " L";
-        d[1] += xy;
-        ++n2;
-      } else {
-        d[0] += (d[0].empty() ? "M" : " L") + xy;
-        last1 = std::make_pair(X(*v), Y(*y));
-        ++n1;
-      }
-      out += "<circle class=\"pt\" cx=\"" + fixed(X(*v), 1) + "\" cy=\"" + fixed(Y(*y), 1) + "\" r=\"2.4\" fill=\"" +
-             colour + "\">" + tip + "</circle>";
-    }
+    const SeriesSvg drawn = series_svg(*pts, c.name, c.colour, X, Y, share);
+    const int n1 = drawn.stage1, n2 = drawn.stage2;
+    out += drawn.svg;
     if (n1 && n2) {  // the stage boundary
       const double xb = X(n1 + 0.5);
       out += line(xb, T - 4, xb, T + ph, "stroke=\"#80868b\" stroke-dasharray=\"4 3\"");
       out += text_at(xb - 6, T - 8, "e", "stage 1") + text_at(xb + 6, T - 8, "", "stage 2");
     }
-    for (int k = 0; k < 2; ++k)
-      if (!d[k].empty())
-        out += "<path d=\"" + d[k] + "\" fill=\"none\" stroke=\"" + (k ? "#e8710a" : c.colour) +
-               "\" stroke-width=\"2\" stroke-linejoin=\"round\"/>";
     out += "\n";
     const Json& end = pts->back();
     std::string body = std::string(c.name) + " " + pct(share(end));
     body += " &#183; " + std::to_string(n1 + n2) + " views";
     if (n2) body += " (" + std::to_string(n1) + " + " + std::to_string(n2) + ")";
-    labels.push_back({Y(share(end).value_or(0)), n2 ? "#e8710a" : c.colour, body});
+    labels.push_back({Y(share(end).value_or(0)), n2 ? kStage2Colour : c.colour, body});
   }
   if (of_ceiling) out += line(L, Y(1.0), L + pw, Y(1.0), "stroke=\"#5f6368\" stroke-dasharray=\"6 4\"");
   if (!any) out += text_at(L + pw / 2, T + ph / 2, "m", "no coverage recorded");

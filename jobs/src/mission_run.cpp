@@ -24,12 +24,6 @@ void run_graph(Context& ctx, JobGraph& graph) {
   ctx.engine.run(graph, o).rethrow_if_failed();
 }
 
-ViewRecord* view_of_scan(MissionState& state, std::int64_t id) {
-  for (auto& v : state.views)
-    if (v.scan_id == id) return &v;
-  return nullptr;
-}
-
 /// Applies what processing the scans gave: the view records, the registration as a pose
 /// measurement of the filter.
 void apply_outcomes(Context& ctx, const std::vector<ScanOutcome>& outcomes) {

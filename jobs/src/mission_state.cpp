@@ -84,6 +84,12 @@ double AddedObstacle::radius() const {
   return r;
 }
 
+ViewRecord* view_of_scan(MissionState& state, std::int64_t id) {
+  for (auto& v : state.views)
+    if (v.scan_id == id) return &v;
+  return nullptr;
+}
+
 Pose final_pose(const ScanInfo& s) {
   return s.registration.status == RegistrationStatus::registered && s.T_world_scan_registered
              ? *s.T_world_scan_registered

@@ -166,6 +166,8 @@ nlohmann::json point_json(const Point2& p);
 nlohmann::json obstacle_json(const AddedObstacle& o);
 /// A scan's pose as registered, else its initial (fused) estimate.
 Pose final_pose(const ScanInfo& s);
+/// The view that took scan `id`, or null.
+ViewRecord* view_of_scan(MissionState& state, std::int64_t id);
 double seconds_since(std::chrono::steady_clock::time_point t0);
 /// {"translation_m", "rotation_deg"} of `estimate` against `truth`.
 nlohmann::json pose_error_json(const Pose& truth, const Pose& estimate);

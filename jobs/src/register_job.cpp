@@ -50,14 +50,9 @@ RegisterJobResult register_store(Engine& engine, const RegisterRequest& req, con
     ctx.set_total(total);
     for (const auto& info : infos) {
       ctx.throw_if_cancelled();
-      registration::ScanInput in;
-      in.id = info.id;
-      in.T_world_scan = info.meta.T_world_scan;
-      in.covariance = info.meta.covariance;
-      in.points = store.read_scan(info.id);
+      scans.push_back(registration::scan_input(store, info));
       ctx.add_done(info.point_count);
       result.ids.push_back(info.id);
-      scans.push_back(std::move(in));
     }
   });
   const JobId prep = g.add("prepare", ResourceClass::cpu, {read}, [&](JobContext& ctx) {

@@ -25,6 +25,15 @@ void BatchConfig::validate() const {
     throw bad_input("BatchConfig.submap_neighbors must be >= 0, got " + std::to_string(submap_neighbors));
 }
 
+ScanInput scan_input(const ScanStore& store, const ScanInfo& info) {
+  ScanInput in;
+  in.id = info.id;
+  in.points = store.read_scan(info.id);
+  in.T_world_scan = info.meta.T_world_scan;
+  in.covariance = info.meta.covariance;
+  return in;
+}
+
 namespace {
 
 PoseCovariance covariance_of(const ScanInput& s, const PoseGraphConfig& graph) {

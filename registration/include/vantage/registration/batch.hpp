@@ -30,6 +30,9 @@ struct ScanInput {
   bool fixed = false;                       ///< hold this scan's pose (defines the world frame)
 };
 
+/// A stored scan as a batch input: its points, initial pose and covariance.
+ScanInput scan_input(const ScanStore& store, const ScanInfo& info);
+
 struct BatchConfig {
   IcpConfig icp;
   PoseGraphConfig graph;
