@@ -43,8 +43,10 @@ void register_model_command(CLI::App& app, const GlobalOptions& globals);
 void register_mission_command(CLI::App& app, const GlobalOptions& globals);
 void register_evaluate_command(CLI::App& app, const GlobalOptions& globals);
 /// The mission's settings shared by `mission` and `evaluate` (budgets, stage-2 stop rules,
-/// samples, scanner step, faults, the ceiling cache), cli/mission_command.cpp.
-void add_mission_settings(CLI::App* cmd, jobs::MissionRequest& request);
+/// samples, scanner step, faults, the ceiling cache, --config, --print-config),
+/// cli/mission_command.cpp. Call the returned function before the run: it reads the
+/// --config file (BadInput naming the file and key) and applies the flags given over it.
+std::function<void()> add_mission_settings(CLI::App* cmd, jobs::MissionRequest& request);
 void register_localize_command(CLI::App& app, const GlobalOptions& globals);
 /// `map crop` (cli/map_crop_command.cpp), added to the `map` group.
 void add_map_crop_command(CLI::App& map);

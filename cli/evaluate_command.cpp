@@ -16,6 +16,7 @@ namespace {
 struct EvaluateArgs {
   jobs::EvaluateRequest req;
   std::string seeds = "1-5", methods = "vantage,stage1,seed";
+  std::function<void()> apply_settings;
 };
 
 std::vector<std::string> split(const std::string& s) {
@@ -30,6 +31,7 @@ std::vector<std::string> split(const std::string& s) {
 }
 
 int run_evaluate_command(EvaluateArgs& a, const GlobalOptions& globals) {
+  a.apply_settings();
   a.req.seeds = jobs::parse_seed_list(a.seeds);
   a.req.methods = split(a.methods);
   a.req.on_run = [](const std::string& method, std::uint64_t seed, const nlohmann::json& s) {
@@ -72,7 +74,7 @@ void register_evaluate_command(CLI::App& app, const GlobalOptions& globals) {
   cmd->add_option("--jobs", a->req.jobs, "Missions at once (0: half the cores, at least 1)")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
-  add_mission_settings(cmd, a->req.mission);
+  a->apply_settings = add_mission_settings(cmd, a->req.mission);
   add_command(cmd, [a, &globals] { return run_evaluate_command(*a, globals); });
 }
 

@@ -25,6 +25,8 @@ int main(int argc, char** argv) {
     return app.exit(e);
   } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
+  } catch (const CLI::Success& e) {  // --print-config and the like: printed, done
+    return app.exit(e);
   } catch (const CLI::ParseError& e) {
     std::cerr << "vantage: error: " << e.what() << "\n"
               << "Run 'vantage --help' for usage.\n";

@@ -1,10 +1,15 @@
 // vantage mission: autonomous modeling of a site end to end (issue 9; the main job).
 #include <unistd.h>
 
+#include <cerrno>
 #include <cmath>
 #include <csignal>
 #include <cstdio>
+#include <cstring>
+#include <fstream>
 #include <iostream>
+#include <optional>
+#include <sstream>
 
 #include "commands.hpp"
 #include "run_support.hpp"
@@ -17,7 +22,18 @@ namespace {
 struct MissionArgs {
   jobs::MissionRequest req;
   bool json = false;
+  std::function<void()> apply_settings;
 };
+
+/// A small text file read whole; BadInput naming it when it cannot be read.
+std::string read_text(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw bad_input("cannot read the file: " + std::string(std::strerror(errno)), {.file = path});
+  std::ostringstream s;
+  s << in.rdbuf();
+  if (in.bad()) throw bad_input("cannot read the file", {.file = path});
+  return s.str();
+}
 
 /// The progress display on stderr: one line redrawn on a terminal, a line per view
 /// otherwise (logs stay short).
@@ -40,6 +56,7 @@ std::function<void(const jobs::MissionProgress&)> progress_display() {
 }
 
 int run_mission_command(MissionArgs& a, const GlobalOptions& globals) {
+  a.apply_settings();
   JobRunner runner(globals, "mission");
   a.req.on_progress = progress_display();
   const jobs::MissionResult r = jobs::run_mission(runner.engine(), a.req, runner.options());
@@ -62,7 +79,23 @@ int run_mission_command(MissionArgs& a, const GlobalOptions& globals) {
 
 }  // namespace
 
-void add_mission_settings(CLI::App* cmd, jobs::MissionRequest& q) {
+std::function<void()> add_mission_settings(CLI::App* cmd, jobs::MissionRequest& q) {
+  // The flags that set MissionConfig keys win over --config, in whatever order given.
+  struct Overrides {
+    std::string file;
+    std::optional<double> min_gain_m2, stall_gain;
+    std::optional<int> stop_unscanned, stall_views;
+  };
+  auto o = std::make_shared<Overrides>();
+  cmd->add_option("--config", o->file,
+                  "MissionConfig overrides: a JSON file of groups and keys (--print-config lists them)");
+  cmd->add_flag_callback(
+      "--print-config",
+      [] {
+        std::cout << jobs::MissionConfig::describe();
+        throw CLI::Success();
+      },
+      "Print every MissionConfig key with its default, unit and meaning, and exit");
   cmd->add_option("--max-views", q.max_views, "Budget: views in both stages together (count; 0 = no limit)")
       ->check(CLI::NonNegativeNumber)->capture_default_str();
   cmd->add_option("--max-distance", q.max_distance, "Budget: distance driven (metres; 0 = no limit)")
@@ -70,17 +103,24 @@ void add_mission_settings(CLI::App* cmd, jobs::MissionRequest& q) {
   cmd->add_option("--time-limit", q.time_limit, "Budget: wall-clock time (seconds; 0 = no limit)")
       ->check(CLI::NonNegativeNumber)->capture_default_str();
   cmd->add_option("--voxel", q.voxel_size, "Voxel size of the stage-2 model (metres)")->capture_default_str();
-  cmd->add_option("--min-gain", q.min_gain, "Stage 2 stops when the best view resolves fewer frontier voxels (count; 0 = 10 m^2 worth)")
-      ->check(CLI::NonNegativeNumber)->capture_default_str();
-  cmd->add_option("--stop-unscanned", q.max_unscanned_in_row,
-                  "Stage 2 stops after this many views in a row that could not be scanned (count)")
-      ->check(CLI::PositiveNumber)->capture_default_str();
-  cmd->add_option("--stall-views", q.stall_views,
-                  "Stage 2 stops when its last N scans together add less than --stall-gain (count; 0 = off)")
-      ->check(CLI::NonNegativeNumber)->capture_default_str();
+  const jobs::MissionConfig::Stage2 d2;
   cmd->add_option_function<double>(
-         "--stall-gain", [&q](double points) { q.stall_gain = points / 100; },
-         "Surface coverage the last --stall-views scans must add (percentage points; default 0.1)")
+         "--min-gain", [o](double v) { o->min_gain_m2 = v; },
+         "Stage 2 stops when the best view resolves less frontier (m^2; default " + std::to_string(d2.min_gain_m2) + ")")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option_function<int>(
+         "--stop-unscanned", [o](int v) { o->stop_unscanned = v; },
+         "Stage 2 stops after this many views in a row that could not be scanned (count; default " +
+             std::to_string(d2.max_unscanned_in_row) + ")")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option_function<int>(
+         "--stall-views", [o](int v) { o->stall_views = v; },
+         "Stage 2 stops when its last N scans together grow the seen surface by less than --stall-gain (count; 0 = "
+         "off; default " + std::to_string(d2.stall_views) + ")")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option_function<double>(
+         "--stall-gain", [o](double percent) { o->stall_gain = percent / 100; },
+         "Growth of the seen surface (occupied voxels) the last --stall-views scans must make (percent; default 0.2)")
       ->check(CLI::Range(0.0, 100.0));
   cmd->add_option("--samples", q.samples, "Stage-1 candidate samples (count)")->capture_default_str();
   cmd->add_option_function<double>(
@@ -96,6 +136,14 @@ void add_mission_settings(CLI::App* cmd, jobs::MissionRequest& q) {
   cmd->add_option("--cache-dir", q.cache_dir,
                   "Folder of the per-site cache of the facade coverage ceiling (default: $VANTAGE_CACHE_DIR, "
                   "$XDG_CACHE_HOME/vantage or ~/.cache/vantage)");
+  return [o, &q] {
+    if (!o->file.empty()) q.config.merge_json_text(read_text(o->file), o->file);
+    auto& s2 = q.config.stage2;
+    if (o->min_gain_m2) s2.min_gain_m2 = *o->min_gain_m2;
+    if (o->stop_unscanned) s2.max_unscanned_in_row = *o->stop_unscanned;
+    if (o->stall_views) s2.stall_views = *o->stall_views;
+    if (o->stall_gain) s2.stall_gain = *o->stall_gain;
+  };
 }
 
 void register_mission_command(CLI::App& app, const GlobalOptions& globals) {
@@ -107,7 +155,7 @@ void register_mission_command(CLI::App& app, const GlobalOptions& globals) {
   cmd->add_option("-o,--output", q.out_dir, "Output folder (site.vantage, voxels.vdb, model.ply, cloud.ply, summary.json, report.html)")
       ->required();
   cmd->add_option("--seed", q.seed, "Random seed of the plan, the scene's noise and every choice")->capture_default_str();
-  add_mission_settings(cmd, q);
+  a->apply_settings = add_mission_settings(cmd, q);
   cmd->add_flag("--resume", q.resume, "Continue the mission in the output folder from its last completed step");
   cmd->add_flag("--compare-baseline", q.compare_baseline,
                 "Also measure stage 1 alone and the seed's method (random samples, greedy tour)");

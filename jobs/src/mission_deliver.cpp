@@ -1,5 +1,5 @@
 // The mission's outputs and summary.json. The mesh merges every scan at its final pose
-// (registered, else the fused estimate) in a TSDF (mapping/tsdf.hpp) of kMeshVoxel.
+// (registered, else the fused estimate) in a TSDF (mapping/tsdf.hpp) of MissionConfig::Model::mesh_voxel_m.
 #include "mission_deliver.hpp"
 
 #include <chrono>
@@ -8,6 +8,7 @@
 #include "mission_baseline.hpp"
 #include "mission_batch.hpp"
 #include "mission_ceiling.hpp"
+#include "mission_left.hpp"
 #include "mission_curve.hpp"
 #include "mission_localize.hpp"
 #include "mission_regions.hpp"
@@ -26,10 +27,9 @@ using nlohmann::json;
 
 namespace {
 
-constexpr double kMeshVoxel = 0.1;  ///< metres: the merged mesh's TSDF voxel
 
 json mesh_and_cloud(Context& ctx) {
-  mapping::TsdfVolume tsdf({.voxel_size = kMeshVoxel, .max_range = ctx.request.scan.max_range});
+  mapping::TsdfVolume tsdf({.voxel_size = ctx.request.config.model.mesh_voxel_m, .max_range = ctx.request.scan.max_range});
   for (const ScanInfo& s : ctx.store->scans()) {
     const Pose T = final_pose(s);
     ctx.store->for_each_chunk(s.id, [&](std::uint32_t, const PointCloud& chunk) {
@@ -51,7 +51,7 @@ json mesh_and_cloud(Context& ctx) {
   write_points(ctx.paths.cloud, ctx.model->merged_cloud());
   return {{"mesh", "model.ply"}, {"points", "cloud.ply"}, {"vertices", mesh.vertices.size()},
           {"triangles", mesh.triangles.size()}, {"cloud_points", ctx.model->merged_cloud().size()},
-          {"voxel_m", kMeshVoxel}, {"error_mean_m", err.mean}, {"error_p95_m", err.p95}};
+          {"voxel_m", ctx.request.config.model.mesh_voxel_m}, {"error_mean_m", err.mean}, {"error_p95_m", err.p95}};
 }
 
 /// A stop requested during the delivery: the checkpoint stays at phase "model" (what
@@ -71,6 +71,11 @@ json coverage_json(const Context& ctx, const json& model, json& baseline) {
   if (const auto c = ctx.store->checkpoint("mission_ceiling"))
     ceiling_method = checkpoint_json(*c, ctx.paths.store, "mission_ceiling");
   const double ceiling = ceiling_method.is_object() ? ceiling_method.value("ceiling", 0.0) : 0.0;
+  json left = nullptr;
+  if (ceiling_method.is_object() && ceiling_method.contains("left")) {
+    left = ceiling_method["left"];
+    ceiling_method.erase("left");
+  }
   // A share of the ceiling; null where there is no ceiling (a site without facade).
   auto of_ceiling = [ceiling](const json& fraction) {
     return ceiling > 0 && fraction.is_number() ? json(fraction.get<double>() / ceiling) : json(nullptr);
@@ -111,6 +116,7 @@ json coverage_json(const Context& ctx, const json& model, json& baseline) {
           {"true_poses_of_ceiling", of_ceiling(true_poses)},
           {"stage1_of_ceiling", of_ceiling(stage1)},
           {"ceiling_method", ceiling_method},
+          {"left", left},
           {"curve", curves},
           {"views_to", to},
           {"patch_m", 0.25},
@@ -147,6 +153,9 @@ void deliver(Context& ctx) {
   const SiteCeiling ceiling = site_ceiling(ctx);
   json ceiling_json = ceiling.info;
   ceiling_json["ceiling"] = ceiling.ceiling;
+  // Kept with the ceiling: a finished mission read again has no coverage to compare.
+  ceiling_json["left"] = coverage_left(ctx.model->facade_coverage(), ceiling,
+                                       (std::filesystem::path(ctx.paths.out) / "left.ply").string());
   ctx.state.add_time("ceiling", seconds_since(t3));
   stop_if_cancelled(ctx);
   ctx.state.phase = "done";
@@ -208,6 +217,7 @@ json summary_json(const Context& ctx) {
   times["total"] = total;
   return {{"site", ctx.request.site},
           {"seed", ctx.request.seed},
+          {"config", json::parse(ctx.request.config.to_json_text())},
           {"method", ctx.request.method},
           {"voxel_size", ctx.request.voxel_size},
           {"finished", s.phase == "done"},

@@ -23,12 +23,9 @@ namespace vantage::jobs::mission {
 
 namespace {
 
-constexpr double kModelCell = 0.08;  ///< metres: thinning of the registration model
-constexpr double kNbvRange = 60.0;   ///< metres: stage 2 counts what lies this near
-constexpr double kCandidateSpacing = 2.0;  ///< metres between stage-2 candidate views
-
-std::uint64_t cell_key(const Eigen::Vector3d& p) {
-  auto c = [](double v) { return static_cast<std::uint64_t>(static_cast<std::int64_t>(std::floor(v / kModelCell)) + (1 << 20)) & 0x1FFFFF; };
+/// The registration model's thinning cell of `p`, `cell` metres.
+std::uint64_t cell_key(const Eigen::Vector3d& p, double cell) {
+  auto c = [cell](double v) { return static_cast<std::uint64_t>(static_cast<std::int64_t>(std::floor(v / cell)) + (1 << 20)) & 0x1FFFFF; };
   return (c(p.x()) << 42) | (c(p.y()) << 21) | c(p.z());
 }
 
@@ -101,7 +98,7 @@ struct ModelBuilder::Impl {
     for (std::size_t i = 0; i < world.size(); ++i) {
       const Eigen::Vector3d p(world.x[i], world.y[i], world.z[i]);
       if (!p.allFinite()) continue;
-      if (cells.emplace(cell_key(p), static_cast<std::uint32_t>(model.size())).second) {
+      if (cells.emplace(cell_key(p, ctx.request.config.model.registration_cell_m), static_cast<std::uint32_t>(model.size())).second) {
         model.x.push_back(world.x[i]);
         model.y.push_back(world.y[i]);
         model.z.push_back(world.z[i]);
@@ -123,16 +120,59 @@ struct ModelBuilder::Impl {
   }
 
   planning::NbvConfig nbv_config(const Point2& from, std::int64_t min_gain) const {
+    const MissionConfig::Stage2& c = ctx.request.config.stage2;
     planning::NbvConfig cfg;
     cfg.min_range = ctx.request.scan.min_range;
-    cfg.max_range = std::min(ctx.request.scan.max_range, kNbvRange);
+    cfg.max_range = std::min(ctx.request.scan.max_range, c.nbv_range_m);
     cfg.scanner_height = ctx.sim->config().scanner_height;
-    cfg.max_grazing = 70 * M_PI / 180;  // the seed's grazing constraint
-    cfg.travel_weight = 0.1;            // prefer near views among equal gains
+    cfg.max_grazing = c.max_grazing_deg * M_PI / 180;
+    if (c.field_of_view) {
+      cfg.min_elevation = std::max(ctx.request.scan.v_min, -M_PI / 2);
+      cfg.max_elevation = std::min(ctx.request.scan.v_max, M_PI / 2);
+    }
+    cfg.travel_weight = c.travel_weight;
     cfg.from = from;
     cfg.min_gain = min_gain;
-    cfg.candidate_step = kCandidateSpacing;
+    cfg.candidate_step = c.candidate_spacing_m;
     return cfg;
+  }
+
+  /// The decision's targets: the frontier, weighted by the facade prior when it is on.
+  /// A target whose centre lies within facade_margin_m of a wall of the 2-D map (a
+  /// building's, an obstacle's or the site's, not one found on the way) in the plane, and
+  /// no higher than that feature's height (where the map gives one) and a voxel, counts
+  /// 1; any other off_facade_weight. The map is approximate: the margin absorbs its error.
+  planning::NbvTargets targets(const mapping::DenseVolume& volume) const {
+    planning::NbvTargets out{mapping::frontier(volume), {}};
+    const MissionConfig::Stage2& c = ctx.request.config.stage2;
+    if (!c.facade_prior) return out;
+    const double vs = volume.voxel_size;
+    const auto far = static_cast<std::uint16_t>(std::lround(1000 * c.off_facade_weight));
+    const double margin = c.facade_margin_m + 0.5 * vs;  // from the voxel's centre
+    out.weights.assign(out.targets.size(), far);
+    const auto& scene = *ctx.planning_scene;
+    std::vector<std::uint32_t> near;
+    for (std::size_t i = 0; i < out.targets.size(); ++i) {
+      const Point2 p = ((out.targets[i].head<2>().cast<double>().array() + 0.5) * vs).matrix();
+      scene.segments_near(p, margin, near);
+      const double z = (out.targets[i].z() + 0.5) * vs;
+      for (std::uint32_t k : near) {
+        const planning::BlockingSegment& s = scene.segments()[k];
+        const std::int32_t f = scene.edges()[s.edge].feature;
+        if (f >= 0 && static_cast<std::size_t>(f) < ctx.map.features.size()) {
+          const MapFeature& feature = ctx.map.features[static_cast<std::size_t>(f)];
+          if (feature.id.rfind("found", 0) == 0) continue;  // put down on the way: not facade
+          if (feature.height && z > *feature.height + vs) continue;
+        }
+        const Point2 ab = s.b - s.a;
+        const double t = std::clamp((p - s.a).dot(ab) / std::max(ab.squaredNorm(), 1e-12), 0.0, 1.0);
+        if ((p - (s.a + t * ab)).norm() <= margin) {
+          out.weights[i] = 1000;
+          break;
+        }
+      }
+    }
+    return out;
   }
 
   /// The dense box the decision works on: the site's footprint, from the ground to the
@@ -280,6 +320,7 @@ ScanOutcome ModelBuilder::process(std::int64_t id) {
   // Scans that did not register join the model at their fused pose all the same: it is
   // the best pose there is for them, and later scans need the overlap.
   out.coverage_after = m.integrate(cloud, final_pose, true);
+  out.surface_after = static_cast<std::int64_t>(m.voxels.count(mapping::VoxelState::occupied));
   if (is_stage2(info)) m.give_up_unresolved(final_pose.translation());
   return out;
 }
@@ -302,7 +343,7 @@ NbvChoice ModelBuilder::next_best_view(const Point2& from, int step) {
     return false;
   });
   NbvChoice out;
-  out.nbv = planning::next_best_view(volume, candidates, cfg, {}, false,
+  out.nbv = planning::next_best_view(volume, m.targets(volume), candidates, cfg, {}, false,
                                      [&] { return m.ctx.cancelled(); });
   char name[32];
   std::snprintf(name, sizeof name, "nbv/step-%02d.png", step);
@@ -323,9 +364,8 @@ const hw::FacadeCoverage& ModelBuilder::facade_coverage() const { return impl_->
 mapping::VoxelGrid& ModelBuilder::voxels() { return impl_->voxels; }
 const std::vector<Eigen::Vector3d>& ModelBuilder::scan_positions() const { return impl_->positions; }
 std::int64_t ModelBuilder::min_gain() const {
-  if (impl_->ctx.request.min_gain > 0) return impl_->ctx.request.min_gain;
   const double vs = impl_->voxels.voxel_size();
-  return std::max<std::int64_t>(10, std::lround(10.0 / (vs * vs)));  // 10 m^2 of frontier
+  return std::max<std::int64_t>(1, std::lround(impl_->ctx.request.config.stage2.min_gain_m2 / (vs * vs)));
 }
 
 }  // namespace vantage::jobs::mission

@@ -11,8 +11,6 @@
 
 namespace vantage::jobs::mission {
 
-inline constexpr double kPlannerRange = 40.0;  ///< metres: stage 1 plans close views
-
 /// What registering and integrating one scan gave (applied to the state by the caller,
 /// on the mission's thread: the job that computes it runs while the robot drives).
 struct ScanOutcome {
@@ -23,6 +21,7 @@ struct ScanOutcome {
   Pose truth = Pose::Identity();
   Pose initial = Pose::Identity();
   double coverage_after = 0;
+  std::int64_t surface_after = -1;  ///< occupied voxels of the model after it
 };
 
 /// One stage-2 decision (seed section 5).

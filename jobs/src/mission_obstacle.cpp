@@ -15,32 +15,18 @@ namespace vantage::jobs::mission {
 
 namespace {
 
-constexpr double kSenseRange = 10.0;    ///< metres: how far the look reaches
-constexpr double kLinkDistance = 0.6;   ///< metres: returns closer than this are one object
-/// Metres: returns this near the map's boundary (in the estimate's frame) are the map's own
-/// walls, seen from an estimate that may be off by up to this much: not news, but what the
-/// scan-to-map match aligns. A path keeps drive_clearance (1.2 m) from the walls, so an
-/// unmapped thing this close to one never blocks it.
-constexpr double kMapMargin = 0.5;
-constexpr double kFallbackHalf = 1.5;   ///< metres: the square put down when the look sees nothing
-/// Metres: a stop this near the map's edges (in the estimate's frame) with nothing
-/// unmapped around it is the map itself; the pose margin of drive_clearance and some.
-constexpr double kOnMapDistance = 0.6;
-/// Metres: the footprint holds the cluster's returns this near the point that blocked,
-/// so that an unmapped wall or hedge does not become a huge obstacle.
-constexpr double kMaxObstacleReach = 6.0;
 
 double cross(const Point2& o, const Point2& a, const Point2& b) {
   return (a.x() - o.x()) * (b.y() - o.y()) - (a.y() - o.y()) * (b.x() - o.x());
 }
 
-/// The returns of one cluster: those linked (within kLinkDistance, in the plane) to the
+/// The returns of one cluster: those linked (within `link` metres, in the plane) to the
 /// return nearest `seed`. Grid hashing keeps it linear in the number of returns.
-std::vector<Point2> cluster_around(const std::vector<Point2>& pts, const Point2& seed) {
+std::vector<Point2> cluster_around(const std::vector<Point2>& pts, const Point2& seed, double link) {
   if (pts.empty()) return {};
-  auto key = [](const Point2& p) {
-    const auto ix = static_cast<std::int64_t>(std::floor(p.x() / kLinkDistance));
-    const auto iy = static_cast<std::int64_t>(std::floor(p.y() / kLinkDistance));
+  auto key = [link](const Point2& p) {
+    const auto ix = static_cast<std::int64_t>(std::floor(p.x() / link));
+    const auto iy = static_cast<std::int64_t>(std::floor(p.y() / link));
     return (ix << 32) ^ (iy & 0xffffffff);
   };
   std::unordered_map<std::int64_t, std::vector<std::size_t>> cells;
@@ -48,7 +34,7 @@ std::vector<Point2> cluster_around(const std::vector<Point2>& pts, const Point2&
   std::size_t first = 0;
   for (std::size_t i = 1; i < pts.size(); ++i)
     if ((pts[i] - seed).squaredNorm() < (pts[first] - seed).squaredNorm()) first = i;
-  if ((pts[first] - seed).norm() > 2 * kLinkDistance) return {};
+  if ((pts[first] - seed).norm() > 2 * link) return {};
   std::vector<char> taken(pts.size(), 0);
   std::vector<std::size_t> stack{first};
   taken[first] = 1;
@@ -59,10 +45,10 @@ std::vector<Point2> cluster_around(const std::vector<Point2>& pts, const Point2&
     out.push_back(p);
     for (int dx = -1; dx <= 1; ++dx)
       for (int dy = -1; dy <= 1; ++dy) {
-        const auto it = cells.find(key(p + Point2(dx * kLinkDistance, dy * kLinkDistance)));
+        const auto it = cells.find(key(p + Point2(dx * link, dy * link)));
         if (it == cells.end()) continue;
         for (std::size_t j : it->second)
-          if (!taken[j] && (pts[j] - p).norm() <= kLinkDistance) {
+          if (!taken[j] && (pts[j] - p).norm() <= link) {
             taken[j] = 1;
             stack.push_back(j);
           }
@@ -107,11 +93,11 @@ std::vector<Point2> look_at_body_height(Context& ctx) {
   look.h_resolution = look.v_resolution = 1.0 * M_PI / 180;
   look.v_min = -35 * M_PI / 180;
   look.v_max = 10 * M_PI / 180;
-  look.max_range = kSenseRange;
+  look.max_range = ctx.request.config.obstacles.sense_range_m;
   look.max_grazing = 89 * M_PI / 180;
   look.intensity = false;
   look.duration = 2.0;
-  return returns_at_body_height(ctx, ctx.sim->scanner().scan(look), kSenseRange);
+  return returns_at_body_height(ctx, ctx.sim->scanner().scan(look), look.max_range);
 }
 
 std::vector<Point2> returns_at_body_height(const Context& ctx, const hw::ScanResult& scan, double reach) {
@@ -130,15 +116,19 @@ std::vector<Point2> returns_at_body_height(const Context& ctx, const hw::ScanRes
 
 SensedObstacle sense_obstacle(Context& ctx, const hw::FollowResult& blocked) {
   const hw::SimConfig& cfg = ctx.sim->config();
+  const MissionConfig::Obstacles& c = ctx.request.config.obstacles;
   const Point2 dir = (blocked.obstacle_at - blocked.stopped_at).normalized();
   const double margin = cfg.safety + 0.25;  // a path at the robot's radius from it stops short of nothing
   SensedObstacle out;
   std::vector<Point2> low;  // returns at body height off the map, in the world frame of the estimate
   try {
     out.seen = look_at_body_height(ctx);
-    // Returns on what the map already shows (buildings, mapped obstacles) are not news.
+    // Returns on what the map already shows (buildings, mapped obstacles), within
+    // map_margin_m of its walls in the estimate's frame (which may be off by that much),
+    // are not news but what the scan-to-map match aligns. A path keeps drive_clearance
+    // (1.2 m) from the walls, so an unmapped thing this close to one never blocks it.
     for (const Point2& q : out.seen)
-      if (ctx.roadmap->in_free_space(q) && ctx.roadmap->clearance(q) >= kMapMargin) low.push_back(q);
+      if (ctx.roadmap->in_free_space(q) && ctx.roadmap->clearance(q) >= c.map_margin_m) low.push_back(q);
     out.returns = low.size();
   } catch (const hw::DeviceError& e) {
     out.note = std::string("look failed (") + e.what() + ")";
@@ -147,20 +137,23 @@ SensedObstacle sense_obstacle(Context& ctx, const hw::FollowResult& blocked) {
   const auto est = ctx.localizer->estimate();
   const Point2 shift = Point2(est.x, est.y) - blocked.stopped_at;
   const Point2 touched = blocked.obstacle_at + shift;
-  std::vector<Point2> cluster = cluster_around(low, touched);
-  std::erase_if(cluster, [&](const Point2& p) { return (p - touched).norm() > kMaxObstacleReach; });
+  out.touched = touched;
+  std::vector<Point2> cluster = cluster_around(low, touched, c.link_distance_m);
+  // Bounded: an unmapped wall or hedge does not become a huge obstacle.
+  std::erase_if(cluster, [&](const Point2& p) { return (p - touched).norm() > c.max_reach_m; });
   cluster.push_back(touched);
   out.cluster = cluster.size() - 1;
-  const bool near_map = !ctx.roadmap->in_free_space(touched) || ctx.roadmap->clearance(touched) < kOnMapDistance;
+  const bool near_map = !ctx.roadmap->in_free_space(touched) || ctx.roadmap->clearance(touched) < kOnMapEdge;
+  // A stop on the map's edge with nothing unmapped around it is the map itself.
   if (out.cluster < 3 && near_map) {
     out.map_itself = true;
     out.note = "the map's own edge (the pose estimate was off)";
   } else if (out.cluster >= 3) {
     out.outline = grow_convex(convex_hull(std::move(cluster)), margin);
   } else {
-    const Point2 c = touched + dir * (kFallbackHalf - 0.25);
-    const double h = kFallbackHalf + margin;
-    out.outline = {c + Point2(-h, -h), c + Point2(h, -h), c + Point2(h, h), c + Point2(-h, h)};
+    const Point2 m = touched + dir * (c.fallback_half_m - 0.25);
+    const double h = c.fallback_half_m + margin;
+    out.outline = {m + Point2(-h, -h), m + Point2(h, -h), m + Point2(h, h), m + Point2(-h, h)};
     if (out.note.empty()) out.note = "nothing seen at body height; a square put down";
   }
   return out;

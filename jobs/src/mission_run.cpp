@@ -37,6 +37,7 @@ void apply_outcomes(Context& ctx, const std::vector<ScanOutcome>& outcomes) {
     v->pose_error_initial = pose_error_json(o.truth, o.initial);
     v->pose_error = o.registered ? pose_error_json(o.truth, *o.registered) : nlohmann::json(nullptr);
     v->coverage_after = o.coverage_after;
+    v->surface_after = o.surface_after;
     if (o.registered) {
       if (!ctx.localizer->add_registration(o.scan_id, *o.registered, o.covariance))
         ctx.state.count_fault("registration_gated");
@@ -125,29 +126,33 @@ bool run_stage1(Context& ctx) {
   return true;
 }
 
-/// A stage 2 that makes no progress: views in a row not scanned, or scans that add no
-/// coverage (issue 14, item 5). The stop reason, else empty. Needs every stage-2 scan
-/// processed (coverage_after set), as at the top of the loop.
+/// A stage 2 that makes no progress: views in a row not scanned, or scans that grow the
+/// model's seen surface by next to nothing (issue 14, item 5). What the robot knows, not
+/// the simulator's truth: the occupied voxels of its own model. The stop reason, else
+/// empty. Needs every stage-2 scan processed (surface_after set), as at the top of the loop.
 std::string stage2_stalled(const Context& ctx) {
   const MissionState& s = ctx.state;
-  const MissionRequest& r = ctx.request;
+  const MissionConfig::Stage2& c = ctx.request.config.stage2;
   int unscanned = 0;
-  std::vector<double> after;  // coverage after each stage-2 scan, in order
+  std::size_t stage2_scans = 0;
+  std::vector<std::int64_t> after;  // seen surface after each scan of both stages, in order
   for (const auto& v : s.views) {
-    if (v.stage != 2 || v.index < 0) continue;
-    unscanned = v.status == "scanned" ? 0 : unscanned + 1;
-    if (v.status == "scanned") after.push_back(v.coverage_after);
+    if (v.index < 0) continue;
+    if (v.stage == 2) unscanned = v.status == "scanned" ? 0 : unscanned + 1;
+    if (v.status != "scanned" || v.surface_after < 0) continue;
+    after.push_back(v.surface_after);
+    stage2_scans += v.stage == 2;
   }
-  if (unscanned >= r.max_unscanned_in_row)
+  if (unscanned >= c.max_unscanned_in_row)
     return std::to_string(unscanned) + " views in a row not scanned (unreachable, blocked or scanner failures)";
-  const auto n = static_cast<std::size_t>(r.stall_views);
-  if (n > 0 && after.size() >= n) {
-    const double before = after.size() > n ? after[after.size() - n - 1] : std::max(s.stage1_coverage, 0.0);
-    const double gain = after.back() - before;
-    if (gain < r.stall_gain) {
-      char buf[160];
-      std::snprintf(buf, sizeof buf, "the last %zu views added %.3f points of coverage (< %.3f)", n, 100 * gain,
-                    100 * r.stall_gain);
+  const auto n = static_cast<std::size_t>(c.stall_views);
+  if (n > 0 && stage2_scans >= n && after.size() > n) {
+    const std::int64_t before = after[after.size() - n - 1];
+    const double gain = static_cast<double>(after.back() - before) / static_cast<double>(std::max<std::int64_t>(1, before));
+    if (gain < c.stall_gain) {
+      char buf[200];
+      std::snprintf(buf, sizeof buf, "the last %zu views grew the seen surface by %.2f %% (< %.2f %%)", n, 100 * gain,
+                    100 * c.stall_gain);
       return buf;
     }
   }
@@ -234,10 +239,7 @@ void MissionRequest::validate() const {
   if (!(time_limit >= 0) || !std::isfinite(time_limit)) throw bad_input("mission: --time-limit must be >= 0 seconds");
   if (!(voxel_size >= 0.05 && voxel_size <= 10)) throw bad_input("mission: --voxel must be in 0.05..10 metres");
   if (scan_attempts < 1) throw bad_input("mission: scan_attempts must be >= 1");
-  if (min_gain < 0) throw bad_input("mission: --min-gain must be >= 0");
-  if (max_unscanned_in_row < 1) throw bad_input("mission: --stop-unscanned must be >= 1 view");
-  if (stall_views < 0) throw bad_input("mission: --stall-views must be >= 0 views");
-  if (!(stall_gain >= 0 && stall_gain <= 1)) throw bad_input("mission: --stall-gain must be in 0..100 points");
+  config.validate();
   if (samples < 10) throw bad_input("mission: --samples must be >= 10");
   if (!(speed > 0)) throw bad_input("mission: speed must be > 0 m/s");
   if (method != "vantage" && method != "stage1" && method != "seed")

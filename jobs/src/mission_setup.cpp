@@ -113,7 +113,7 @@ planning::InitialViewConfig stage1_view_config(const MissionRequest& request) {
   planning::InitialViewConfig cfg;
   cfg.samples = static_cast<std::size_t>(request.samples);
   cfg.seed = request.seed;
-  cfg.scanner.max_range = std::min(request.scan.max_range, kPlannerRange);
+  cfg.scanner.max_range = std::min(request.scan.max_range, request.config.stage1.planner_range_m);
   cfg.scanner.min_range = request.scan.min_range;
   cfg.robot_radius = hw::SimConfig{}.drive_clearance();
   if (request.method == "seed") {  // as written: the uniform samples' greedy cover
@@ -227,6 +227,18 @@ void set_up(Context& ctx) {
                           "); resume it with the same --seed, --voxel and --inject",
                       {.file = ctx.paths.store});
     }
+    if (!ctx.state.config.empty()) {  // checkpoints before MissionConfig hold none
+      MissionConfig saved;
+      saved.merge_json_text(ctx.state.config, ctx.paths.store);
+      const std::vector<std::string> diff = saved.differences(req.config);
+      if (!diff.empty()) {
+        std::string what;
+        for (const std::string& d : diff) what += (what.empty() ? "" : "; ") + d;
+        throw bad_input("the mission here was started with another configuration (" + what +
+                            "); resume it with the same --config",
+                        {.file = ctx.paths.store});
+      }
+    }
     for (const auto& o : ctx.state.obstacles) {
       MapFeature f;
       f.kind = FeatureKind::obstacle;
@@ -241,6 +253,7 @@ void set_up(Context& ctx) {
   } else {
     ctx.rebuild_navigation();
     ctx.state.request_key = request_key(req);
+    ctx.state.config = req.config.to_json_text();
     plan_stage1(ctx);
     build_world(ctx);
     ctx.store = std::make_unique<ScanStore>(ctx.paths.store, StoreOptions{.create_if_missing = true});

@@ -60,6 +60,7 @@ json view_json(const ViewRecord& v) {
          {"pose_error", v.pose_error},
          {"pose_error_initial", v.pose_error_initial},
          {"coverage_after", v.coverage_after},
+         {"surface_after", v.surface_after},
          {"nbv", v.nbv},
          {"map_match", v.map_match}};
   if (!v.skip_reason.empty()) j["skip_reason"] = v.skip_reason;
@@ -121,6 +122,7 @@ json to_json(const MissionState& s) {
   for (const auto& o : s.obstacles) obstacles.push_back(obstacle_json(o));
   return {{"version", s.version},
           {"request_key", s.request_key},
+          {"config", s.config},
           {"phase", s.phase},
           {"tour", points_json(s.tour)},
           {"views_planned", s.views_planned},

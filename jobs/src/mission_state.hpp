@@ -48,7 +48,10 @@ struct ViewRecord {
   nlohmann::json registration;  ///< {"status", "rmse", "inlier_fraction", "note"} or null
   nlohmann::json pose_error;    ///< registered vs truth, or null
   nlohmann::json pose_error_initial;
-  double coverage_after = 0;
+  double coverage_after = 0;  ///< the simulator's truth: for reports, never for decisions
+  /// Occupied voxels of the robot's model after this scan; -1 before it is processed
+  /// (or in a checkpoint older than the field).
+  std::int64_t surface_after = -1;
   nlohmann::json nbv;  ///< stage 2: gain, score, frontier, candidates, figure, time_s
   /// The scan's own returns at body height matched to the map's walls before its pose
   /// was taken: returns, inliers, rmse_m, correction [dx, dy, dheading], strong,
@@ -82,6 +85,7 @@ struct FilterState {
 struct MissionState {
   int version = kStateVersion;
   std::string request_key;         ///< seed, site, voxel, inject: a resume must match
+  std::string config;              ///< MissionConfig::to_json_text(): a resume must match
   std::string phase = "stage1";    ///< stage1 | stage2 | model | done
   std::vector<Point2> tour;        ///< stage-1 views in tour order
   std::size_t views_planned = 0;   ///< by the planner (before unreachable ones were skipped)

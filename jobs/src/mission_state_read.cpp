@@ -161,6 +161,7 @@ ViewRecord view_from(const CV& j) {
   v.pose_error = member(j, "pose_error", {"translation_m", "rotation_deg", "dx_m", "dy_m", "dz_m"});
   v.pose_error_initial = member(j, "pose_error_initial", {"translation_m", "rotation_deg", "dx_m", "dy_m", "dz_m"});
   v.coverage_after = j["coverage_after"].number();
+  if (j.has("surface_after")) v.surface_after = j["surface_after"].integer(-1, std::numeric_limits<std::int64_t>::max());
   v.nbv = member(j, "nbv", {"gain", "score", "frontier", "candidates", "time_s"});
   v.map_match = member(j, "map_match", {"rmse_m", "inliers", "returns"});
   for (const char* flag : {"strong", "accepted"})  // read by json::value(), which throws on a wrong type
@@ -220,6 +221,7 @@ MissionState state_from_json(const json& root) {
   }
   MissionState s;
   s.request_key = j["request_key"].string();
+  if (j.has("config")) s.config = j["config"].string();
   s.phase = j["phase"].string();
   if (s.phase != "stage1" && s.phase != "stage2" && s.phase != "model" && s.phase != "done")
     j["phase"].damaged("must be stage1, stage2, model or done, not \"" + s.phase + "\"");

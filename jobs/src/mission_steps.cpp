@@ -16,13 +16,6 @@ namespace vantage::jobs::mission {
 
 namespace {
 
-constexpr int kMaxReplans = 4;
-constexpr double kBackOff = 1.0;  ///< metres the robot backs away from what blocked it
-/// Unmapped obstacles a mission puts on its map at most: past that, what blocks the robot
-/// is more likely a map that is wrong than a site full of parked vans, and paving the
-/// map would clog the roadmap (issue 14, item 4).
-constexpr std::size_t kMaxObstacles = 40;
-
 std::string format_m(double v) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "%.0f", v);
@@ -83,7 +76,8 @@ void back_off(Context& ctx, const hw::FollowResult& blocked, const hw::FollowOpt
   const Point2 away = (blocked.stopped_at - blocked.obstacle_at).normalized();
   const double need = ctx.roadmap->config().robot_radius + 0.05;
   Point2 to = blocked.stopped_at;
-  for (double d = kBackOff; d <= 3 * kBackOff && to == blocked.stopped_at; d += 0.5 * kBackOff) {
+  const double back = ctx.request.config.obstacles.back_off_m;
+  for (double d = back; d <= 3 * back && to == blocked.stopped_at; d += 0.5 * back) {
     const Point2 q = blocked.stopped_at + away * d;
     if (ctx.roadmap->in_free_space(q) && ctx.roadmap->clearance(q) >= need) to = q;
   }
@@ -92,6 +86,36 @@ void back_off(Context& ctx, const hw::FollowResult& blocked, const hw::FollowOpt
   ctx.localizer->on_control_step();
   ctx.state.distance_m += r.distance;
   view.distance_m += r.distance;
+}
+
+/// A match near the estimate (1 m gates): what the robot sees of the map from where it
+/// is. Unmapped things (trees, columns, vehicles) must not drag it onto the wrong wall.
+constexpr MapMatchConfig kNearMatch{.max_distance = 1.0, .min_distance = 0.15, .iterations = 20};
+
+/// A match strong enough to trust over the filter: half the returns on the walls, 5 cm.
+bool strong(const MapMatch& m, std::size_t returns) { return m.success && 2 * m.inliers >= returns && m.rmse < 0.05; }
+
+/// Whether what a look saw is mostly the map's own walls seen from an estimate that is
+/// off. Three things must hold together:
+/// - the match puts most returns on the map and moves the estimate by decimetres;
+/// - the move is one the estimate's own uncertainty allows (a row of portico columns in
+///   front of a wall also matches the wall, half a metre off, while GPS holds the
+///   estimate to centimetres: that is an unmapped obstacle, not a wrong estimate);
+/// - the corrected estimate puts the point that blocked the robot on the map's edge.
+bool mostly_the_map(const Context& ctx, const std::vector<Point2>& returns, const Point2& touched) {
+  if (returns.empty()) return false;
+  const auto est = ctx.localizer->estimate();
+  const Point2 pivot(est.x, est.y);
+  const MapMatch m = match_to_map(*ctx.planning_scene, returns, pivot, kNearMatch);
+  const Point2 d = m.correction.head<2>();
+  if (!strong(m, returns.size()) || d.norm() <= 0.3) return false;
+  const Eigen::Matrix2d S = est.covariance.topLeftCorner<2, 2>() + m.covariance.topLeftCorner<2, 2>();
+  constexpr double kChi2 = 13.8;  // 2 degrees of freedom, 99.9 %
+  if (d.dot(S.ldlt().solve(d)) > kChi2) return false;
+  const double c = std::cos(m.correction.z()), s = std::sin(m.correction.z());
+  const Point2 r = touched - pivot;
+  const Point2 moved = pivot + Point2(c * r.x() - s * r.y(), s * r.x() + c * r.y()) + d;
+  return !ctx.roadmap->in_free_space(moved) || ctx.roadmap->clearance(moved) < kOnMapEdge;
 }
 
 /// Re-localization against the map: the look's returns matched to the map's walls
@@ -105,10 +129,12 @@ bool relocalize(Context& ctx, const ViewRecord& view, const std::string& what, c
   bool accepted = false;
   if (m.success) {
     // Only now, with the map's walls where the robot met them, is the estimate known to
-    // be wrong: a fix the filter's gate rejects resets it.
+    // be wrong: a fix the filter's gate rejects resets it, if the match is strong. A weak
+    // one (returns off the walls, a residual of decimetres) is only offered to the gate:
+    // resetting to it moved a right estimate by a metre (the quad, seed 2).
     accepted = ctx.localizer->add_pose_fix(
         {est.x + m.correction.x(), est.y + m.correction.y(), est.heading + m.correction.z()}, m.covariance,
-        /*reset=*/true);
+        /*reset=*/strong(m, returns.size()));
   }
   ctx.state.count_fault(accepted ? "relocalized" : "relocalization_failed");
   const Point2 truth = ctx.sim->true_pose().translation().head<2>();
@@ -122,21 +148,6 @@ bool relocalize(Context& ctx, const ViewRecord& view, const std::string& what, c
   return accepted;
 }
 
-/// Whether what a look saw is mostly the map's own walls seen from an estimate that is
-/// off: the match puts most returns on the map and moves the estimate by decimetres.
-/// A match near the estimate (1 m gates): what the robot sees of the map from where it
-/// is. Unmapped things (trees, columns, vehicles) must not drag it onto the wrong wall.
-constexpr MapMatchConfig kNearMatch{.max_distance = 1.0, .min_distance = 0.15, .iterations = 20};
-
-/// A match strong enough to trust over the filter: half the returns on the walls, 5 cm.
-bool strong(const MapMatch& m, std::size_t returns) { return m.success && 2 * m.inliers >= returns && m.rmse < 0.05; }
-
-bool mostly_the_map(const Context& ctx, const std::vector<Point2>& returns) {
-  if (returns.empty()) return false;
-  const auto est = ctx.localizer->estimate();
-  const MapMatch m = match_to_map(*ctx.planning_scene, returns, Point2(est.x, est.y), kNearMatch);
-  return strong(m, returns.size()) && m.correction.head<2>().norm() > 0.3;
-}
 
 /// The scan's own returns at body height matched to the map, a pose fix before the
 /// scan's pose is taken: where GPS is blocked between houses, odometry alone drifted by
@@ -170,7 +181,8 @@ void fix_on_map(Context& ctx, const hw::ScanResult& scan, ViewRecord& view) {
 
 bool drive_to(Context& ctx, const Point2& target, ViewRecord& view, std::string& why) {
   hw::Robot& robot = *ctx.sim;
-  for (int attempt = 0; attempt <= kMaxReplans; ++attempt) {
+  const MissionConfig::Obstacles& c = ctx.request.config.obstacles;
+  for (int attempt = 0; attempt <= c.max_replans; ++attempt) {
     const auto est = ctx.localizer->estimate();
     planning::Path path;
     try {
@@ -181,7 +193,7 @@ bool drive_to(Context& ctx, const Point2& target, ViewRecord& view, std::string&
       // An estimate inside a building, or nearer to one than the robot could stand, is
       // off: look, match the map and plan again, once per attempt.
       const bool bad_start = why.rfind("no path: from ", 0) == 0;
-      if (!bad_start || attempt == kMaxReplans) return false;
+      if (!bad_start || attempt == c.max_replans) return false;
       try {
         if (!relocalize(ctx, view, "a pose estimate no path starts from", look_at_body_height(ctx))) return false;
       } catch (const hw::DeviceError&) {
@@ -223,15 +235,15 @@ bool drive_to(Context& ctx, const Point2& target, ViewRecord& view, std::string&
     ctx.state.count_fault("paths_blocked");
     ctx.progress(stage, number, of, "blocked by " + r.obstacle + "; looking at it");
     SensedObstacle seen = sense_obstacle(ctx, r);
-    if (seen.map_itself || mostly_the_map(ctx, seen.seen)) {
+    if (seen.map_itself || mostly_the_map(ctx, seen.seen, seen.touched)) {
       // The map is right and the estimate is off: re-localize, put nothing down.
       ctx.state.count_fault("blocked_by_map");
       relocalize(ctx, view, r.obstacle, seen.seen);
       back_off(ctx, r, follow, view);
       continue;
     }
-    if (ctx.state.obstacles.size() >= kMaxObstacles) {
-      why = "blocked by " + r.obstacle + ", and " + std::to_string(kMaxObstacles) +
+    if (ctx.state.obstacles.size() >= static_cast<std::size_t>(c.max_obstacles)) {
+      why = "blocked by " + r.obstacle + ", and " + std::to_string(c.max_obstacles) +
             " obstacles are on the map already (no more are added)";
       return false;
     }
@@ -249,7 +261,7 @@ bool drive_to(Context& ctx, const Point2& target, ViewRecord& view, std::string&
     back_off(ctx, r, follow, view);
     ctx.progress(stage, number, of, "replanning around " + r.obstacle);
   }
-  why = "blocked " + std::to_string(kMaxReplans + 1) + " times on the way";
+  why = "blocked " + std::to_string(c.max_replans + 1) + " times on the way";
   return false;
 }
 

@@ -24,6 +24,9 @@ void NbvConfig::validate() const {
       !std::isfinite(overlap_weight + travel_weight + localization_weight))
     fail("overlap_weight, travel_weight and localization_weight must be finite and >= 0");
   if (min_gain < 0) fail("min_gain must be >= 0");
+  if (!(min_elevation >= -std::numbers::pi / 2) || !(max_elevation <= std::numbers::pi / 2) ||
+      !(min_elevation < max_elevation))
+    fail("min_elevation/max_elevation: need -pi/2 <= min_elevation < max_elevation <= pi/2 radians");
   if (!(candidate_step > 0) || !std::isfinite(candidate_step)) fail("candidate_step must be a finite length > 0 (metres)");
 }
 
@@ -91,13 +94,20 @@ CoverageMap gps_sky_view(const SiteMap& map, double antenna_height, double defau
 
 NbvResult next_best_view(const DenseVolume& v, const std::vector<Index3>& candidates, const NbvConfig& config,
                          const CoverageMap& localization, bool brute_force, const std::function<bool()>& cancelled) {
+  return next_best_view(v, NbvTargets{mapping::frontier(v), {}}, candidates, config, localization, brute_force,
+                        cancelled);
+}
+
+NbvResult next_best_view(const DenseVolume& v, const NbvTargets& goal, const std::vector<Index3>& candidates,
+                         const NbvConfig& config, const CoverageMap& localization, bool brute_force,
+                         const std::function<bool()>& cancelled) {
   config.validate();
   NbvResult r;
-  const std::vector<Index3> targets = mapping::frontier(v);
+  const std::vector<Index3>& targets = goal.targets;
   r.frontier = targets.size();
   r.candidates = candidates.size();
-  r.tally = brute_force ? tally_brute_force(v, targets, candidates, config)
-                        : tally_fast(v, targets, candidates, config, true, cancelled);
+  r.tally = brute_force ? tally_brute_force(v, targets, candidates, config, true, goal.weights)
+                        : tally_fast(v, targets, candidates, config, true, cancelled, goal.weights);
   if (candidates.empty()) {
     r.done = true;
     return r;
@@ -128,9 +138,13 @@ NbvResult next_best_view(const DenseVolume& v, const std::vector<Index3>& candid
   r.best = static_cast<std::size_t>(std::max_element(r.scores.begin(), r.scores.end()) - r.scores.begin());
   r.best_voxel = candidates[r.best];
   r.best_position = (r.best_voxel.cast<double>().array() + 0.5).matrix() * v.voxel_size;
-  r.gain = r.tally.count[r.best];
+  // With target weights, gains are in weighted targets (without grazing_weight, the
+  // weighted tally is the count times 1e6).
+  const std::vector<std::int64_t>& gains = goal.weights.empty() ? r.tally.count : r.tally.weighted;
+  const std::int64_t unit = goal.weights.empty() ? 1 : 1000000;
+  r.gain = gains[r.best] / unit;
   r.score = r.scores[r.best];
-  r.max_gain = *std::max_element(r.tally.count.begin(), r.tally.count.end());
+  r.max_gain = *std::max_element(gains.begin(), gains.end()) / unit;
   r.done = r.max_gain < config.min_gain;
   return r;
 }

@@ -28,14 +28,25 @@ struct Strides {
 // constraint, then the grazing constraint and weight (1e-6 units; -1 = rejected).
 struct PairRule {
   double min2, max2, vs2, cos_max;
-  bool grazing, weight;
+  bool grazing, weight, fov;
+  double tan_min, tan_max;  ///< of the elevation limits (finite stand-ins for +-90 deg)
   PairRule(const NbvConfig& c, double vs, bool use_grazing)
       : min2(c.min_range * c.min_range), max2(c.max_range * c.max_range), vs2(vs * vs),
         cos_max(std::cos(c.max_grazing)), grazing(use_grazing && c.grazing_on()),
-        weight(use_grazing && c.grazing_weight) {}
+        weight(use_grazing && c.grazing_weight), fov(use_grazing && c.fov_on()),
+        tan_min(c.min_elevation <= -1.5707963267948966 ? -1e300 : std::tan(c.min_elevation)),
+        tan_max(c.max_elevation >= 1.5707963267948966 ? 1e300 : std::tan(c.max_elevation)) {}
   bool in_range(std::int64_t q) const {
     const double l2 = static_cast<double>(q) * vs2;
     return l2 >= min2 && l2 <= max2;
+  }
+  /// d = candidate - target: the target lies at elevation atan(-d.z / |d.xy|) as seen
+  /// from the candidate.
+  bool in_fov(const Index3& d) const {
+    if (!fov) return true;
+    const double h = std::hypot(static_cast<double>(d.x()), static_cast<double>(d.y()));
+    const double up = -static_cast<double>(d.z());
+    return up >= tan_min * h && up <= tan_max * h;
   }
   std::int64_t weight_of(const Eigen::Vector3d& n, const Index3& d, std::int64_t q) const {
     if (!grazing || n.isZero() || q == 0) return 1000000;
@@ -120,7 +131,13 @@ inline int dominant_code(const Index3& d, int& m) {
   return 13 + sgn(d.x(), ax) + 3 * sgn(d.y(), ay) + 9 * sgn(d.z(), az);
 }
 
-void check_inputs(const DenseVolume& v, const std::vector<Index3>& targets, const std::vector<Index3>& cands) {
+void check_inputs(const DenseVolume& v, const std::vector<Index3>& targets, const std::vector<Index3>& cands,
+                  const TargetWeights& weights) {
+  if (!weights.empty() && weights.size() != targets.size())
+    throw bad_input("next-best view: " + std::to_string(weights.size()) + " target weights for " +
+                    std::to_string(targets.size()) + " targets");
+  for (std::uint16_t w : weights)
+    if (w > 1000) throw bad_input("next-best view: a target weight above 1000 (thousandths)");
   if (v.states.size() != static_cast<std::size_t>(v.dims.prod())) throw bad_input("dense volume: size does not match dims");
   for (const Index3& t : targets)
     if (!v.contains(t)) throw bad_input("next-best view: a target lies outside the volume");
@@ -154,13 +171,17 @@ std::vector<Index3> seen_surface(const DenseVolume& v) {
 }
 
 Tally tally_brute_force(const DenseVolume& v, const std::vector<Index3>& targets,
-                        const std::vector<Index3>& cands, const NbvConfig& config, bool grazing) {
+                        const std::vector<Index3>& cands, const NbvConfig& config, bool grazing,
+                        const TargetWeights& weights) {
   config.validate();
-  check_inputs(v, targets, cands);
+  check_inputs(v, targets, cands, weights);
   const PairRule rule(config, v.voxel_size, grazing);
   const Strides st(v);
   Tally out{std::vector<std::int64_t>(cands.size(), 0), std::vector<std::int64_t>(cands.size(), 0)};
-  for (const Index3& t : targets) {
+  for (std::size_t ti = 0; ti < targets.size(); ++ti) {
+    const Index3& t = targets[ti];
+    const std::int64_t tw = weights.empty() ? 1000 : weights[ti];
+    if (tw == 0) continue;  // counts nothing
     const Eigen::Vector3d n = rule.grazing ? target_normal(v, t) : Eigen::Vector3d::Zero();
     for (std::size_t c = 0; c < cands.size(); ++c) {
       const bool clear = detail::segment_clear<false>(v.states.data(), st.s, t, cands[c],
@@ -168,20 +189,21 @@ Tally tally_brute_force(const DenseVolume& v, const std::vector<Index3>& targets
                                                       static_cast<std::ptrdiff_t>(v.offset(cands[c])));
       const Index3 d = cands[c] - t;
       const std::int64_t q = d.cast<std::int64_t>().squaredNorm();
-      if (!clear || !rule.in_range(q)) continue;
+      if (!clear || !rule.in_range(q) || !rule.in_fov(d)) continue;
       const std::int64_t w = rule.weight_of(n, d, q);
       if (w < 0) continue;
       ++out.count[c];
-      out.weighted[c] += w;
+      out.weighted[c] += w * tw / 1000;
     }
   }
   return out;
 }
 
 Tally tally_fast(const DenseVolume& v, const std::vector<Index3>& targets, const std::vector<Index3>& cands,
-                 const NbvConfig& config, bool grazing, const std::function<bool()>& cancelled) {
+                 const NbvConfig& config, bool grazing, const std::function<bool()>& cancelled,
+                 const TargetWeights& weights) {
   config.validate();
-  check_inputs(v, targets, cands);
+  check_inputs(v, targets, cands, weights);
   const std::size_t nc = cands.size();
   Tally out{std::vector<std::int64_t>(nc, 0), std::vector<std::int64_t>(nc, 0)};
   if (nc == 0 || targets.empty()) return out;
@@ -236,6 +258,8 @@ Tally tally_fast(const DenseVolume& v, const std::vector<Index3>& targets, const
     Local& l = locals.local();
     for (std::size_t ti = r.begin(); ti != r.end(); ++ti) {
       const Index3& t = targets[ti];
+      const std::int64_t tw = weights.empty() ? 1000 : weights[ti];
+      if (tw == 0) continue;  // counts nothing
       const int dz = layer - t.z();
       if (static_cast<double>(dz) * dz > r2) continue;  // range pruning: no candidate reachable
       const DirBlocked tblocked(blocked_neighbours(v, t));
@@ -258,7 +282,7 @@ Tally tally_fast(const DenseVolume& v, const std::vector<Index3>& targets, const
           const std::int32_t c = it->second;
           const Index3 d(it->first - lt.x(), dy, dz);
           const std::int64_t q = d.cast<std::int64_t>().squaredNorm();
-          if (!rule.in_range(q)) continue;
+          if (!rule.in_range(q) || !rule.in_fov(d)) continue;
           int m = 0;
           const int f = dominant_code(d, m);
           if (tblocked.blocked(f, m) || cblocked[static_cast<std::size_t>(c)].blocked(26 - f, m)) continue;
@@ -269,7 +293,7 @@ Tally tally_fast(const DenseVolume& v, const std::vector<Index3>& targets, const
                                           static_cast<std::ptrdiff_t>(v.offset(b))))
             continue;
           ++l.count[static_cast<std::size_t>(c)];
-          l.weighted[static_cast<std::size_t>(c)] += w;
+          l.weighted[static_cast<std::size_t>(c)] += w * tw / 1000;
         }
       }
     }

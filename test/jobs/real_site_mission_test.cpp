@@ -138,8 +138,8 @@ TEST(MissionStopRules, ViewsInARowThatCouldNotBeScannedEndStageTwo) {
   r.max_views = 0;  // no budget: the rule must end it
   r.inject = "scanner-fail=0.6";
   r.scan_attempts = 1;
-  r.max_unscanned_in_row = 2;
-  r.stall_views = 0;
+  r.config.stage2.max_unscanned_in_row = 2;
+  r.config.stage2.stall_views = 0;
   const MissionResult m = run_mission(engine, r);
   ASSERT_TRUE(m.finished);
   EXPECT_NE(m.stop_reason.find("2 views in a row not scanned"), std::string::npos) << m.stop_reason;
@@ -152,30 +152,34 @@ TEST(MissionStopRules, ViewsInARowThatCouldNotBeScannedEndStageTwo) {
   EXPECT_EQ(stage2[stage2.size() - 2], "skipped");
 }
 
-TEST(MissionStopRules, ScansThatAddTooLittleCoverageEndStageTwo) {
+TEST(MissionStopRules, ScansThatGrowTheSeenSurfaceTooLittleEndStageTwo) {
   TempDir dir;
   Engine engine({.threads = 2});
   MissionRequest r = short_request(mission_site(), dir.file("out"));
   r.max_views = 0;
-  r.stall_views = 1;
-  r.stall_gain = 0.5;  // no single scan adds 50 points
+  r.config.stage2.stall_views = 1;
+  r.config.stage2.stall_gain = 0.5;  // no single scan grows the seen surface by half
   const MissionResult m = run_mission(engine, r);
   ASSERT_TRUE(m.finished);
-  EXPECT_NE(m.stop_reason.find("the last 1 views added"), std::string::npos) << m.stop_reason;
+  EXPECT_NE(m.stop_reason.find("the last 1 views grew the seen surface by"), std::string::npos) << m.stop_reason;
   EXPECT_EQ(m.stage2_views, 1);
+  // The rule reads the robot's own model, recorded per view.
+  const json s = json::parse(m.summary_json);
+  for (const auto& v : s.at("views"))
+    if (v.at("status") == "scanned") EXPECT_GT(v.at("surface_after").get<std::int64_t>(), 0);
 }
 
-TEST(MissionStopRules, BadStopRuleSettingsNameTheFlag) {
+TEST(MissionStopRules, BadStopRuleSettingsNameTheKey) {
   MissionRequest r = short_request(mission_site(), "out");
-  r.max_unscanned_in_row = 0;
+  r.config.stage2.max_unscanned_in_row = 0;
   EXPECT_THROW(r.validate(), Error);
   r = short_request(mission_site(), "out");
-  r.stall_gain = 2;
+  r.config.stage2.stall_gain = 2;
   try {
     r.validate();
-    FAIL() << "accepted a stall gain of 200 points";
+    FAIL() << "accepted a stall gain of 200 %";
   } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("--stall-gain"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("stage2.stall_gain"), std::string::npos) << e.what();
   }
 }
 

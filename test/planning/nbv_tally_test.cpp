@@ -174,6 +174,82 @@ TEST(NextBestView, TravelLocalizationOverlapAndTermination) {
   EXPECT_TRUE(next_best_view(v, cands, cfg).done);
 }
 
+TEST(NbvTally, FieldOfViewAndTargetWeightsFastEqualsBruteForce) {
+  std::mt19937_64 rng(11);
+  for (int trial = 0; trial < 4; ++trial) {
+    const DenseVolume v = random_volume(rng, {24, 19, 9}, 0.86, 0.03);
+    const auto targets = mapping::frontier(v);
+    const auto cands = layer_cells(v, 2);
+    NbvConfig cfg;
+    cfg.max_range = 9.0 + 2 * trial;
+    cfg.max_grazing = 1.2;
+    cfg.min_elevation = -0.4 - 0.1 * trial;
+    cfg.max_elevation = 0.3 + 0.2 * trial;
+    std::uniform_int_distribution<int> w(0, 1000);
+    TargetWeights weights(targets.size());
+    for (auto& x : weights) x = static_cast<std::uint16_t>(trial == 0 ? 1000 : w(rng) < 300 ? 0 : w(rng));
+    const Tally brute = tally_brute_force(v, targets, cands, cfg, true, weights);
+    std::int64_t total = 0;
+    for (auto c : brute.count) total += c;
+    EXPECT_GT(total, 0) << trial;
+    for (int threads : {1, 2}) {
+      Tally fast;
+      tbb::task_arena(threads).execute([&] { fast = tally_fast(v, targets, cands, cfg, true, {}, weights); });
+      EXPECT_EQ(fast.count, brute.count) << "trial " << trial << ", " << threads << " threads";
+      EXPECT_EQ(fast.weighted, brute.weighted) << "trial " << trial << ", " << threads << " threads";
+    }
+    // The field of view only removes rays: without it every candidate sees as much or more.
+    NbvConfig open = cfg;
+    open.min_elevation = -std::numbers::pi / 2;
+    open.max_elevation = std::numbers::pi / 2;
+    const Tally wide = tally_fast(v, targets, cands, open, true, {}, weights);
+    for (std::size_t c = 0; c < cands.size(); ++c) EXPECT_GE(wide.count[c], brute.count[c]);
+  }
+}
+
+TEST(NbvTally, FieldOfViewRejectsATargetSteeplyAbove) {
+  DenseVolume v = filled({12, 3, 12}, VoxelState::empty);
+  const Index3 c(0, 1, 1), high(2, 1, 9), level(10, 1, 1);  // 8 up, 2 across: 76 deg
+  v.set(high, VoxelState::unseen);
+  v.set(level, VoxelState::unseen);
+  NbvConfig cfg;
+  cfg.min_range = 0;
+  cfg.max_range = 20;
+  EXPECT_EQ(tally_brute_force(v, {high, level}, {c}, cfg).count[0], 2);
+  cfg.min_elevation = -45 * std::numbers::pi / 180;
+  cfg.max_elevation = 60 * std::numbers::pi / 180;
+  EXPECT_EQ(tally_brute_force(v, {high, level}, {c}, cfg).count[0], 1);
+  EXPECT_EQ(tally_fast(v, {high, level}, {c}, cfg).count[0], 1);
+  EXPECT_EQ(tally_fast(v, {high}, {c}, cfg).count[0], 0);
+}
+
+TEST(NextBestView, TargetWeightsDecideAndTerminateInWeightedTargets) {
+  // Two candidates: one sees three targets of weight 0.1, the other one target of 1.
+  DenseVolume v = filled({21, 3, 3}, VoxelState::empty);
+  const Index3 a(0, 1, 1), b(20, 1, 1);
+  const std::vector<Index3> near_a{{2, 0, 1}, {2, 2, 1}, {2, 1, 2}}, near_b{{18, 1, 1}};  // none hides another
+  for (const Index3& t : near_a) v.set(t, VoxelState::unseen);
+  v.set(near_b[0], VoxelState::unseen);
+  // Walls between the halves: each candidate sees only its own targets.
+  for (int y = 0; y < 3; ++y)
+    for (int z = 0; z < 3; ++z) v.set(Index3(10, y, z), VoxelState::occupied);
+  NbvConfig cfg;
+  cfg.min_range = 0;
+  cfg.max_range = 9;
+  cfg.min_gain = 1;
+  EXPECT_EQ(next_best_view(v, NbvTargets{{near_a[0], near_a[1], near_a[2], near_b[0]}, {}}, {a, b}, cfg).best, 0u);
+  NbvTargets goal{{near_a[0], near_a[1], near_a[2], near_b[0]}, {100, 100, 100, 1000}};
+  const NbvResult r = next_best_view(v, goal, {a, b}, cfg);
+  ASSERT_TRUE(r.found);
+  EXPECT_EQ(r.best, 1u);  // 1 > 3 x 0.1
+  EXPECT_EQ(r.gain, 1);
+  EXPECT_FALSE(r.done);
+  cfg.min_gain = 2;
+  EXPECT_TRUE(next_best_view(v, goal, {a, b}, cfg).done);
+  goal.weights.pop_back();
+  EXPECT_THROW(next_best_view(v, goal, {a, b}, cfg), std::exception);
+}
+
 TEST(NbvConfig, ValidateNamesTheField) {
   NbvConfig cfg;
   cfg.max_range = 0.5;

@@ -24,6 +24,7 @@
 
 #include "vantage/engine/engine.hpp"
 #include "vantage/hw/sensors.hpp"
+#include "vantage/jobs/mission_config.hpp"
 
 namespace vantage::jobs {
 
@@ -49,14 +50,8 @@ struct MissionRequest {
   std::string inject;
   bool compare_baseline = false;  ///< also run stage 1 alone and the seed's method
   int scan_attempts = 3;          ///< tries per view before it is skipped
-  std::int64_t min_gain = 0;      ///< stage 2 stops below it; 0 = from the voxel size
-  /// Stage 2 stops after this many views in a row that were not scanned (unreachable,
-  /// blocked, scanner failures): a mission that makes no progress ends by itself.
-  int max_unscanned_in_row = 5;
-  /// Stage 2 stops when its last `stall_views` scans together raised the surface
-  /// coverage by less than `stall_gain` (a fraction: 0.001 is 0.1 point). 0 views: off.
-  int stall_views = 5;
-  double stall_gain = 0.001;
+  /// Every other constant, stage 2's stopping rules included (--config FILE.json).
+  MissionConfig config;
   int samples = 1000;             ///< stage-1 candidate samples (the seed's 1000)
   double speed = 1.0;             ///< metres per second
   /// Where the facade coverage ceiling is cached per site; empty: $VANTAGE_CACHE_DIR,

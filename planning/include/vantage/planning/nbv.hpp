@@ -10,6 +10,10 @@
 //    endpoint voxels, is seen-empty (an occupied or an unseen one blocks it; a segment
 //    through a voxel edge or corner touches every voxel sharing it), and
 //  - the range constraint: min_range <= length <= max_range,
+//  - when enabled, the field-of-view constraint: the ray's elevation seen from the
+//    candidate (from its voxel centre to the target's) lies within the scanner's
+//    vertical field of view [min_elevation, max_elevation] (a facade's top, steeply
+//    above a near candidate, is out of a scanner's view),
 //  - and, when enabled, the grazing-angle constraint: the angle between the ray and the
 //    surface normal estimated at the target (the direction that best separates its
 //    unseen from its seen-empty neighbours, seed section 5) is at most max_grazing;
@@ -20,6 +24,9 @@
 // O the fraction of the seen surface (occupied voxels with an empty face neighbour)
 // visible from the candidate, L a coverage map's value in [0, 1] at the candidate, d the
 // straight-line distance from `from`, diagonal that of the volume's ground box.
+// Target weights (optional, NbvTargets): a prior per target in [0, 1] (say, how likely
+// it is facade); each ray then counts its weight times the target's in the weighted
+// gain, and the gain, the best gain and termination are in weighted targets.
 // Termination: done when no candidate would resolve min_gain targets.
 //
 // Coordinates: voxel indices of the volume; a voxel (i, j, k) has its centre at
@@ -46,6 +53,9 @@ struct NbvConfig {
   double max_range = 100.0;      ///< metres (the seed's scanner)
   double scanner_height = 1.5;   ///< metres above z = 0; candidates sit in that voxel layer
   double max_grazing = 1.5707963267948966;  ///< radians; pi/2 = constraint off
+  /// Radians: the scanner's vertical field of view (elevation above the horizontal);
+  /// -pi/2 and pi/2 = constraint off.
+  double min_elevation = -1.5707963267948966, max_elevation = 1.5707963267948966;
   bool grazing_weight = false;   ///< weight rays by cos(grazing) instead of rejecting
   double overlap_weight = 0;     ///< >= 0
   double travel_weight = 0;      ///< >= 0
@@ -61,6 +71,17 @@ struct NbvConfig {
   /// candidate_step in ground cells of `voxel_size` metres: the nearest whole number, >= 1.
   int candidate_cells(double voxel_size) const;
   bool grazing_on() const noexcept { return grazing_weight || max_grazing < 1.5707963267948966; }
+  bool fov_on() const noexcept { return min_elevation > -1.5707963267948966 || max_elevation < 1.5707963267948966; }
+};
+
+/// Per-target weights in thousandths (0..1000): 1000 counts a ray in full, 0 not at all.
+/// Empty: every target 1000.
+using TargetWeights = std::vector<std::uint16_t>;
+
+/// The targets of one decision and their weights (weights empty, or one per target).
+struct NbvTargets {
+  std::vector<Index3> targets;
+  TargetWeights weights;
 };
 
 /// Per-candidate tallies: count (rays passing every hard constraint) and the weighted
@@ -86,7 +107,7 @@ std::vector<Index3> seen_surface(const DenseVolume& volume);
 /// then the constraints checked. The reference for tally_fast.
 Tally tally_brute_force(const DenseVolume& volume, const std::vector<Index3>& targets,
                         const std::vector<Index3>& candidates, const NbvConfig& config,
-                        bool grazing = true);
+                        bool grazing = true, const TargetWeights& weights = {});
 
 /// The same tallies, fast: candidates within range only (a disk on the candidate
 /// layer, visited through per-row candidate lists), rays stopped at their first blocking
@@ -97,7 +118,7 @@ Tally tally_brute_force(const DenseVolume& volume, const std::vector<Index3>& ta
 /// `cancelled` is polled between tasks (a Cancelled Error when it returns true).
 Tally tally_fast(const DenseVolume& volume, const std::vector<Index3>& targets,
                  const std::vector<Index3>& candidates, const NbvConfig& config, bool grazing = true,
-                 const std::function<bool()>& cancelled = {});
+                 const std::function<bool()>& cancelled = {}, const TargetWeights& weights = {});
 
 /// Localization preference in [0, 1] at a ground position (seed section 5: GPS or WiFi
 /// coverage maps from the simulator or the localization module).
@@ -115,7 +136,7 @@ struct NbvResult {
   std::size_t best = 0;
   Index3 best_voxel = Index3::Zero();
   Eigen::Vector3d best_position = Eigen::Vector3d::Zero();  ///< world, metres
-  std::int64_t gain = 0;      ///< targets the best candidate resolves
+  std::int64_t gain = 0;      ///< targets the best candidate resolves (weighted, with weights)
   std::int64_t max_gain = 0;  ///< over all candidates
   double score = 0;
   std::size_t frontier = 0, candidates = 0;
@@ -127,6 +148,12 @@ struct NbvResult {
 NbvResult next_best_view(const DenseVolume& volume, const std::vector<Index3>& candidates,
                          const NbvConfig& config, const CoverageMap& localization = {},
                          bool brute_force = false, const std::function<bool()>& cancelled = {});
+/// The same over given targets (with their weights) instead of the volume's frontier.
+/// BadInput when there are weights but not one per target.
+NbvResult next_best_view(const DenseVolume& volume, const NbvTargets& targets,
+                         const std::vector<Index3>& candidates, const NbvConfig& config,
+                         const CoverageMap& localization = {}, bool brute_force = false,
+                         const std::function<bool()>& cancelled = {});
 
 /// Seed Fig. 14: the candidate layer seen from above, one cell per voxel, `scale`
 /// pixels each, north up: unseen yellow (green inside a building footprint), occupied

@@ -1,0 +1,80 @@
+#pragma once
+// The mission's constants in one place (issue 15, part 7), each with its unit and
+// default: `vantage mission --config FILE.json` overrides any of them, the effective
+// configuration goes into summary.json and the checkpoint, and a --resume with a
+// different one is refused, naming the difference.
+//
+// The file is JSON with the groups and keys below, every key optional, e.g.
+//   {"stage2": {"candidate_spacing_m": 1.0, "facade_prior": false}}
+// An unknown group or key, a value of the wrong type or outside its range is a BadInput
+// naming the file and the key. `vantage mission --print-config` prints the defaults
+// with their units and meaning (docs/mission-config.md is that output).
+#include <string>
+#include <vector>
+
+namespace vantage::jobs {
+
+struct MissionConfig {
+  /// Stage 1 (seed section 4.1): the initial views from the 2-D map.
+  struct Stage1 {
+    double planner_range_m = 40;  ///< views are planned for what lies this near
+  } stage1;
+
+  /// Stage 2 (seed section 5): next-best views from the voxel model.
+  struct Stage2 {
+    double nbv_range_m = 80;          ///< the tally counts targets this near a candidate (the scan range)
+    double candidate_spacing_m = 2;   ///< between candidate positions on the ground grid
+    double travel_weight = 0.1;       ///< score penalty per site diagonal driven (share of the best gain)
+    double max_grazing_deg = 70;      ///< rays beyond this angle from a target's normal do not count
+    /// The scanner's vertical field of view limits which targets a candidate sees (a
+    /// facade's top steeply above a near candidate is out of view).
+    bool field_of_view = true;
+    /// Targets (frontier voxels) weighted by how likely they are facade: near a wall
+    /// of the 2-D map they count 1, elsewhere `off_facade_weight`.
+    bool facade_prior = true;
+    double off_facade_weight = 0.2;   ///< 0..1: the weight of a target away from every mapped wall
+    double facade_margin_m = 1.0;     ///< a target's centre this near a mapped wall is "near"
+    /// Stops when the best candidate resolves less than this much frontier (m^2 of
+    /// voxel faces, voxel_size^2 each; weighted targets with the facade prior).
+    double min_gain_m2 = 10;
+    int max_unscanned_in_row = 5;     ///< stops after this many views in a row not scanned
+    /// Stops when the last `stall_views` scans together grew the model's seen surface
+    /// (occupied voxels) by less than `stall_gain` of it. 0 views: off.
+    int stall_views = 5;
+    double stall_gain = 0.002;        ///< a fraction of the seen surface (0.002 = 0.2 %)
+  } stage2;
+
+  /// Unmapped obstacles met on the way (issue 14, item 4).
+  struct Obstacles {
+    int max_replans = 4;             ///< replans per view before it is skipped ("blocked N times")
+    double back_off_m = 1.0;         ///< the robot backs away this far from what blocked it
+    /// Obstacles put on the map at most: past that, what blocks the robot is more likely
+    /// a map that is wrong than a site full of parked vans, and paving the map would clog
+    /// the roadmap (issue 14, item 4).
+    int max_obstacles = 40;
+    double sense_range_m = 10;       ///< the look at what blocked reaches this far
+    double link_distance_m = 0.6;    ///< returns closer than this are one object
+    double map_margin_m = 0.5;       ///< returns this near the map's walls are the map's own
+    double fallback_half_m = 1.5;    ///< half the side of the square put down when the look sees nothing
+    double max_reach_m = 6;          ///< an obstacle's footprint holds returns this near the point that blocked
+  } obstacles;
+
+  /// The models delivered and used while driving.
+  struct Model {
+    double registration_cell_m = 0.08;  ///< thinning of the model scans register against
+    double mesh_voxel_m = 0.1;          ///< the merged mesh's TSDF voxel
+  } model;
+
+  /// BadInput naming the key ("stage2.off_facade_weight must be in 0..1").
+  void validate() const;
+  /// Every key with its value, grouped as in the file.
+  std::string to_json_text() const;
+  /// Overrides from a JSON text; `source` names it in errors (the file's path).
+  void merge_json_text(const std::string& text, const std::string& source);
+  /// "group.key: A -> B" for each key that differs, in file order.
+  std::vector<std::string> differences(const MissionConfig& other) const;
+  /// A Markdown table of every key: group.key, default, unit, meaning.
+  static std::string describe();
+};
+
+}  // namespace vantage::jobs
