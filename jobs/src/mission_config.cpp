@@ -100,7 +100,8 @@ void MissionConfig::merge_json_text(const std::string& text, const std::string& 
     throw bad_input(std::string("mission config is not JSON: ") + e.what(), where);
   }
   if (!j.is_object()) throw bad_input("mission config must be a JSON object of groups", where);
-  std::vector<Field> all = fields(*this);
+  MissionConfig next = *this;  // all or nothing: a bad key leaves *this as it was
+  std::vector<Field> all = fields(next);
   for (const auto& [group, keys] : j.items()) {
     bool known_group = false;
     for (const Field& f : all) known_group = known_group || group == f.group;
@@ -131,6 +132,7 @@ void MissionConfig::merge_json_text(const std::string& text, const std::string& 
       }
     }
   }
+  *this = next;
 }
 
 std::vector<std::string> MissionConfig::differences(const MissionConfig& other) const {

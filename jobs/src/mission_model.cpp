@@ -29,6 +29,21 @@ std::uint64_t cell_key(const Eigen::Vector3d& p, double cell) {
   return (c(p.x()) << 42) | (c(p.y()) << 21) | c(p.z());
 }
 
+/// How far around a scan the model it registers against reaches: where 95 % of its
+/// points lie, and 10 m for the pose's error and the scan's own reach, at most the
+/// scanner's range and that margin. The target's normals are the registration's main
+/// cost (issue 14: 3/4 of stage 1 on a dense site), and the far 5 % of a scan is sparse:
+/// a model 90 m around every scan cost more than it gave.
+double target_radius(const PointCloud& scan, double max_range) {
+  std::vector<float> r2;
+  r2.reserve(scan.size() / 16 + 1);
+  for (std::size_t i = 0; i < scan.size(); i += 16) r2.push_back(scan.point(i).squaredNorm());
+  if (r2.empty()) return max_range + 10;
+  auto at = r2.begin() + static_cast<std::ptrdiff_t>(0.95 * static_cast<double>(r2.size() - 1));
+  std::nth_element(r2.begin(), at, r2.end());
+  return std::min(max_range, std::sqrt(static_cast<double>(*at))) + 10;
+}
+
 /// Whether every voxel strictly between voxel `from` and the point `to` is seen-empty
 /// (3-D DDA, Amanatides & Woo 1987), as the tally's occlusion constraint.
 bool clear_line(const mapping::DenseVolume& v, const mapping::Index3& from, const Eigen::Vector3d& to) {
@@ -288,8 +303,7 @@ ScanOutcome ModelBuilder::process(std::int64_t id) {
     out.registered = info.meta.T_world_scan;
     out.covariance = info.meta.covariance.value_or(PoseCovariance::Identity());
   } else {
-    const double radius = m.ctx.request.scan.max_range + 10;
-    const PointCloud target = m.model_near(info.meta.T_world_scan.translation(), radius);
+    const PointCloud target = m.model_near(info.meta.T_world_scan.translation(), target_radius(cloud, m.ctx.request.scan.max_range));
     registration::IcpResult r;
     if (target.size() >= 100) {
       r = registration::align(target, cloud, info.meta.T_world_scan, {});
