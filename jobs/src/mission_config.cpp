@@ -39,6 +39,7 @@ std::vector<Field> fields(MissionConfig& c) {
       {"stage2", "travel_weight", &s2.travel_weight, 0, 100, "", "score penalty per site diagonal driven, as a share of the best gain"},
       {"stage2", "max_grazing_deg", &s2.max_grazing_deg, 1, 90, "deg", "rays beyond this angle from a target's normal do not count"},
       {"stage2", "field_of_view", &s2.field_of_view, 0, 0, "", "the scanner's vertical field of view limits what a candidate sees"},
+      {"stage2", "map_prior", &s2.map_prior, 0, 0, "", "unseen space outside the map's buildings counts as air: the frontier is the unseen facade"},
       {"stage2", "facade_prior", &s2.facade_prior, 0, 0, "", "targets near a wall of the 2-D map count 1, others off_facade_weight"},
       {"stage2", "off_facade_weight", &s2.off_facade_weight, 0, 1, "", "the weight of a target away from every mapped wall"},
       {"stage2", "facade_margin_m", &s2.facade_margin_m, 0, 20, "m", "a target this near a mapped wall is near it"},

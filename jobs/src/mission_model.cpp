@@ -207,7 +207,11 @@ struct ModelBuilder::Impl {
       lo.z() = std::min(bmin.z(), 0);
       hi.z() = std::max(bmax.z(), layer + 1);
     }
+    if (ctx.request.config.stage2.map_prior)  // up to the tallest mapped building's top
+      for (const MapFeature& f : ctx.map.features)
+        if (f.height) hi.z() = std::max(hi.z(), static_cast<int>(std::ceil(*f.height / vs)) + 2);
     mapping::DenseVolume volume = voxels.to_dense(lo, hi);
+    if (with_given_up && ctx.request.config.stage2.map_prior) planning::assume_open_air(volume, ctx.map);
     if (with_given_up)
       given_up.for_each([&](const mapping::Index3& ijk, mapping::VoxelState) {
         if (volume.contains(ijk) && volume.at(ijk) == mapping::VoxelState::unseen)
@@ -226,6 +230,9 @@ struct ModelBuilder::Impl {
       const Eigen::Vector3d c = (t.cast<double>().array() + 0.5).matrix() * volume.voxel_size;
       const double d = (c - scanner).norm();
       if (d < cfg.min_range || d > cfg.max_range) continue;
+      // Out of the scanner's vertical field of view it was not in sight at all.
+      const double elevation = std::atan2(c.z() - scanner.z(), (c - scanner).head<2>().norm());
+      if (elevation < ctx.request.scan.v_min || elevation > ctx.request.scan.v_max) continue;
       if (clear_line(volume, t, scanner)) given_up.set(t, mapping::VoxelState::occupied);
     }
   }

@@ -29,6 +29,10 @@ struct MissionConfig {
     /// The scanner's vertical field of view limits which targets a candidate sees (a
     /// facade's top steeply above a near candidate is out of view).
     bool field_of_view = true;
+    /// The map prior: unseen space outside the map's buildings and obstacles (above the
+    /// ground) is taken as empty air for the decision, so the frontier is the unseen
+    /// facade itself and a view across unseen air to a tall facade counts.
+    bool map_prior = true;
     /// Targets (frontier voxels) weighted by how likely they are facade: near a wall
     /// of the 2-D map they count 1, elsewhere `off_facade_weight`.
     bool facade_prior = true;

@@ -144,6 +144,16 @@ struct NbvResult {
   std::vector<double> scores;
 };
 
+/// The map prior of a decision: unseen voxels above the ground's layer and outside every
+/// building and obstacle footprint of `map` (or above a building's mapped height, plus a
+/// voxel) are taken as empty air, and unseen voxels of the layer holding z = 0 outside
+/// the footprints as ground (occupied). The frontier is then the unseen facade itself
+/// rather than the edge of the air seen so far, and a view across unseen air to a tall
+/// facade counts: the seen air alone never reaches the upper floors of a tower behind
+/// lower houses (issue 14, Higashimurayama). Unmapped things in that air (trees, vans)
+/// block once a scan has seen them. Footprints in the volume's world frame (metres).
+void assume_open_air(DenseVolume& volume, const SiteMap& map);
+
 /// One decision: frontier, tally (fast, or brute force), constraints, score.
 NbvResult next_best_view(const DenseVolume& volume, const std::vector<Index3>& candidates,
                          const NbvConfig& config, const CoverageMap& localization = {},
