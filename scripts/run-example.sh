@@ -17,5 +17,5 @@ out="$root/out/$(basename "$site")"
 rm -rf "$out"  # the script's own output folder: each run starts a new mission
 mkdir -p "$(dirname "$out")"
 cd "$root"  # the report names the site as given
-"$build/cli/vantage" mission "$site" -o "$out" --max-views 56 --compare-baseline "$@"
+"$build/cli/vantage" mission "$site" -o "$out" --compare-baseline "$@"
 echo "open $out/report.html" >&2
