@@ -12,6 +12,8 @@ endif()
 option(VANTAGE_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(VANTAGE_BUILD_BENCH "Build the benchmarks in bench/" OFF)
 option(VANTAGE_FUZZ "Build the libFuzzer targets of fuzz/ with ASan and UBSan (clang; scripts/fuzz.sh)" OFF)
+set(VANTAGE_SANITIZE "" CACHE STRING
+    "Sanitizers for the whole build with gcc: address,undefined or thread (scripts/test.sh --sanitize)")
 set(VANTAGE_SHARED_DATA "${CMAKE_SOURCE_DIR}/../shared/data" CACHE PATH
     "Folder with the shared reference data (TSPLIB, registration scans, ...)")
 
@@ -32,6 +34,15 @@ if(VANTAGE_FUZZ)
   add_compile_options(-fsanitize=address,undefined,fuzzer-no-link -fno-sanitize-recover=undefined
                       -fno-omit-frame-pointer -g)
   add_link_options(-fsanitize=address,undefined)
+endif()
+
+# The sanitizer builds (scripts/test.sh --sanitize, issue 17): every target of the
+# project instrumented; the system libraries are not (their suppressions, with reasons,
+# are in test/sanitizers/). UBSan keeps going after a report unless UBSAN_OPTIONS says
+# halt_on_error=1, which scripts/test.sh sets.
+if(VANTAGE_SANITIZE AND NOT VANTAGE_FUZZ)
+  add_compile_options(-fsanitize=${VANTAGE_SANITIZE} -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=${VANTAGE_SANITIZE})
 endif()
 
 # Warnings for every target of the project, through one INTERFACE target.

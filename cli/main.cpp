@@ -2,6 +2,7 @@
 // with the app (cli/commands.hpp); main() maps errors to exit statuses (DESIGN.md).
 #include <CLI/CLI.hpp>
 
+#include <csignal>
 #include <cstdio>
 #include <iostream>
 
@@ -9,6 +10,10 @@
 #include "vantage/engine/error.hpp"
 
 int main(int argc, char** argv) {
+  // A file beyond RLIMIT_FSIZE raises SIGXFSZ, which kills the process mid-write. Ignored,
+  // the write fails with EFBIG instead, and every writer reports it like a full disk:
+  // "no space left on device" naming the file, exit 1 (storage/atomic_file.hpp).
+  std::signal(SIGXFSZ, SIG_IGN);
   CLI::App app{"vantage: autonomous 3-D site modeling by a mobile robot"};
   app.set_version_flag("--version", std::string("vantage ") + VANTAGE_VERSION);
   app.require_subcommand(1);

@@ -5,6 +5,7 @@
 #include <csignal>
 #include <cstdio>
 #include <iostream>
+#include <tuple>
 
 #include "commands.hpp"
 #include "run_support.hpp"
@@ -19,11 +20,12 @@ struct MissionArgs {
   bool json = false;
 };
 
-/// The progress display on stderr: one line redrawn on a terminal, a line per view
-/// otherwise (logs stay short).
+/// The progress display on stderr: one line redrawn on a terminal, otherwise a line per
+/// view and per step of the delivery (pose graph, mesh, baseline, ceiling, report), so
+/// that logs stay short and still say which phase a run reached.
 std::function<void(const jobs::MissionProgress&)> progress_display() {
   const bool tty = ::isatty(STDERR_FILENO);
-  auto last = std::make_shared<std::pair<int, int>>(-1, -1);
+  auto last = std::make_shared<std::tuple<int, int, std::string>>(-1, -1, "");
   return [tty, last](const jobs::MissionProgress& p) {
     std::string where = p.stage == 0 ? "model" : "stage " + std::to_string(p.stage);
     if (p.view > 0) {
@@ -32,8 +34,9 @@ std::function<void(const jobs::MissionProgress&)> progress_display() {
     }
     if (tty) {
       std::cerr << "\r" << where << ": " << p.doing << "\033[K" << std::flush;
-    } else if (*last != std::make_pair(p.stage, p.view)) {
-      *last = {p.stage, p.view};
+    } else if (const auto now = std::make_tuple(p.stage, p.view, p.stage == 0 ? p.doing : std::string());
+               *last != now) {
+      *last = now;
       std::cerr << where << ": " << p.doing << "\n";
     }
   };

@@ -7,7 +7,8 @@ function(vantage_module_tests module)
   if(NOT sources)
     return()
   endif()
-  list(APPEND sources "${CMAKE_CURRENT_SOURCE_DIR}/test_support.cpp")
+  list(APPEND sources "${CMAKE_CURRENT_SOURCE_DIR}/test_support.cpp"
+    "${CMAKE_CURRENT_SOURCE_DIR}/child_process.cpp")
   add_executable(${module}_tests ${sources})
   target_link_libraries(${module}_tests PRIVATE ${ARGN} GTest::gtest GTest::gtest_main
     vantage_warnings)
@@ -18,8 +19,16 @@ function(vantage_module_tests module)
     VANTAGE_CLI_PATH="$<TARGET_FILE:vantage>")
   add_dependencies(${module}_tests vantage)
   # Missions cache their coverage ceiling in the build folder, not in the user's cache.
-  gtest_discover_tests(${module}_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300
-    ENVIRONMENT "VANTAGE_CACHE_DIR=${CMAKE_BINARY_DIR}/test-cache")
+  # Each test is labelled with its module (ctest -L jobs); a sanitizer build runs 2-20
+  # times slower, so its tests get ten times the time.
+  set(timeout 300)
+  set(discovery 60)
+  if(VANTAGE_SANITIZE)
+    set(timeout 3000)
+    set(discovery 600)
+  endif()
+  gtest_discover_tests(${module}_tests DISCOVERY_TIMEOUT ${discovery} PROPERTIES TIMEOUT ${timeout}
+    LABELS ${module} ENVIRONMENT "VANTAGE_CACHE_DIR=${CMAKE_BINARY_DIR}/test-cache")
 endfunction()
 
 vantage_module_tests(engine vantage::engine nlohmann_json::nlohmann_json)
@@ -36,5 +45,5 @@ vantage_module_tests(cli vantage::storage nlohmann_json::nlohmann_json)
 # find_package(Vantage) from another project, against an install of this build.
 add_test(NAME Install.FindPackageConsumerLinksPlanning
   COMMAND ${CMAKE_COMMAND} -DBUILD=${CMAKE_BINARY_DIR} -DSRC=${CMAKE_SOURCE_DIR}
-          -DWORK=${CMAKE_BINARY_DIR}/install-test -P ${CMAKE_CURRENT_SOURCE_DIR}/install/run_consumer.cmake)
+          -DWORK=${CMAKE_BINARY_DIR}/install-test -DSANITIZE=${VANTAGE_SANITIZE} -P ${CMAKE_CURRENT_SOURCE_DIR}/install/run_consumer.cmake)
 set_tests_properties(Install.FindPackageConsumerLinksPlanning PROPERTIES TIMEOUT 600)

@@ -1,6 +1,8 @@
 #include "trace.hpp"
 
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <system_error>
 
@@ -146,9 +148,18 @@ void TraceFile::commit(const RunReport& report, int cpu_threads, int io_threads)
   if (first) text.resize(text.size() - 2);
   text += "\n],\"displayTimeUnit\":\"ms\"}\n";
 
+  errno = 0;
   out_.write(text.data(), static_cast<std::streamsize>(text.size()));
   out_.close();
-  if (!out_) throw runtime_failure("cannot write the trace file", ErrorLocation{.file = path_});
+  if (!out_) {
+    // errno is the failed write's (close flushes, then closes): name a full disk as the
+    // other writers do (storage/atomic_file.hpp; the engine depends on no module).
+    const int err = errno;
+    const bool full = err == ENOSPC || err == EDQUOT || err == EFBIG;
+    throw runtime_failure(full ? "no space left on device while writing the trace file (" + std::string(std::strerror(err)) + ")"
+                               : "cannot write the trace file" + (err ? ": " + std::string(std::strerror(err)) : std::string()),
+                          ErrorLocation{.file = path_});
+  }
   std::error_code ec;
   std::filesystem::rename(temp_path_, path_, ec);
   if (ec) {

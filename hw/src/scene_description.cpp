@@ -102,6 +102,30 @@ std::string entry(const char* list, std::size_t i) {
   return std::string(list) + "[" + std::to_string(i) + "]";
 }
 
+/// A file that scene.json references, resolved below the scene's own folder `base`
+/// (issue 17: a scene from someone else must not make Vantage read /dev/zero, which
+/// hung it, or /etc/shadow). An absolute path, one whose `..` climbs out of the folder,
+/// or one that reaches outside it through a symbolic link is bad input naming the key.
+std::string file_below(const Reader& r, const std::filesystem::path& base, const std::string& name,
+                       const std::string& key) {
+  namespace fs = std::filesystem;
+  const fs::path f(name);
+  if (name.empty()) r.fail(key, "is empty");
+  const std::string why = "the path '" + name + "' leaves the scene's folder; a referenced file must lie below it";
+  if (f.is_absolute() || f.has_root_name() || f.has_root_directory()) r.fail(key, why + " (an absolute path)");
+  const fs::path normal = f.lexically_normal();
+  if (!normal.empty() && *normal.begin() == "..") r.fail(key, why);
+  const fs::path full = base / f;
+  std::error_code ec;
+  if (fs::exists(full, ec)) {
+    const fs::path real = fs::weakly_canonical(full, ec), folder = fs::weakly_canonical(base.empty() ? "." : base, ec);
+    const fs::path rel = real.lexically_relative(folder);
+    if (!ec && (rel.empty() || *rel.begin() == ".."))
+      r.fail(key, why + " (through a symbolic link to " + real.string() + ")");
+  }
+  return full.string();
+}
+
 }  // namespace
 
 SceneDescription parse_scene_description(const std::string& text, const std::string& source) {
@@ -194,8 +218,7 @@ SceneDescription parse_scene_description(const std::string& text, const std::str
     MeshSpec m;
     m.id = r.id(meshes[i], "mesh-" + std::to_string(i), w);
     if (!meshes[i].contains("file") || !meshes[i].at("file").is_string()) r.fail(w, "missing 'file'");
-    const std::filesystem::path f = meshes[i].at("file").get<std::string>();
-    m.file = f.is_absolute() ? f.string() : (base / f).string();
+    m.file = file_below(r, base, meshes[i].at("file").get<std::string>(), w + ".file");
     if (auto o = r.position(meshes[i], "offset", 3, w, false); !o.empty()) m.offset = {o[0], o[1], o[2]};
     m.scale = r.number(meshes[i], "scale", 1, w, 1e-6, 1e6);
     m.heading = r.number(meshes[i], "heading", 0, w) * kDeg;

@@ -127,6 +127,10 @@ void read_ply_ascii(const std::string& path, std::istream& in, std::vector<Eigen
 
 void read_mesh_file(const std::string& path, std::vector<Eigen::Vector3f>& vertices,
                     std::vector<Eigen::Vector3i>& triangles) {
+  // A device or a FIFO (/dev/zero, /dev/stdin) would never end or never come.
+  std::error_code ec;
+  if (std::filesystem::exists(path, ec) && !std::filesystem::is_regular_file(path, ec))
+    throw bad_input("the mesh is not a regular file", {.file = path});
   std::ifstream in(path, std::ios::binary);
   if (!in) throw bad_input("cannot open the mesh file", {.file = path});
   std::string ext = std::filesystem::path(path).extension().string();

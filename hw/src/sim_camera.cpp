@@ -14,6 +14,7 @@
 #include "sim_random.hpp"
 #include "vantage/engine/error.hpp"
 #include "vantage/hw/sim_models.hpp"
+#include "vantage/storage/atomic_file.hpp"
 
 namespace vantage::hw {
 
@@ -122,22 +123,21 @@ void write_png(const std::string& path, const RgbImage& image) {
       image.pixels.size() != static_cast<std::size_t>(image.width) * image.height * 3) {
     throw bad_input("image has no pixels or a wrong pixel count", {.file = path});
   }
-  const std::string tmp = path + ".tmp." + std::to_string(::getpid());
   png_image png{};
   png.version = PNG_IMAGE_VERSION;
   png.width = static_cast<png_uint_32>(image.width);
   png.height = static_cast<png_uint_32>(image.height);
   png.format = PNG_FORMAT_RGB;
-  if (!png_image_write_to_file(&png, tmp.c_str(), 0, image.pixels.data(), 0, nullptr)) {
-    std::remove(tmp.c_str());
-    throw bad_input(std::string("cannot write the PNG: ") + png.message, {.file = path});
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) {
-    std::remove(tmp.c_str());
-    throw bad_input("cannot rename into place: " + ec.message(), {.file = path});
-  }
+  // Encoded in memory (measured, then written) and put in place by write_file_atomically,
+  // which names the file when the disk is full.
+  png_alloc_size_t size = 0;
+  if (!png_image_write_to_memory(&png, nullptr, &size, 0, image.pixels.data(), 0, nullptr))
+    throw bad_input(std::string("cannot encode the PNG: ") + png.message, {.file = path});
+  std::string bytes(size, '\0');
+  if (!png_image_write_to_memory(&png, bytes.data(), &size, 0, image.pixels.data(), 0, nullptr))
+    throw bad_input(std::string("cannot encode the PNG: ") + png.message, {.file = path});
+  bytes.resize(size);
+  write_file_atomically(path, bytes);
 }
 
 }  // namespace vantage::hw

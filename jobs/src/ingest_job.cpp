@@ -5,6 +5,7 @@
 
 #include "vantage/engine/error.hpp"
 #include "vantage/storage/point_io.hpp"
+#include "vantage/storage/store_lock.hpp"
 
 namespace vantage::jobs {
 
@@ -13,6 +14,13 @@ IngestResult ingest(Engine& engine, const IngestRequest& request, const RunOptio
   store_options.create_if_missing = true;
   store_options.validate();
   if (request.files.empty()) throw bad_input("no point files to import");
+  // A store this import would have created is removed again when it fails, so that
+  // a failed import leaves nothing behind.
+  std::error_code ec;
+  const bool existed = std::filesystem::exists(request.store_path, ec);
+  // Before the files are read: a second writer of the store fails at once, and no other
+  // process writes the store while a failed import removes what it created.
+  const StoreWriterLock lock(request.store_path);
 
   std::vector<PointReadResult> parsed(request.files.size());
   IngestResult result;
@@ -52,13 +60,9 @@ IngestResult ingest(Engine& engine, const IngestRequest& request, const RunOptio
     }
     tx.commit();
   });
-  // A store this import would have created is removed again when it fails, so that
-  // a failed import leaves nothing behind.
-  std::error_code ec;
-  const bool existed = std::filesystem::exists(request.store_path, ec);
   result.report = engine.run(graph, options);
   if (!result.report.ok() && !existed) {
-    for (const char* suffix : {"", "-wal", "-shm"}) {
+    for (const char* suffix : {"", "-wal", "-shm", ".lock"}) {
       std::filesystem::remove(request.store_path + suffix, ec);
     }
   }

@@ -121,6 +121,12 @@ json coverage_json(const Context& ctx, const json& model, json& baseline) {
 }  // namespace
 
 void deliver(Context& ctx) {
+  // One transaction from the pose graph's registrations to the final checkpoint: a
+  // delivery cut short (stopped, killed, out of disk space) leaves the store as stage 2
+  // left it, so the delivery done again reads what the first read and ends as an
+  // uninterrupted run does. (Committed registrations made a second pose graph take a
+  // scan the first had put on the map for one registered while driving.)
+  ScanStore::Transaction delivery(*ctx.store);
   const auto t0 = std::chrono::steady_clock::now();
   ctx.progress(0, 0, 0, "registering all scans (pose graph)");
   const json batch = register_all_scans(ctx);
@@ -160,9 +166,16 @@ void deliver(Context& ctx) {
     ctx.store->put_checkpoint("mission_ceiling", ceiling_json.dump());
     tx.commit();
   }
+  delivery.commit();
+  write_summary_and_report(ctx);
+}
+
+void write_summary_and_report(Context& ctx) {
+  ctx.progress(0, 0, 0, "writing the summary and the report");
   const std::string summary = summary_json(ctx).dump(2);
-  write_file_atomically(ctx.paths.summary, summary + "\n");
+  // summary.json last: when it is there, every output is.
   write_mission_report(ctx.paths.out, summary, ctx.map);
+  write_file_atomically(ctx.paths.summary, summary + "\n");
 }
 
 json summary_json(const Context& ctx) {

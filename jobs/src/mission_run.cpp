@@ -4,12 +4,15 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
+#include <optional>
 
 #include "mission_context.hpp"
 #include "mission_deliver.hpp"
 #include "mission_localize.hpp"
 #include "mission_model.hpp"
 #include "vantage/engine/error.hpp"
+#include "vantage/storage/store_lock.hpp"
 
 namespace vantage::jobs::mission {
 
@@ -248,13 +251,21 @@ void MissionRequest::validate() const {
 MissionResult run_mission(Engine& engine, const MissionRequest& request, const RunOptions& options) {
   using namespace mission;
   request.validate();
+  // A resume takes the store's writer lock before any work, so that a second writer
+  // fails at once; declared before the context, it outlives the context's store.
+  std::optional<StoreWriterLock> lock;
+  if (request.resume && std::filesystem::exists(Paths(request.out_dir).store)) lock.emplace(Paths(request.out_dir).store);
   Context ctx(request, engine, options);
   set_up(ctx);
   bool running = true;
   try {
     if (ctx.state.phase == "stage1") running = run_stage1(ctx);
     if (running && ctx.state.phase == "stage2") running = run_stage2(ctx);
-    if (running && ctx.state.phase == "model") deliver(ctx);
+    if (running && ctx.state.phase == "model") {
+      deliver(ctx);
+    } else if (running && ctx.state.phase == "done") {
+      write_summary_and_report(ctx);  // --resume of a finished mission: they may be missing
+    }
   } catch (const Error& e) {
     if (e.kind() != ErrorKind::Cancelled || !ctx.cancelled()) throw;
     running = false;  // stopped inside a step: the checkpoint before it stands

@@ -194,6 +194,25 @@ void build_world(Context& ctx) {
                                               0.5, 3 * M_PI / 180);
 }
 
+/// The temporaries a killed run left (write_file_atomically's and the point writer's
+/// `NAME.tmp.PID.N`) in the output folder and nbv/: the store's writer lock is this
+/// process's now, so no other mission writes here.
+void remove_leftover_temporaries(const Paths& paths) {
+  auto digits = [](const std::string& s) { return !s.empty() && s.find_first_not_of("0123456789") == std::string::npos; };
+  for (const std::string& dir : {paths.out, paths.nbv_dir}) {
+    std::error_code ec;
+    for (const auto& e : fs::directory_iterator(dir, ec)) {
+      const std::string name = e.path().filename().string();
+      const std::size_t at = name.rfind(".tmp.");
+      if (at == std::string::npos || at == 0 || !e.is_regular_file(ec)) continue;
+      const std::string tail = name.substr(at + 5);
+      const std::size_t dot = tail.find('.');
+      if (dot != std::string::npos && digits(tail.substr(0, dot)) && digits(tail.substr(dot + 1)))
+        fs::remove(e.path(), ec);
+    }
+  }
+}
+
 }  // namespace
 
 void set_up(Context& ctx) {
@@ -219,6 +238,7 @@ void set_up(Context& ctx) {
 
   if (req.resume) {
     ctx.store = std::make_unique<ScanStore>(ctx.paths.store);
+    remove_leftover_temporaries(ctx.paths);
     const auto saved = ctx.store->checkpoint(kCheckpointKey);
     if (!saved) throw bad_input("the store holds no mission checkpoint", {.file = ctx.paths.store});
     ctx.state = state_from_text(*saved, ctx.paths.store);
@@ -244,6 +264,12 @@ void set_up(Context& ctx) {
     plan_stage1(ctx);
     build_world(ctx);
     ctx.store = std::make_unique<ScanStore>(ctx.paths.store, StoreOptions{.create_if_missing = true});
+    remove_leftover_temporaries(ctx.paths);  // of a run killed before it made the store
+    // Another mission started here at the same time and got the store first.
+    if (ctx.store->checkpoint(kCheckpointKey))
+      throw bad_input("already holds a mission (" + std::string(kDefaultStoreName) +
+                          "); continue it with --resume or choose another folder",
+                      {.file = req.out_dir});
     save_checkpoint(ctx);
   }
   ctx.model = std::make_unique<ModelBuilder>(ctx);

@@ -20,10 +20,14 @@ json points_json(const std::vector<Point2>& pts) {
 
 json sim_json(const hw::SimState& s) {
   json truth = json::array();
+  // The rotation as its 9 entries, not a quaternion: a matrix made again from a
+  // quaternion differs in the last bits, and the pose errors of a resumed mission with
+  // it (issue 17's power-loss test compares whole summaries).
   for (const auto& t : s.scan_truth) {
-    const Eigen::Quaterniond q(t.T_world_scan.rotation());
+    const Eigen::Matrix3d& r = t.T_world_scan.linear();
     const Eigen::Vector3d p = t.T_world_scan.translation();
-    truth.push_back({t.time, p.x(), p.y(), p.z(), q.x(), q.y(), q.z(), q.w()});
+    truth.push_back({t.time, p.x(), p.y(), p.z(), r(0, 0), r(0, 1), r(0, 2), r(1, 0), r(1, 1), r(1, 2), r(2, 0),
+                     r(2, 1), r(2, 2)});
   }
   return {{"x", s.x}, {"y", s.y}, {"heading", s.heading}, {"time", s.time},
           {"odometry", {s.odometry.x, s.odometry.y, s.odometry.heading, s.odometry.distance,

@@ -186,8 +186,16 @@ hw::SimState sim_from(const CV& j) {
     hw::ScanTruth st;
     st.time = t[std::size_t{0}].number();
     st.T_world_scan = Pose::Identity();
-    const Eigen::Quaterniond q(t[7].number(), t[4].number(), t[5].number(), t[6].number());
-    st.T_world_scan.linear() = q.normalized().toRotationMatrix();
+    if (t.elements().size() == 13) {  // time, translation, the rotation's entries row by row
+      Eigen::Matrix3d r;
+      for (int k = 0; k < 9; ++k) r(k / 3, k % 3) = t[static_cast<std::size_t>(4 + k)].number();
+      if (!r.allFinite() || !(r.transpose() * r).isApprox(Eigen::Matrix3d::Identity(), 1e-6) || r.determinant() < 0)
+        t.damaged("must hold a rotation matrix");
+      st.T_world_scan.linear() = r;
+    } else {  // written before the matrix: a quaternion x, y, z, w
+      const Eigen::Quaterniond q(t[7].number(), t[4].number(), t[5].number(), t[6].number());
+      st.T_world_scan.linear() = q.normalized().toRotationMatrix();
+    }
     st.T_world_scan.translation() = Eigen::Vector3d(t[1].number(), t[2].number(), t[3].number());
     s.scan_truth.push_back(st);
   }

@@ -3,6 +3,7 @@
 #include "vdb_impl.hpp"
 
 #include <openvdb/io/File.h>
+#include <openvdb/io/Stream.h>
 
 #include <algorithm>
 #include <cmath>
@@ -10,6 +11,7 @@
 #include <mutex>
 
 #include "vantage/engine/error.hpp"
+#include "vantage/storage/atomic_file.hpp"
 
 namespace vantage::mapping {
 
@@ -157,19 +159,17 @@ void VoxelGrid::save(const std::string& path) const {
   out->insertMeta("state_encoding", openvdb::StringMetadata(kEncoding));
   out->insertMeta("index_offset", openvdb::Int32Metadata(kIndexOffset));
   for (const auto& [k, v] : impl_->meta) out->insertMeta(kMetaPrefix + k, openvdb::StringMetadata(v));
-  const std::string tmp = path + ".tmp";
-  try {
-    openvdb::io::File file(tmp);
-    file.write({out});
-    file.close();
-  } catch (const std::exception& e) {
-    std::error_code ec;
-    std::filesystem::remove(tmp, ec);
-    throw bad_input(std::string("cannot write voxel grid: ") + e.what(), {.file = path});
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) throw bad_input("cannot write voxel grid: " + ec.message(), {.file = path});
+  // Through write_file_atomically: io::File's std::ofstream lets a full disk pass
+  // unnoticed (a truncated .vdb put in place). io::Stream writes the same format
+  // without grid offsets, which io::File reads (all grids at open).
+  write_file_atomically(path, [&](std::ostream& os) {
+    try {
+      openvdb::io::Stream(os).write({out});
+    } catch (const std::exception& e) {
+      if (os.bad()) return;  // a failed write: write_file_atomically names its cause
+      throw bad_input(std::string("cannot write voxel grid: ") + e.what(), {.file = path});
+    }
+  });
 }
 
 VoxelGrid VoxelGrid::load(const std::string& path) {

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "point_io_internal.hpp"
+#include "vantage/storage/atomic_file.hpp"
 
 namespace vantage {
 
@@ -75,17 +76,8 @@ struct PointFileWriter::State {
   int fd = -1;
   std::string buffer;
 
-  void write_all(const std::string& bytes) {
-    const char* p = bytes.data();
-    std::size_t left = bytes.size();
-    while (left > 0) {
-      const ::ssize_t n = ::write(fd, p, left);
-      if (n < 0 && errno == EINTR) continue;
-      if (n < 0) fail(path, "cannot write '" + temp + "': " + errno_text());
-      p += n;
-      left -= static_cast<std::size_t>(n);
-    }
-  }
+  // A failed write (a full disk) is a Runtime Error naming the file (atomic_file.hpp).
+  void write_all(const std::string& bytes) { vantage::write_all(fd, bytes.data(), bytes.size(), path); }
 };
 
 PointFileWriter::PointFileWriter() = default;
@@ -132,7 +124,10 @@ void PointFileWriter::open(const std::string& path, PointFormat format, std::siz
   s->normals = has_normals;
   s->total = total_points;
   s->fd = ::open(s->temp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
-  if (s->fd < 0) fail(path, "cannot create '" + s->temp + "': " + errno_text());
+  if (s->fd < 0) {
+    if (is_out_of_space(errno)) throw_write_error(path, errno);
+    fail(path, "cannot create '" + s->temp + "': " + errno_text());
+  }
   state_ = std::move(s);
   try {
     switch (format) {
@@ -193,10 +188,10 @@ void PointFileWriter::commit() {
       fail(s.path, "declared " + std::to_string(s.total) + " points but " +
                        std::to_string(s.written) + " were appended");
     }
-    if (::fsync(s.fd) != 0) fail(s.path, "cannot write '" + s.temp + "': " + errno_text());
+    if (::fsync(s.fd) != 0) throw_write_error(s.path, errno);
     const int fd = s.fd;
     s.fd = -1;
-    if (::close(fd) != 0) fail(s.path, "cannot write '" + s.temp + "': " + errno_text());
+    if (::close(fd) != 0) throw_write_error(s.path, errno);
     if (std::rename(s.temp.c_str(), s.path.c_str()) != 0) {
       fail(s.path, "cannot rename '" + s.temp + "' into place: " + errno_text());
     }

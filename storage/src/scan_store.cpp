@@ -128,6 +128,8 @@ ScanStore::ScanStore(const std::string& path, const StoreOptions& options)
   if (exists && std::filesystem::is_directory(path, ec)) {
     throw bad_input("is a directory, not a store", {.file = path});
   }
+  // Before anything is opened or created: a second writer fails at once.
+  if (!options.read_only) impl_->writer_lock.emplace(path);
   impl_->db = std::make_unique<sqlite::Db>(path, options.create_if_missing, options.read_only);
   auto& db = *impl_->db;
   sqlite3_busy_timeout(db.handle(), options.busy_timeout_ms);

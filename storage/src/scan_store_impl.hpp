@@ -1,16 +1,21 @@
 #pragma once
 // Private parts of the scan store shared by its translation units.
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "sqlite_db.hpp"
 #include "vantage/engine/error.hpp"
 #include "vantage/storage/scan_store.hpp"
+#include "vantage/storage/store_lock.hpp"
 
 namespace vantage {
 
 struct ScanStore::Impl {
   StoreOptions options;
+  /// A writable store's writer lock (store_lock.hpp); declared before db so that it
+  /// is released after the connection closes.
+  std::optional<StoreWriterLock> writer_lock;
   std::unique_ptr<sqlite::Db> db;
   /// The SELECT list for scan_from_row(): kScanColumns, or for a version-1 store opened
   /// read-only (not upgraded) the same with constants for the columns it lacks.

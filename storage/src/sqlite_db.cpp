@@ -1,8 +1,10 @@
 #include "sqlite_db.hpp"
 
 #include <atomic>
+#include <cerrno>
 
 #include "vantage/engine/error.hpp"
+#include "vantage/storage/atomic_file.hpp"
 
 namespace vantage::sqlite {
 
@@ -25,6 +27,13 @@ Db::~Db() { sqlite3_close_v2(db_); }
 void Db::fail(const std::string& what, int code) const {
   const std::string msg = what + ": " + (db_ ? sqlite3_errmsg(db_) : sqlite3_errstr(code));
   const int primary = code & 0xff;
+  // A full disk: SQLITE_FULL for ENOSPC, SQLITE_IOERR_WRITE (or _TRUNCATE, _FSYNC) for a
+  // file beyond RLIMIT_FSIZE (EFBIG) or a quota. The transaction is rolled back; the
+  // store stays as its last commit left it (issue 17).
+  const int sys = db_ ? sqlite3_system_errno(db_) : 0;
+  if (primary == SQLITE_FULL || (primary == SQLITE_IOERR && is_out_of_space(sys))) {
+    throw_write_error(path_, sys ? sys : ENOSPC, "the store");
+  }
   // A file that is not a database, or is damaged, is bad input; anything else (disk
   // full, I/O error, a lock held too long) is a failure at run time. The statements are
   // the store's own, fixed and tested, so a plain SQL error ("malformed database

@@ -1,12 +1,17 @@
 #pragma once
-// What the mission test files share: reading summary.json and a summary's views as a
-// list to compare two runs by.
+// What the mission test files share: reading summary.json, a summary's views as a list
+// to compare two runs by, a summary without its timings, and the store's scans against
+// the summary's views.
+#include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
 #include <cstdio>
 #include <fstream>
+#include <set>
 #include <string>
 #include <vector>
+
+#include "vantage/storage/scan_store.hpp"
 
 namespace vantage::jobs::test_fixtures {
 
@@ -26,6 +31,37 @@ inline std::vector<std::string> view_list(const nlohmann::json& summary) {
     out.push_back(buf);
   }
   return out;
+}
+
+/// The summary without what differs between two runs of one mission: wall-clock times
+/// (every "time_s", "times" and the top-level timing block) and whether the coverage
+/// ceiling came from the cache ("cached").
+inline nlohmann::json without_timings(nlohmann::json j) {
+  if (j.is_object()) {
+    for (auto it = j.begin(); it != j.end();) {
+      const std::string& k = it.key();
+      if (k == "time_s" || k == "times" || k == "cached" || k.ends_with("_time_s")) {
+        it = j.erase(it);
+      } else {
+        *it = without_timings(*it);
+        ++it;
+      }
+    }
+  } else if (j.is_array()) {
+    for (auto& e : j) e = without_timings(e);
+  }
+  return j;
+}
+
+/// Every scanned view of `summary` has exactly one scan in the store, and no scan is
+/// there twice.
+inline void expect_one_scan_per_scanned_view(const std::string& store_path, const nlohmann::json& summary) {
+  vantage::ScanStore store(store_path, vantage::StoreOptions{.read_only = true});
+  std::set<std::string> names;
+  for (const vantage::ScanInfo& s : store.scans()) EXPECT_TRUE(names.insert(s.meta.name).second) << s.meta.name;
+  int scanned = 0;
+  for (const auto& v : summary.at("views")) scanned += v.at("status") == "scanned";
+  EXPECT_EQ(static_cast<int>(store.scans().size()), scanned);
 }
 
 }  // namespace vantage::jobs::test_fixtures
