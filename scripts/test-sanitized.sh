@@ -76,7 +76,7 @@ export TSAN_OPTIONS="suppressions=$supp/tsan.supp:second_deadlock_stack=1:histor
 cd "$build"
 start=$(date +%s)
 set +e
-ctest --output-on-failure -j "$jobs" "${labels[@]}" "$@" | tee "$build/ctest.log"
+nice -n "${VANTAGE_NICE:-10}" ctest --output-on-failure -j "$jobs" "${labels[@]}" "$@" | tee "$build/ctest.log"
 rc=${PIPESTATUS[0]}
 set -e
 echo "test.sh --sanitize $mode: $(grep -Eo '[0-9]+% tests passed.*' "$build/ctest.log" | tail -1)," \

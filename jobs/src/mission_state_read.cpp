@@ -186,7 +186,9 @@ hw::SimState sim_from(const CV& j) {
     hw::ScanTruth st;
     st.time = t[std::size_t{0}].number();
     st.T_world_scan = Pose::Identity();
-    if (t.elements().size() == 13) {  // time, translation, the rotation's entries row by row
+    const std::size_t n = t.elements().size();
+    if (n != 13 && n != 8) t.damaged("must hold 13 numbers (time, x, y, z, the rotation's 9 entries), not " + std::to_string(n));
+    if (n == 13) {  // time, translation, the rotation's entries row by row
       Eigen::Matrix3d r;
       for (int k = 0; k < 9; ++k) r(k / 3, k % 3) = t[static_cast<std::size_t>(4 + k)].number();
       if (!r.allFinite() || !(r.transpose() * r).isApprox(Eigen::Matrix3d::Identity(), 1e-6) || r.determinant() < 0)

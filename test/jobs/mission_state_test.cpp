@@ -259,8 +259,10 @@ void expect_same(const MissionState& w, const MissionState& r) {
     const auto &a = w.sim.scan_truth[i], &b = r.sim.scan_truth[i];
     expect_same(a.time, b.time, "sim.scan_truth.time");
     for (int k = 0; k < 3; ++k) expect_same(a.T_world_scan.translation()[k], b.T_world_scan.translation()[k], "sim.scan_truth.t");
-    // Kept as a quaternion: the rotation comes back to rounding.
-    EXPECT_LT((a.T_world_scan.linear() - b.T_world_scan.linear()).norm(), 1e-12);
+    // Kept as the matrix's entries: the rotation comes back bit for bit (issue 17: a
+    // quaternion's rounding showed in a resumed mission's pose errors).
+    for (int k = 0; k < 9; ++k)
+      expect_same(a.T_world_scan.linear()(k / 3, k % 3), b.T_world_scan.linear()(k / 3, k % 3), "sim.scan_truth.R");
   }
   expect_same(w.filter.x, r.filter.x, "filter.x");
   expect_same(w.filter.y, r.filter.y, "filter.y");
@@ -370,7 +372,9 @@ TEST(MissionState, ADamagedCheckpointNamesTheKey) {
       {[](json& j) { j.erase("request_key"); }, "damaged: request_key is missing"},
       {[](json& j) { j["filter"]["covariance"] = "x"; }, "filter.covariance must be an array, not a string"},
       {[](json& j) { j["sim"]["counters"][2] = -1; }, "sim.counters[2] must be a count"},
-      {[](json& j) { j["sim"]["scan_truth"][0].erase(7); }, "sim.scan_truth[0][7] is missing"},
+      {[](json& j) { j["sim"]["scan_truth"][0].erase(7); }, "sim.scan_truth[0] must hold 13 numbers (time, x, y, z, the rotation's 9 entries), not 12"},
+      {[](json& j) { j["sim"]["scan_truth"][0][5] = 2.0; }, "sim.scan_truth[0] must hold a rotation matrix"},
+      {[](json& j) { j["sim"]["scan_truth"][0][6] = "x"; }, "sim.scan_truth[0][6] must be a number, not a string"},
       {[](json& j) { j["times"]["stage1"] = "long"; }, "times.stage1 must be a number, not a string"},
       {[](json& j) { j["faults"]["x"] = 0.5; }, "faults.x must be an integer, not a number"},
       {[](json& j) { j["pending_registration"] = json::array({0}); }, "pending_registration[0] must be in 1.."},
