@@ -65,7 +65,9 @@ fi
 generator=()
 if command -v ninja >/dev/null && [[ ! -f "$build/CMakeCache.txt" ]]; then generator=(-G Ninja); fi
 cmake -S "$root" -B "$build" "${generator[@]}" "${args[@]}" >/dev/null
+built=$SECONDS
 nice -n "${VANTAGE_NICE:-10}" cmake --build "$build" -j "$jobs" "${targets[@]}"
+echo "test.sh --sanitize $mode: built in $((SECONDS - built)) s" >&2
 
 # Reports fail the test: ASan aborts at the first error, UBSan halts, LeakSanitizer and
 # TSan end the process with a non-zero status; the CLI children inherit the options.
