@@ -136,6 +136,19 @@ std::string VantageProcess::out() const {
   return ss.str();
 }
 
+ScopedFileSizeLimit::ScopedFileSizeLimit(rlim_t bytes) {
+  ::getrlimit(RLIMIT_FSIZE, &old_);
+  old_handler_ = ::signal(SIGXFSZ, SIG_IGN);
+  rlimit lower = old_;
+  lower.rlim_cur = bytes;
+  ::setrlimit(RLIMIT_FSIZE, &lower);
+}
+
+ScopedFileSizeLimit::~ScopedFileSizeLimit() {
+  ::setrlimit(RLIMIT_FSIZE, &old_);
+  ::signal(SIGXFSZ, old_handler_);
+}
+
 std::vector<std::string> vantage_args(const std::string& args) {
   std::vector<std::string> out{VANTAGE_CLI_PATH};
   std::istringstream words(args);

@@ -58,6 +58,21 @@ class VantageProcess {
   double started_ = 0;
 };
 
+/// Lowers this process's soft RLIMIT_FSIZE to `bytes` and ignores SIGXFSZ until it goes
+/// out of scope, so that writes beyond it fail with EFBIG as on a full disk (the hard
+/// limit stays, so the soft one can be raised again).
+class ScopedFileSizeLimit {
+ public:
+  explicit ScopedFileSizeLimit(rlim_t bytes);
+  ~ScopedFileSizeLimit();
+  ScopedFileSizeLimit(const ScopedFileSizeLimit&) = delete;
+  ScopedFileSizeLimit& operator=(const ScopedFileSizeLimit&) = delete;
+
+ private:
+  rlimit old_{};
+  void (*old_handler_)(int) = nullptr;
+};
+
 /// `vantage` as argv: the executable and the words of `args` (split at spaces; no
 /// quoting: the test paths have none).
 std::vector<std::string> vantage_args(const std::string& args);
