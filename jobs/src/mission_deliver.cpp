@@ -160,8 +160,8 @@ void deliver(Context& ctx) {
   json ceiling_json = ceiling.info;
   ceiling_json["ceiling"] = ceiling.ceiling;
   // Kept with the ceiling: a finished mission read again has no coverage to compare.
-  ceiling_json["left"] = coverage_left(ctx.model->facade_coverage(), ceiling,
-                                       (std::filesystem::path(ctx.paths.out) / "left.ply").string());
+  PointCloud left;  // written after the final checkpoint: nothing is written before it
+  ceiling_json["left"] = coverage_left(ctx.model->facade_coverage(), ceiling, left);
   ctx.state.add_time("ceiling", seconds_since(t3));
   stop_if_cancelled(ctx);
   ctx.state.phase = "done";
@@ -176,6 +176,7 @@ void deliver(Context& ctx) {
     tx.commit();
   }
   delivery.commit();
+  write_left(left, (std::filesystem::path(ctx.paths.out) / "left.ply").string());
   write_summary_and_report(ctx);
 }
 

@@ -8,8 +8,8 @@
 
 namespace vantage::jobs::mission {
 
-nlohmann::json coverage_left(const hw::FacadeCoverage& coverage, const SiteCeiling& ceiling,
-                             const std::string& ply_path, std::size_t max_buildings) {
+nlohmann::json coverage_left(const hw::FacadeCoverage& coverage, const SiteCeiling& ceiling, PointCloud& cloud,
+                             std::size_t max_buildings) {
   const auto& patches = coverage.patches();
   if (ceiling.capturable.size() != patches.size()) return nullptr;
   struct Left {
@@ -17,7 +17,7 @@ nlohmann::json coverage_left(const hw::FacadeCoverage& coverage, const SiteCeili
     std::size_t patches = 0;
   };
   std::map<std::uint32_t, Left> by_object;
-  PointCloud cloud;
+  cloud = PointCloud{};
   double area = 0;
   for (std::size_t i = 0; i < patches.size(); ++i) {
     if (!ceiling.capturable[i] || coverage.covered(i)) continue;
@@ -42,16 +42,18 @@ nlohmann::json coverage_left(const hw::FacadeCoverage& coverage, const SiteCeili
     buildings.push_back({{"id", ids[order[k].first]}, {"area_m2", order[k].second.area},
                          {"patches", order[k].second.patches}});
   const double capturable = ceiling.ceiling * coverage.facade_area();
-  std::error_code ec;
-  std::filesystem::remove(ply_path, ec);  // a stale file from an earlier finish
-  if (cloud.size() > 0) write_points(ply_path, cloud);
   return {{"area_m2", area},
           {"patches", cloud.size()},
           {"of_ceiling", capturable > 0 ? nlohmann::json(area / capturable) : nlohmann::json(nullptr)},
           {"buildings", buildings},
           {"buildings_with_left", order.size()},
-          {"file", cloud.size() > 0 ? nlohmann::json(std::filesystem::path(ply_path).filename().string())
-                                    : nlohmann::json(nullptr)}};
+          {"file", cloud.size() > 0 ? nlohmann::json("left.ply") : nlohmann::json(nullptr)}};
+}
+
+void write_left(const PointCloud& cloud, const std::string& ply_path) {
+  std::error_code ec;
+  std::filesystem::remove(ply_path, ec);  // a stale file from an earlier finish
+  if (cloud.size() > 0) write_points(ply_path, cloud);
 }
 
 }  // namespace vantage::jobs::mission

@@ -13,10 +13,12 @@
 namespace vantage::jobs::mission {
 
 /// coverage.left: area, patches, share of the ceiling, the buildings (at most
-/// `max_buildings`, largest first) and the file. Writes `ply_path` when anything is left
-/// (removes a stale one otherwise). Null JSON when the ceiling's mask does not fit the
-/// coverage's patches.
-nlohmann::json coverage_left(const hw::FacadeCoverage& coverage, const SiteCeiling& ceiling,
-                             const std::string& ply_path, std::size_t max_buildings = 10);
+/// `max_buildings`, largest first) and the file's name; `cloud` gets the patches' centres
+/// and normals. Null JSON when the ceiling's mask does not fit the coverage's patches.
+nlohmann::json coverage_left(const hw::FacadeCoverage& coverage, const SiteCeiling& ceiling, PointCloud& cloud,
+                             std::size_t max_buildings = 10);
+
+/// Writes `cloud` to `ply_path` when it holds a point, else removes a stale file there.
+void write_left(const PointCloud& cloud, const std::string& ply_path);
 
 }  // namespace vantage::jobs::mission
