@@ -114,49 +114,65 @@ std::vector<Point2> returns_at_body_height(const Context& ctx, const hw::ScanRes
   return out;
 }
 
-SensedObstacle sense_obstacle(Context& ctx, const hw::FollowResult& blocked) {
-  const hw::SimConfig& cfg = ctx.sim->config();
-  const MissionConfig::Obstacles& c = ctx.request.config.obstacles;
-  const Point2 dir = (blocked.obstacle_at - blocked.stopped_at).normalized();
-  const double margin = cfg.safety + 0.25;  // a path at the robot's radius from it stops short of nothing
+double map_margin(const MissionConfig::Obstacles& c, const Eigen::Matrix2d& position_covariance) {
+  const Eigen::Matrix2d& S = position_covariance;  // its largest eigenvalue, in closed form
+  const double half = (S(0, 0) - S(1, 1)) / 2, largest = (S(0, 0) + S(1, 1)) / 2 + std::hypot(half, S(0, 1));
+  const double sigma = std::sqrt(std::max(0.0, largest));
+  return std::clamp(3 * sigma, std::min(kOnWall, c.map_margin_m), c.map_margin_m);
+}
+
+SensedObstacle classify_look(const planning::Roadmap& roadmap, const MissionConfig::Obstacles& c,
+                             double stop_margin, std::vector<Point2> seen, const Point2& touched,
+                             const Point2& dir, double margin, std::string note) {
   SensedObstacle out;
-  std::vector<Point2> low;  // returns at body height off the map, in the world frame of the estimate
-  try {
-    out.seen = look_at_body_height(ctx);
-    // Returns on what the map already shows (buildings, mapped obstacles), within
-    // map_margin_m of its walls in the estimate's frame (which may be off by that much),
-    // are not news but what the scan-to-map match aligns. A path keeps drive_clearance
-    // (1.2 m) from the walls, so an unmapped thing this close to one never blocks it.
-    for (const Point2& q : out.seen)
-      if (ctx.roadmap->in_free_space(q) && ctx.roadmap->clearance(q) >= c.map_margin_m) low.push_back(q);
-    out.returns = low.size();
-  } catch (const hw::DeviceError& e) {
-    out.note = std::string("look failed (") + e.what() + ")";
-  }
-  // The point that blocked is where the robot believes it was, plus what it measured.
-  const auto est = ctx.localizer->estimate();
-  const Point2 shift = Point2(est.x, est.y) - blocked.stopped_at;
-  const Point2 touched = blocked.obstacle_at + shift;
+  out.seen = std::move(seen);
   out.touched = touched;
+  out.note = std::move(note);
+  // Returns on what the map already shows (buildings, mapped obstacles), within `margin`
+  // of its walls in the estimate's frame (which may be off by that much), are not news
+  // but what the scan-to-map match aligns.
+  std::vector<Point2> low;
+  for (const Point2& q : out.seen)
+    if (roadmap.in_free_space(q) && roadmap.clearance(q) >= margin) low.push_back(q);
+  out.returns = low.size();
   std::vector<Point2> cluster = cluster_around(low, touched, c.link_distance_m);
   // Bounded: an unmapped wall or hedge does not become a huge obstacle.
   std::erase_if(cluster, [&](const Point2& p) { return (p - touched).norm() > c.max_reach_m; });
   cluster.push_back(touched);
   out.cluster = cluster.size() - 1;
-  const bool near_map = !ctx.roadmap->in_free_space(touched) || ctx.roadmap->clearance(touched) < kOnMapEdge;
+  const bool near_map = !roadmap.in_free_space(touched) || roadmap.clearance(touched) < kOnMapEdge;
   // A stop on the map's edge with nothing unmapped around it is the map itself.
   if (out.cluster < 3 && near_map) {
     out.map_itself = true;
     out.note = "the map's own edge (the pose estimate was off)";
   } else if (out.cluster >= 3) {
-    out.outline = grow_convex(convex_hull(std::move(cluster)), margin);
+    out.outline = grow_convex(convex_hull(std::move(cluster)), stop_margin);
   } else {
     const Point2 m = touched + dir * (c.fallback_half_m - 0.25);
-    const double h = c.fallback_half_m + margin;
+    const double h = c.fallback_half_m + stop_margin;
     out.outline = {m + Point2(-h, -h), m + Point2(h, -h), m + Point2(h, h), m + Point2(-h, h)};
     if (out.note.empty()) out.note = "nothing seen at body height; a square put down";
   }
   return out;
+}
+
+SensedObstacle sense_obstacle(Context& ctx, const hw::FollowResult& blocked, bool again) {
+  const hw::SimConfig& cfg = ctx.sim->config();
+  const MissionConfig::Obstacles& c = ctx.request.config.obstacles;
+  std::vector<Point2> seen;
+  std::string note;
+  try {
+    seen = look_at_body_height(ctx);
+  } catch (const hw::DeviceError& e) {
+    note = std::string("look failed (") + e.what() + ")";
+  }
+  // The point that blocked is where the robot believes it was, plus what it measured.
+  const auto est = ctx.localizer->estimate();
+  const Point2 touched = blocked.obstacle_at + (Point2(est.x, est.y) - blocked.stopped_at);
+  const double margin = again ? std::min(kOnWall, c.map_margin_m) : map_margin(c, est.covariance.topLeftCorner<2, 2>());
+  return classify_look(*ctx.roadmap, c, cfg.safety + 0.25,  // a path at the robot's radius from it stops short of nothing
+                       std::move(seen), touched, (blocked.obstacle_at - blocked.stopped_at).normalized(), margin,
+                       std::move(note));
 }
 
 }  // namespace vantage::jobs::mission

@@ -34,12 +34,32 @@ std::vector<Point2> look_at_body_height(Context& ctx);
 /// and within `reach` metres, in the world frame of the pose estimate.
 std::vector<Point2> returns_at_body_height(const Context& ctx, const hw::ScanResult& scan, double reach);
 
+/// Metres: returns nearer than this to the map's walls are the map's own however sure
+/// the estimate is (the scanner's noise and the walls' own thickness of detail).
+inline constexpr double kOnWall = 0.1;
+
+/// How near the map's walls (metres) a return must lie to count as the map's own: three
+/// standard deviations of the estimate's position, between kOnWall and `map_margin_m`.
+/// With GPS holding the estimate to centimetres, a column 0.3 m in front of a wall is
+/// news; on odometry alone between houses, where the estimate may be off by decimetres,
+/// it may be the wall itself.
+double map_margin(const MissionConfig::Obstacles& c, const Eigen::Matrix2d& position_covariance);
+
+/// What a look (`seen`, every return at body height in the estimate's frame) says about
+/// the point that blocked the robot (`touched`, reached driving along `dir`): the map
+/// itself when nothing off the map's walls (farther than `margin`) lies around it and it
+/// is on the map's edge, else the obstacle's footprint: the convex hull of the returns
+/// linked to it (within max_reach_m of it), grown by the stopping distance, or a square
+/// beyond it when nothing was seen there. `note` is kept (a failed look's reason).
+SensedObstacle classify_look(const planning::Roadmap& roadmap, const MissionConfig::Obstacles& c,
+                             double stop_margin, std::vector<Point2> seen, const Point2& touched,
+                             const Point2& dir, double margin, std::string note = {});
+
 /// Looks at what blocked the robot (a coarse sweep of its scanner, from where it stands)
-/// and returns the obstacle's footprint in the map frame of the pose estimate. When the
-/// look fails or sees nothing there, a square beyond the point that blocked it. The
-/// footprint is bounded: the part of a large cluster within kMaxObstacleReach of the
-/// point that blocked.
-SensedObstacle sense_obstacle(Context& ctx, const hw::FollowResult& blocked);
+/// and classifies it (classify_look) with the margin the estimate's uncertainty allows,
+/// or kOnWall when `again` (the robot was stopped at this point before, and matching the
+/// map did not explain it). The footprint is in the map frame of the pose estimate.
+SensedObstacle sense_obstacle(Context& ctx, const hw::FollowResult& blocked, bool again = false);
 
 /// Andrew's monotone chain: counter-clockwise, no repeated point, no collinear vertex.
 Ring2 convex_hull(std::vector<Point2> pts);

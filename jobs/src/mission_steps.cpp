@@ -182,6 +182,7 @@ void fix_on_map(Context& ctx, const hw::ScanResult& scan, ViewRecord& view) {
 bool drive_to(Context& ctx, const Point2& target, ViewRecord& view, std::string& why) {
   hw::Robot& robot = *ctx.sim;
   const MissionConfig::Obstacles& c = ctx.request.config.obstacles;
+  std::vector<Point2> map_stops;  // where the map itself was taken to have stopped the robot
   for (int attempt = 0; attempt <= c.max_replans; ++attempt) {
     const auto est = ctx.localizer->estimate();
     planning::Path path;
@@ -234,10 +235,19 @@ bool drive_to(Context& ctx, const Point2& target, ViewRecord& view, std::string&
     ctx.state.paths.push_back(std::move(record));
     ctx.state.count_fault("paths_blocked");
     ctx.progress(stage, number, of, "blocked by " + r.obstacle + "; looking at it");
-    SensedObstacle seen = sense_obstacle(ctx, r);
-    if (seen.map_itself || mostly_the_map(ctx, seen.seen, seen.touched)) {
+    // Stopped again where matching the map explained the last stop: that match moved
+    // nothing that mattered, so what stands there is news even this near a wall (a
+    // portico's column half a metre in front of it, the quad seed 2).
+    const auto now = ctx.localizer->estimate();
+    const Point2 touched = r.obstacle_at + (Point2(now.x, now.y) - r.stopped_at);
+    const bool again = std::any_of(map_stops.begin(), map_stops.end(), [&](const Point2& p) {
+      return (p - touched).norm() <= 2 * c.link_distance_m;
+    });
+    SensedObstacle seen = sense_obstacle(ctx, r, again);
+    if (seen.map_itself || (!again && mostly_the_map(ctx, seen.seen, seen.touched))) {
       // The map is right and the estimate is off: re-localize, put nothing down.
       ctx.state.count_fault("blocked_by_map");
+      map_stops.push_back(seen.touched);
       relocalize(ctx, view, r.obstacle, seen.seen);
       back_off(ctx, r, follow, view);
       continue;
