@@ -47,6 +47,7 @@ void ScanSettings::validate() const {
   require(std::isfinite(max_range), "max_range", "must be finite");
   require(range_noise >= 0, "range_noise", "must be >= 0");
   require(max_grazing > 0 && max_grazing <= M_PI / 2, "max_grazing", "must be in (0, 90] deg");
+  require(ground_max_grazing > 0 && ground_max_grazing <= M_PI / 2, "ground_max_grazing", "must be in (0, 90] deg");
   require(duration >= 0, "duration", "must be >= 0");
   require(static_cast<double>(columns()) * rows() <= 2e8, "resolution", "gives more than 2e8 rays");
 }
@@ -69,6 +70,9 @@ ScanResult simulate_scan(const Scene& scene, const Pose& T_world_scan, const Sca
   const Eigen::Matrix3f R = T_world_scan.rotation().cast<float>();
   const Eigen::Vector3f origin = T_world_scan.translation().cast<float>();
   const float cos_graze = static_cast<float>(std::cos(s.max_grazing));
+  const float cos_graze_ground = static_cast<float>(std::cos(s.ground_max_grazing));
+  std::vector<std::uint8_t> is_ground(scene.mesh().objects.size());
+  for (std::size_t o = 0; o < is_ground.size(); ++o) is_ground[o] = scene.mesh().objects[o].kind == "ground";
   std::vector<float> sin_el(rows), cos_el(rows), sin_az(cols), cos_az(cols);
   for (std::size_t r = 0; r < rows; ++r) {
     const double el = s.v_min + r * s.v_resolution;
@@ -106,12 +110,16 @@ ScanResult simulate_scan(const Scene& scene, const Pose& T_world_scan, const Sca
           continue;
         }
         const float cos_inc = -h.normal.dot(rays[k].direction);
-        if (cos_inc < cos_graze) {
+        const bool ground = is_ground[h.object];
+        if (cos_inc < (ground ? cos_graze_ground : cos_graze)) {
           status[i] = kGrazing;
           continue;
         }
         status[i] = kPoint;
-        range[i] = h.t + static_cast<float>(s.range_noise * detail::gaussian(seed, detail::scan_noise, i));
+        // Beyond the facades' limit the spot spreads along the ground: the range is that
+        // much less certain (a facade's returns keep their noise, as before).
+        const double sigma = ground && cos_inc < cos_graze ? s.range_noise * std::min(5.0, cos_graze / double(cos_inc)) : s.range_noise;
+        range[i] = h.t + static_cast<float>(sigma * detail::gaussian(seed, detail::scan_noise, i));
         if (s.intensity) {
           inten[i] = reflectivity(scene.mesh().objects[h.object].material) * cos_inc;
         }

@@ -100,7 +100,8 @@ std::vector<Point2> look_at_body_height(Context& ctx) {
   return returns_at_body_height(ctx, ctx.sim->scanner().scan(look), look.max_range);
 }
 
-std::vector<Point2> returns_at_body_height(const Context& ctx, const hw::ScanResult& scan, double reach) {
+std::vector<Point2> returns_at_body_height(const Context& ctx, const hw::ScanResult& scan, double reach,
+                                           double above) {
   const hw::SimConfig& cfg = ctx.sim->config();
   const Pose T = ctx.localizer->scan_pose().T_world_scan;
   const double ground = T.translation().z() - cfg.scanner_height;
@@ -108,7 +109,7 @@ std::vector<Point2> returns_at_body_height(const Context& ctx, const hw::ScanRes
   for (std::size_t i = 0; i < scan.cloud.size(); ++i) {
     const Eigen::Vector3d p = T * scan.cloud.point(i).cast<double>();
     const double h = p.z() - ground;
-    if (h >= cfg.clearance + 0.05 && h <= cfg.body_height && (p - T.translation()).head<2>().norm() <= reach)
+    if (h >= (above >= 0 ? above : cfg.clearance + 0.05) && h <= cfg.body_height && (p - T.translation()).head<2>().norm() <= reach)
       out.push_back(p.head<2>());
   }
   return out;

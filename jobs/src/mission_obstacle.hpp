@@ -30,9 +30,11 @@ inline constexpr double kOnMapEdge = 0.6;
 /// returns between the ground's bumps and the robot's height, in the world frame of the
 /// pose estimate. DeviceError when the scanner fails.
 std::vector<Point2> look_at_body_height(Context& ctx);
-/// The returns of `scan` (taken now) between the ground's bumps and the robot's height
-/// and within `reach` metres, in the world frame of the pose estimate.
-std::vector<Point2> returns_at_body_height(const Context& ctx, const hw::ScanResult& scan, double reach);
+/// The returns of `scan` (taken now) between the ground's bumps (or `above` metres over
+/// the robot's ground, when given) and the robot's height and within `reach` metres, in
+/// the world frame of the pose estimate.
+std::vector<Point2> returns_at_body_height(const Context& ctx, const hw::ScanResult& scan, double reach,
+                                           double above = -1);
 
 /// Metres: returns nearer than this to the map's walls are the map's own however sure
 /// the estimate is (the scanner's noise and the walls' own thickness of detail).

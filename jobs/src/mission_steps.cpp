@@ -22,14 +22,36 @@ std::string format_m(double v) {
   return buf;
 }
 
-/// The nearest point to `p` (rings of 0.25 m out to 3 m) where the robot keeps its
-/// clearance, or p itself when there is none.
-Point2 nearest_clear(const Context& ctx, const Point2& p) {
-  const double need = ctx.roadmap->config().robot_radius + 0.05;
-  for (double r = 0.25; r <= 3.0; r += 0.25)
+/// Where a robot at `p` that no path starts from can step to: the nearest point (rings
+/// of 0.25 m out to 6 m) that keeps the roadmap's clearance and joins the component
+/// `target` is in, reached by a straight segment that keeps the robot's own radius and a
+/// tenth from everything mapped, or at least the clearance it has where it stands. An
+/// obstacle put down beside it (grown by the stopping distance and the roadmap's
+/// clearance) can close the gap the robot came in by: between a portico's columns and its
+/// wall (the quad, seed 2), the robot was boxed in for the rest of the mission. Returns p
+/// itself when there is none.
+Point2 nearest_clear(const Context& ctx, const Point2& p, const Point2& target) {
+  const planning::Roadmap& rm = *ctx.roadmap;
+  const double need = rm.config().robot_radius + 0.05;
+  const double squeeze = std::min(ctx.sim->config().robot_radius + 0.1, rm.clearance(p));
+  auto squeezes_through = [&](const Point2& q) {
+    const int steps = static_cast<int>(std::ceil((q - p).norm() / 0.1));
+    for (int i = 1; i <= steps; ++i)
+      if (rm.clearance(p + (q - p) * (static_cast<double>(i) / steps)) < squeeze - 1e-9) return false;
+    return rm.segment_clear(p, q, 0.5 * squeeze);  // no boundary crossed between the samples
+  };
+  std::uint32_t component = rm.main_component();
+  try {
+    const auto at = rm.attach("to", target);
+    if (at.vertex != planning::Roadmap::kNoVertex) component = rm.components()[at.vertex];
+  } catch (const Error&) {
+    // the target itself is no place to stand: the path's own error says so
+  }
+  for (double r = 0.25; r <= 6.0; r += 0.25)
     for (int k = 0; k < 24; ++k) {
       const Point2 q = p + r * Point2(std::cos(k * M_PI / 12), std::sin(k * M_PI / 12));
-      if (ctx.roadmap->in_free_space(q) && ctx.roadmap->clearance(q) >= need) return q;
+      if (rm.in_free_space(q) && rm.clearance(q) >= need && squeezes_through(q) && rm.reaches(q, component))
+        return q;
     }
   return p;
 }
@@ -42,7 +64,7 @@ planning::Path plan_from(const Context& ctx, const Point2& believed, const Point
     return ctx.roadmap->shortest_path(believed, target);
   } catch (const Error& e) {
     if (e.kind() != ErrorKind::BadInput) throw;
-    const Point2 clear = nearest_clear(ctx, believed);
+    const Point2 clear = nearest_clear(ctx, believed, target);
     if ((clear - believed).norm() < 1e-9) throw;
     planning::Path path;
     try {
@@ -95,6 +117,16 @@ constexpr MapMatchConfig kNearMatch{.max_distance = 1.0, .min_distance = 0.15, .
 /// A match strong enough to trust over the filter: half the returns on the walls, 5 cm.
 bool strong(const MapMatch& m, std::size_t returns) { return m.success && 2 * m.inliers >= returns && m.rmse < 0.05; }
 
+/// Whether the match's move is one the estimate's own uncertainty allows (chi-square, 2
+/// degrees of freedom, 99.9 %). A match along one wall slides along it: with GPS holding
+/// the estimate to centimetres, it moved scans by 0.45-0.9 m (the quad, seed 1).
+bool plausible(const localization::PoseEstimate& est, const MapMatch& m) {
+  const Point2 d = m.correction.head<2>();
+  const Eigen::Matrix2d S = est.covariance.topLeftCorner<2, 2>() + m.covariance.topLeftCorner<2, 2>();
+  constexpr double kChi2 = 13.8;
+  return d.dot(S.ldlt().solve(d)) <= kChi2;
+}
+
 /// Whether what a look saw is mostly the map's own walls seen from an estimate that is
 /// off. Three things must hold together:
 /// - the match puts most returns on the map and moves the estimate by decimetres;
@@ -108,10 +140,7 @@ bool mostly_the_map(const Context& ctx, const std::vector<Point2>& returns, cons
   const Point2 pivot(est.x, est.y);
   const MapMatch m = match_to_map(*ctx.planning_scene, returns, pivot, kNearMatch);
   const Point2 d = m.correction.head<2>();
-  if (!strong(m, returns.size()) || d.norm() <= 0.3) return false;
-  const Eigen::Matrix2d S = est.covariance.topLeftCorner<2, 2>() + m.covariance.topLeftCorner<2, 2>();
-  constexpr double kChi2 = 13.8;  // 2 degrees of freedom, 99.9 %
-  if (d.dot(S.ldlt().solve(d)) > kChi2) return false;
+  if (!strong(m, returns.size()) || d.norm() <= 0.3 || !plausible(est, m)) return false;
   const double c = std::cos(m.correction.z()), s = std::sin(m.correction.z());
   const Point2 r = touched - pivot;
   const Point2 moved = pivot + Point2(c * r.x() - s * r.y(), s * r.x() + c * r.y()) + d;
@@ -154,7 +183,9 @@ bool relocalize(Context& ctx, const ViewRecord& view, const std::string& what, c
 /// metres over a few hundred (issue 14, Higashimurayama). A strong match (half the
 /// returns on the walls within 5 cm) that the filter's gate rejects resets it.
 void fix_on_map(Context& ctx, const hw::ScanResult& scan, ViewRecord& view) {
-  const std::vector<Point2> low = returns_at_body_height(ctx, scan, 30.0);
+  // From half a metre up: the scan returns the ground out to 11 m, and a gentle slope
+  // lifts it above the bumps' height there; walls are walls at any height.
+  const std::vector<Point2> low = returns_at_body_height(ctx, scan, 30.0, 0.5);
   constexpr std::size_t kReturns = 4000;  // a sample is enough for three unknowns
   std::vector<Point2> sample;
   const std::size_t stride = std::max<std::size_t>(1, low.size() / kReturns);
@@ -168,7 +199,7 @@ void fix_on_map(Context& ctx, const hw::ScanResult& scan, ViewRecord& view) {
   cfg.max_distance = std::clamp(3 * sigma, 1.0, 3.0);
   const MapMatch m = match_to_map(*ctx.planning_scene, sample, Point2(est.x, est.y), cfg);
   if (!m.success) return;
-  const bool is_strong = strong(m, sample.size());
+  const bool is_strong = strong(m, sample.size()) && plausible(est, m);
   const bool accepted = ctx.localizer->add_pose_fix(
       {est.x + m.correction.x(), est.y + m.correction.y(), est.heading + m.correction.z()}, m.covariance, is_strong);
   if (accepted) ctx.state.count_fault("map_fixes");
@@ -216,7 +247,10 @@ bool drive_to(Context& ctx, const Point2& target, ViewRecord& view, std::string&
       }
       return true;  // SIGINT stops after the step, never in the middle of a drive
     };
-    const hw::FollowResult r = robot.follow(path.points, follow);
+    // The path starts where the robot believes it is; the robot is there already. Sent
+    // as a waypoint, that start made a robot whose estimate is off by centimetres first
+    // turn towards it, and a column beside it stopped that turn for ever (the quad, seed 2).
+    const hw::FollowResult r = robot.follow({path.points.begin() + 1, path.points.end()}, follow);
     ctx.localizer->on_control_step();
     view.distance_m += r.distance;
     ctx.state.distance_m += r.distance;

@@ -66,6 +66,122 @@ std::vector<double> split_params(const BoundaryEdge& e, const std::vector<Bounda
   return ts;
 }
 
+/// Metres: two boundary edges closer than this along their common line are one wall.
+constexpr double kCoincident = 1e-3;
+
+/// The edges without the pieces an earlier edge already covers facing the same way (free
+/// space on the same side): walls drawn as an obstacle ring around the site polygon, or
+/// two features sharing an edge, are one wall to cover, not two of which one is hidden
+/// behind the other for ever (issue 15, 6(a)). Opposite-facing copies (a building that
+/// touches the site's edge) both stay: neither faces the free space the other does.
+std::vector<BoundaryEdge> without_coincident_copies(std::vector<BoundaryEdge> edges) {
+  std::vector<Value> boxes;
+  boxes.reserve(edges.size());
+  for (std::uint32_t i = 0; i < edges.size(); ++i) {
+    boxes.emplace_back(box_of(edges[i].a, edges[i].b, kCoincident), i);
+  }
+  const Tree tree(boxes.begin(), boxes.end());
+  std::vector<BoundaryEdge> out;
+  out.reserve(edges.size());
+  std::vector<std::pair<double, double>> taken;  // metres along edge i an earlier edge covers
+  for (std::uint32_t i = 0; i < edges.size(); ++i) {
+    const BoundaryEdge& e = edges[i];
+    taken.clear();
+    tree.query(bgi::intersects(boxes[i].first), boost::make_function_output_iterator([&](const Value& v) {
+                 const BoundaryEdge& o = edges[v.second];
+                 if (v.second >= i || o.dir.dot(e.dir) <= 0) return;
+                 const auto off = [&](const Point2& p) { return std::abs(cross(e.dir, p - e.a)); };
+                 if (off(o.a) > kCoincident || off(o.b) > kCoincident) return;
+                 const double s0 = std::max(0.0, e.dir.dot(o.a - e.a)), s1 = std::min(e.length, e.dir.dot(o.b - e.a));
+                 if (s1 - s0 > kCoincident) taken.emplace_back(s0, s1);
+               }));
+    if (taken.empty()) {
+      out.push_back(e);
+      continue;
+    }
+    std::sort(taken.begin(), taken.end());
+    double from = 0;  // what is left: [0, length] less the union of `taken`
+    auto keep = [&](double s0, double s1) {
+      if (s1 - s0 <= kCoincident) return;
+      BoundaryEdge piece = e;
+      piece.a = e.a + s0 * e.dir;
+      piece.b = e.a + s1 * e.dir;
+      piece.length = s1 - s0;
+      out.push_back(piece);
+    };
+    for (const auto& [s0, s1] : taken) {
+      keep(from, s0);
+      from = std::max(from, s1);
+    }
+    keep(from, e.length);
+  }
+  return out;
+}
+
+/// A building or obstacle polygon that rays cannot enter, and the feature it comes from.
+struct Solid {
+  const Polygon2* polygon;
+  std::int32_t feature;
+};
+
+/// The edges less their pieces buried in another building or obstacle: the side of the
+/// piece that should face free space lies inside a solid, so no scanner can image it.
+/// Overlapping footprints are then one solid, and a wall two touching buildings share
+/// (each edge facing into the other) dissolves (issue 15, 6(b)). Edges are split where
+/// other edges cross or touch them; the pieces left of one edge are merged again.
+std::vector<BoundaryEdge> without_buried_pieces(const std::vector<BoundaryEdge>& edges,
+                                                const std::vector<Solid>& solids) {
+  if (solids.empty()) return edges;
+  std::vector<Value> boxes;
+  for (std::uint32_t i = 0; i < solids.size(); ++i) boxes.emplace_back(ring_box(solids[i].polygon->outer), i);
+  const Tree solid_tree(boxes.begin(), boxes.end());
+  boxes.clear();
+  for (std::uint32_t i = 0; i < edges.size(); ++i) boxes.emplace_back(box_of(edges[i].a, edges[i].b), i);
+  const Tree edge_tree(boxes.begin(), boxes.end());
+  auto buried = [&](const BoundaryEdge& e, const Point2& on) {
+    const Point2 probe = on + kCoincident * e.normal;
+    bool in = false;
+    solid_tree.query(bgi::intersects(BPoint(probe.x(), probe.y())) && bgi::satisfies([&](const Value& v) {
+                       const Solid& s = solids[v.second];
+                       return !in && s.feature != e.feature && inside(*s.polygon, probe);
+                     }),
+                     boost::make_function_output_iterator([&](const Value&) { in = true; }));
+    return in;
+  };
+  std::vector<BoundaryEdge> out;
+  out.reserve(edges.size());
+  std::vector<std::uint32_t> near;
+  for (std::uint32_t i = 0; i < edges.size(); ++i) {
+    const BoundaryEdge& e = edges[i];
+    near.clear();
+    edge_tree.query(bgi::intersects(boxes[i].first),
+                    boost::make_function_output_iterator([&](const Value& v) { near.push_back(v.second); }));
+    std::vector<double> ts = split_params(e, edges, near, i);
+    ts.push_back(1);
+    double prev = 0, kept_from = -1;  // kept_from >= 0: a run of kept pieces from there
+    auto close_run = [&](double to) {
+      if (kept_from < 0) return;
+      BoundaryEdge piece = e;
+      piece.a = e.a + kept_from * (e.b - e.a);
+      piece.b = e.a + to * (e.b - e.a);
+      piece.length = (to - kept_from) * e.length;
+      if (piece.length > 1e-9) out.push_back(piece);
+      kept_from = -1;
+    };
+    for (double t : ts) {
+      if ((t - prev) * e.length <= 1e-9) continue;
+      if (buried(e, e.a + 0.5 * (prev + t) * (e.b - e.a))) {
+        close_run(prev);
+      } else if (kept_from < 0) {
+        kept_from = prev;
+      }
+      prev = t;
+    }
+    close_run(1);
+  }
+  return out;
+}
+
 }  // namespace
 
 struct PlanningScene::Index {
@@ -119,6 +235,7 @@ PlanningScene::PlanningScene(const SiteMap& map, double robot_radius, double sit
   bool any_feature = false;
   Point2 lo = Point2::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
   ix.owned.reserve(map.features.size());
+  std::vector<std::size_t> owned_feature;  // the feature of each of ix.owned
   for (std::size_t f = 0; f < map.features.size(); ++f) {
     const MapFeature& mf = map.features[f];
     if (mf.polygon.outer.size() < 3) continue;
@@ -143,6 +260,7 @@ PlanningScene::PlanningScene(const SiteMap& map, double robot_radius, double sit
       case FeatureKind::obstacle:
       case FeatureKind::keepout: {
         ix.owned.push_back(normalized(mf.polygon));
+        owned_feature.push_back(f);
         const Polygon2& q = ix.owned.back();
         if (mf.kind != FeatureKind::keepout) {
           add_ring_edges(q.outer, fi, true, false);
@@ -174,6 +292,12 @@ PlanningScene::PlanningScene(const SiteMap& map, double robot_radius, double sit
       site_min_ = site_min_.cwiseMin(p);
       site_max_ = site_max_.cwiseMax(p);
     }
+  std::vector<Solid> solids;
+  for (const Polygon2& q : ix.owned) {
+    const auto f = static_cast<std::int32_t>(owned_feature[&q - ix.owned.data()]);
+    if (map.features[static_cast<std::size_t>(f)].kind != FeatureKind::keepout) solids.push_back({&q, f});
+  }
+  edges_ = without_buried_pieces(without_coincident_copies(std::move(edges_)), solids);
   for (const BoundaryEdge& e : edges_) boundary_length_ += e.length;
 
   // Split edges where others cross or touch them (R-tree over the edges).

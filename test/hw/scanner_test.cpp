@@ -82,6 +82,7 @@ TEST(Scanner, GrazingAngleDropsGroundBeyondTheLimit) {
   s.v_min = -60 * kDeg;
   s.v_max = -5 * kDeg;
   s.range_noise = 0;
+  s.ground_max_grazing = s.max_grazing;  // the ground held to the facades' limit
   const ScanResult r = simulate_scan(scene, at(0, 0, 2, 0), s, 1);
   ASSERT_GT(r.cloud.size(), 0u);
   for (std::size_t i = 0; i < r.cloud.size(); ++i) {
@@ -93,6 +94,47 @@ TEST(Scanner, GrazingAngleDropsGroundBeyondTheLimit) {
   // Elevations -60..-21 return (40 rows), -19..-5 are dropped; -20 is the limit itself.
   EXPECT_GE(r.cloud.size(), 72u * 40u);
   EXPECT_LE(r.cloud.size(), 72u * 41u);
+}
+
+// Issue 15, part 5: a real terrestrial scanner returns the ground far beyond the
+// facades' grazing limit, less accurately the flatter the ray; the facades keep theirs.
+TEST(Scanner, TheGroundReturnsBeyondTheFacadesLimitLessAccuratelyTheFlatterTheRay) {
+  SceneMesh m;
+  add_ground(m, m.add_object({"ground", "g", true, Material::ground}), {-80, -80}, {80, 80}, 5);
+  add_box(m, m.add_object({"building", "b", false, Material::concrete}), {0, 40, 5}, {100, 1, 10});
+  const Scene scene(std::move(m));
+  ScanSettings s;
+  s.h_resolution = 1 * kDeg;
+  s.v_resolution = 1 * kDeg;
+  s.v_min = -60 * kDeg;
+  s.v_max = 10 * kDeg;
+  s.range_noise = 0.01;
+  const ScanResult r = simulate_scan(scene, at(0, 0, 2, 0), s, 1);
+  double near_sum = 0, flat_sum = 0;
+  int near_n = 0, flat_n = 0;
+  for (std::size_t i = 0; i < r.cloud.size(); ++i) {
+    const Eigen::Vector3d p = r.cloud.point(i).cast<double>();
+    if (p.y() > 39) {  // the wall's face at y = 39.5: within 70 deg of its normal (+y)
+      EXPECT_LE(std::acos(p.normalized().y()), 70 * kDeg + 1e-3) << p.transpose();
+      continue;
+    }
+    const double el = std::atan2(p.z(), std::hypot(p.x(), p.y()));  // the ray's own direction
+    EXPECT_LE(el, -2 * kDeg + 1e-6) << "ground beyond 88 deg from its normal";
+    const double error = p.norm() - 2 / std::sin(-el);  // flat ground at z = 0
+    if (el < -25 * kDeg) {
+      near_sum += error * error;
+      ++near_n;
+    } else if (el > -12 * kDeg) {
+      flat_sum += error * error;
+      ++flat_n;
+    }
+  }
+  ASSERT_GT(near_n, 1000);
+  ASSERT_GT(flat_n, 1000);  // rays from 78 to 88 deg off the ground's normal: dropped before
+  const double near_sigma = std::sqrt(near_sum / near_n), flat_sigma = std::sqrt(flat_sum / flat_n);
+  EXPECT_NEAR(near_sigma, 0.01, 0.001);
+  EXPECT_GT(flat_sigma, 1.5 * near_sigma);
+  EXPECT_LT(flat_sigma, 5.5 * near_sigma);
 }
 
 TEST(Scanner, RangeLimitsAndFieldOfView) {

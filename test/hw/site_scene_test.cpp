@@ -261,7 +261,12 @@ TEST(ExampleSite, RobotScanLandsOnTheCampusSurfaceWithinTheNoise) {
     ray.direction = (w - T.translation()).normalized().cast<float>();
     const Hit h = scene->intersect(ray);
     ASSERT_TRUE(h.hit());
-    off += std::abs(h.t - (w - T.translation()).norm()) > 5 * s.range_noise + 1e-3;
+    // The ground beyond the facades' grazing limit is that much noisier (ScanSettings).
+    const double cos_inc = -h.normal.cast<double>().dot(ray.direction.cast<double>());
+    const double sigma = scene->mesh().objects[h.object].kind == "ground" && cos_inc < std::cos(s.max_grazing)
+                             ? s.range_noise * std::min(5.0, std::cos(s.max_grazing) / cos_inc)
+                             : s.range_noise;
+    off += std::abs(h.t - (w - T.translation()).norm()) > 5 * sigma + 1e-3;
   }
   EXPECT_EQ(off, 0u);
 }

@@ -6,6 +6,7 @@
 
 #include <tbb/task_arena.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <numbers>
 
@@ -169,6 +170,49 @@ TEST(InitialViews, CourtyardInsideMinRangeIsUnreachable) {
   EXPECT_NEAR(r.covered_length, 40, 1e-6);
   EXPECT_NEAR(r.reachable_coverage, 1, 1e-9);
   EXPECT_NEAR(r.coverage, 40.0 / 48.0, 1e-6);
+}
+
+// Issue 15, 6(a): walls drawn as an obstacle ring around the site polygon. The ring's
+// hole coincides with the site outline; counted twice, the copy hidden behind the other
+// stayed uncovered (55.6 % "reachable coverage" with every reachable wall covered).
+TEST(InitialViews, ABoundaryTwoFeaturesShareCountsOnce) {
+  SiteMap map;
+  map.features.push_back(polygon_feature(FeatureKind::site, rect(0, 0, 60, 40)));
+  // Clockwise hole, as GeoJSON writers draw it; a piece of a second wall shares 10 m of it.
+  Ring2 hole = rect(0, 0, 60, 40);
+  std::reverse(hole.begin(), hole.end());
+  map.features.push_back(polygon_feature(FeatureKind::obstacle, rect(-1, -1, 61, 41), {hole}));
+  map.features.push_back(polygon_feature(FeatureKind::obstacle, rect(20, 40, 30, 41)));
+  map.features.push_back(polygon_feature(FeatureKind::building, rect(20, 15, 40, 25)));
+  InitialViewConfig config;
+  config.samples = 300;
+  const InitialViewResult r = plan_initial_views(map, config);
+  std::printf("ring: coverage %.2f%%, reachable %.2f%%, boundary %.2f m, unreachable %.2f m\n", 100 * r.coverage,
+              100 * r.reachable_coverage, r.boundary_length, r.unreachable_length);
+  // The yard's wall (200 m) once, the hall (60 m) and the ring's outside (208 m, facing
+  // away from the yard: unreachable). The second wall's sides lie inside the ring and its
+  // top on the ring's outside: nothing of it is boundary of its own.
+  EXPECT_NEAR(r.boundary_length, 200 + 60 + 208, 1e-6);
+  EXPECT_NEAR(r.unreachable_length, 208, 1e-6);
+  EXPECT_GE(r.reachable_coverage, 1 - 1e-9);
+}
+
+// Issue 15, 6(b): two buildings that touch along a wall and a third that overlaps one of
+// them are one solid; the shared wall and the buried edges are no boundary to cover.
+TEST(InitialViews, SharedAndBuriedWallsOfTouchingBuildingsDissolve) {
+  SiteMap map;
+  map.features.push_back(polygon_feature(FeatureKind::site, rect(0, 0, 50, 40)));
+  map.features.push_back(polygon_feature(FeatureKind::building, rect(10, 10, 20, 20)));
+  map.features.push_back(polygon_feature(FeatureKind::building, rect(20, 10, 30, 20)));  // shares x = 20
+  map.features.push_back(polygon_feature(FeatureKind::building, rect(25, 15, 35, 25)));  // overlaps the second
+  InitialViewConfig config;
+  config.samples = 300;
+  const InitialViewResult r = plan_initial_views(map, config);
+  // The union's outline: the 20 x 10 block and the 10 x 10 one less the 5 + 5 m of each
+  // inside the other (60 + 40 - 20 m), and the site's 180 m.
+  EXPECT_NEAR(r.boundary_length, 180 + 60 + 40 - 20, 1e-6);
+  EXPECT_NEAR(r.unreachable_length, 0, 1e-9);
+  EXPECT_GE(r.reachable_coverage, 1 - 1e-9);
 }
 
 TEST(InitialViews, SmallCampusIsCoveredWhereReachable) {

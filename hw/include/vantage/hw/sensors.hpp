@@ -54,6 +54,13 @@ struct ScanSettings {
   double max_range = 100.0;                   ///< metres
   double range_noise = 0.005;                 ///< Gaussian sigma of the range, metres
   double max_grazing = 1.2217304763960306;    ///< no return beyond 70 deg from normal
+  /// The ground returns far beyond the facades' limit, as a real terrestrial scanner's
+  /// does (issue 15: with the ground seen only within 2.7 m, a scan's height was
+  /// unobservable): no ground return beyond this angle from its normal (88 deg: out to
+  /// about 29 m from a scanner 1 m up, so that scans 40 m apart share ground). Its range
+  /// noise grows as 1 / cos of the angle, up to five times range_noise. Set it to
+  /// max_grazing for the old behaviour.
+  double ground_max_grazing = 1.53588974175501;
   bool intensity = true;                      ///< fill PointCloud::intensity
   double duration = 10.0;                     ///< seconds for one sweep in azimuth
 

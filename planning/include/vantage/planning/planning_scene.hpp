@@ -8,7 +8,10 @@
 // site boundary and are covered in its Fig. 5). A generated site box (no `site` feature,
 // or the reader's MapFeature::generated one, id "auto-site") is neither boundary nor
 // a wall. Keep-outs do not block
-// sight and are not boundary.
+// sight and are not boundary. A wall drawn twice facing the same way (an obstacle ring
+// around the site polygon, two features sharing an edge) counts once, and the pieces of
+// edges buried in another building or obstacle (overlapping footprints, the shared wall
+// of touching buildings) are no boundary: the boundary is that of the solids' union.
 //
 // Free space: inside the site, outside obstacles and keep-outs, and at least the robot
 // radius from every obstacle, keep-out and site edge (a clearance test on an R-tree,
