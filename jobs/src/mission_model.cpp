@@ -194,9 +194,12 @@ struct ModelBuilder::Impl {
   /// top of what has been seen. Voxels given up become occupied there: no longer
   /// targets, no new frontier next to them, and rays through them blocked as through
   /// the unseen voxels they were (the tallies of other targets do not change).
-  /// `prior_map` is the map the open-air prior reads (the robot's, with the obstacles
-  /// found so far, unless given).
-  mapping::DenseVolume decision_volume(int& layer, bool with_given_up = true, const SiteMap* prior_map = nullptr) const {
+  /// The open-air prior reads the site's map as given, not the robot's: an obstacle the
+  /// robot put down has no height, so its footprint would stand as an unseen column up
+  /// to the volume's top, frontier no scan resolves; and a resumed mission replays its
+  /// scans with every obstacle found on the robot's map, so what was given up would
+  /// depend on when the mission was stopped.
+  mapping::DenseVolume decision_volume(int& layer, bool with_given_up = true) const {
     const auto& scene = *ctx.planning_scene;
     const double vs = voxels.voxel_size();
     layer = static_cast<int>(std::floor(ctx.sim->config().scanner_height / vs));
@@ -213,8 +216,7 @@ struct ModelBuilder::Impl {
       for (const MapFeature& f : ctx.map.features)
         if (f.height) hi.z() = std::max(hi.z(), static_cast<int>(std::ceil(*f.height / vs)) + 2);
     mapping::DenseVolume volume = voxels.to_dense(lo, hi);
-    if (with_given_up && ctx.request.config.stage2.map_prior)
-      planning::assume_open_air(volume, prior_map ? *prior_map : ctx.map);
+    if (with_given_up && ctx.request.config.stage2.map_prior) planning::assume_open_air(volume, ctx.site.map);
     if (with_given_up)
       given_up.for_each([&](const mapping::Index3& ijk, mapping::VoxelState) {
         if (volume.contains(ijk) && volume.at(ijk) == mapping::VoxelState::unseen)
@@ -227,10 +229,7 @@ struct ModelBuilder::Impl {
   /// within range and left unresolved are given up (see `given_up`).
   void give_up_unresolved(const Eigen::Vector3d& scanner) {
     int layer = 0;
-    // The prior on the site's map as given, not the robot's: obstacles found later are
-    // on the robot's map when a resumed mission replays its scans, and what was given up
-    // must not depend on when the mission was stopped.
-    const mapping::DenseVolume volume = decision_volume(layer, true, &ctx.site.map);
+    const mapping::DenseVolume volume = decision_volume(layer);
     const planning::NbvConfig cfg = nbv_config(scanner.head<2>(), 0);
     for (const mapping::Index3& t : mapping::frontier(volume)) {
       const Eigen::Vector3d c = (t.cast<double>().array() + 0.5).matrix() * volume.voxel_size;

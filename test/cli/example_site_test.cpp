@@ -1,6 +1,6 @@
-// The bundled example site (examples/quad) runs through the main job's commands:
-// the map loads, stage 1 covers every facade the streets see, the tour drives to every view,
-// and the simulator builds and scans its scene.
+// The bundled example sites (examples/quad, examples/oldtown) run through the main job's
+// commands: the map loads, stage 1 covers every facade the streets see, the tour drives to
+// every view, and the simulator builds and scans its scene.
 #include <nlohmann/json.hpp>
 
 #include <fstream>
@@ -12,6 +12,7 @@ namespace vantage {
 namespace {
 
 const std::string kQuad = std::string(VANTAGE_SOURCE_DIR) + "/examples/quad";
+const std::string kOldTown = std::string(VANTAGE_SOURCE_DIR) + "/examples/oldtown";
 
 TEST(ExampleSite, QuadPlansAFullCoverAndATourOfItsReachableViews) {
   test::TempDir dir;
@@ -43,6 +44,34 @@ TEST(ExampleSite, QuadSceneBuildsAndScans) {
   EXPECT_EQ(scene["objects"]["building"], 20);
   EXPECT_GT(scene["objects"]["tree"], 20);
   r = test::run_vantage("sim scan '" + kQuad + "' --at 40,8 --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_GT(nlohmann::json::parse(r.out)["points"], 100000);
+}
+
+// The second site: passages into a courtyard, a U, a terrace of touching houses, a
+// cloister's closed court and a free-standing tower.
+TEST(ExampleSite, OldTownPlansAFullCoverWhereReachableAndItsSceneScans) {
+  test::TempDir dir;
+  const std::string views = dir.file("views.geojson");
+  auto r = test::run_vantage("plan-views '" + kOldTown + "/site.geojson' --seed 1 --robot-radius 1.2 -o '" +
+                             views + "' --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto plan = nlohmann::json::parse(r.out);
+  EXPECT_EQ(plan["reachable_coverage"], 1.0);
+  // The cloister's court (30 + 14 m each way) is what no reachable position sees; the
+  // courtyard behind the 4 and 5 m passages is reached.
+  EXPECT_NEAR(plan["unreachable_length_m"].get<double>(), 88.0, 1e-6);
+  r = test::run_vantage("tour '" + kOldTown + "/site.geojson' '" + views + "' --robot-radius 1.2 --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto tour = nlohmann::json::parse(r.out);
+  EXPECT_EQ(tour["views"].get<int>(), plan["views"].get<int>());
+  EXPECT_EQ(tour["skipped_views"].size(), 0u);
+  r = test::run_vantage("sim scene '" + kOldTown + "' -o '" + dir.file("scene.ply") + "' --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto scene = nlohmann::json::parse(r.out);
+  EXPECT_GE(scene["objects"]["building"], 11);  // the terrace is one block or five
+  EXPECT_GE(scene["objects"]["column"], 2);      // the two porticoes, and generated ones
+  r = test::run_vantage("sim scan '" + kOldTown + "' --at 90,82 --json");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_GT(nlohmann::json::parse(r.out)["points"], 100000);
 }
