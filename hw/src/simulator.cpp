@@ -145,6 +145,7 @@ class SimGps final : public Gps {
     const Eigen::Vector3d antenna(s_.x, s_.y, s_.scene->ground_height(s_.x, s_.y) + s_.cfg.gps.antenna_height);
     return simulate_gps(*s_.scene, antenna, s_.cfg.gps, s_.cfg.seed, k, s_.time);
   }
+  double antenna_height() const override { return s_.cfg.gps.antenna_height; }
 
  private:
   Simulator::Impl& s_;

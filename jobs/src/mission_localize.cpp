@@ -39,7 +39,12 @@ void Localizer::on_control_step() {
 void Localizer::read_absolute_sensors() {
   filter_->add_odometry(sample_of(robot_.odometry().read()));
   last_absolute_ = robot_.time();
-  if (const auto fix = robot_.gps().read()) filter_->update_gps({fix->x, fix->y, fix->sigma, fix->time});
+  const auto fix = robot_.gps().read();
+  ground_fix_.reset();
+  if (fix) {
+    filter_->update_gps({fix->x, fix->y, fix->sigma, fix->time});
+    ground_fix_ = {fix->z - robot_.gps().antenna_height(), 2 * fix->sigma};
+  }
   const hw::CompassReading c = robot_.compass().read();
   filter_->update_compass({c.heading, c.sigma, c.time});
 }
@@ -47,14 +52,19 @@ void Localizer::read_absolute_sensors() {
 loc::PoseEstimate Localizer::estimate() const { return filter_->estimate(); }
 
 loc::ScanPoseEstimate Localizer::scan_pose() const {
-  // The map has no terrain: the ground is taken at z = 0, within the simulator's
-  // undulation (tens of centimetres); registration corrects z. The scanner levels
-  // itself (a dual-axis compensator, as survey scanners have; the simulator's is exact),
-  // so roll and pitch are known to 1 mrad: with the ground seen only near the robot,
-  // ICP alone would let the scans tilt by a tenth of a degree.
+  // The map has no terrain. The ground's height comes from the GPS fix read before the
+  // scan, else it is taken at z = 0, within the ground's undulation. Either way the
+  // prior is stated loosely (0.3 m): registration ties the scans' heights together
+  // through the ground they share, to millimetres, and the priors only set the datum,
+  // at their mean. With z = 0 alone the scans' heights were right to 6 mm of one another
+  // and 1.5 cm off together (the quad, seed 1); with each fix's own sigma (4-10 cm) the
+  // priors pulled them 1.8 cm apart. The scanner levels itself (a dual-axis compensator,
+  // as survey scanners have; the simulator's is exact), so roll and pitch are known to
+  // 1 mrad.
   return loc::scan_pose(filter_->estimate(),
-                        {.mount_height = robot_.scanner().mount_height(), .ground_z = 0,
-                         .z_sigma = 0.3, .roll_sigma = 1e-3, .pitch_sigma = 1e-3});
+                        {.mount_height = robot_.scanner().mount_height(),
+                         .ground_z = ground_fix_ ? ground_fix_->first : 0.0, .z_sigma = 0.3,
+                         .roll_sigma = 1e-3, .pitch_sigma = 1e-3});
 }
 
 void Localizer::mark_scan(std::int64_t scan_id) {
@@ -117,6 +127,7 @@ FilterState Localizer::save() const {
   f.extra = {{"snapshot", loc::snapshot_to_numbers(snap)},
              {"last_absolute", last_absolute_},
              {"marks", marks_}};
+  if (ground_fix_) f.extra["ground_fix"] = {ground_fix_->first, ground_fix_->second};
   return f;
 }
 
@@ -128,6 +139,11 @@ void Localizer::load(const FilterState& f) {
   for (const CheckpointValue& x : extra["snapshot"].elements()) snapshot.push_back(x.number());
   filter_->restore(loc::snapshot_from_numbers(snapshot));
   last_absolute_ = extra["last_absolute"].number();
+  ground_fix_.reset();
+  if (extra.has("ground_fix")) {
+    const CheckpointValue g = extra["ground_fix"];
+    ground_fix_ = {g[std::size_t{0}].number(), g[std::size_t{1}].number()};  // [z, sigma]
+  }
   const CheckpointValue marks = extra["marks"];
   marks.require_object();
   marks_ = nlohmann::json::object();

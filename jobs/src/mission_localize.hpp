@@ -3,6 +3,8 @@
 // odometry every control step and from GPS and compass once a second, the scan's initial
 // pose with its covariance, and registration results entering as pose measurements.
 #include <memory>
+#include <optional>
+#include <utility>
 
 #include "mission_state.hpp"
 #include "vantage/hw/robot.hpp"
@@ -49,6 +51,9 @@ class Localizer {
   hw::Robot& robot_;
   std::unique_ptr<localization::PoseFilter> filter_;
   double last_absolute_ = -1e9;  ///< robot time of the last GPS/compass read
+  /// The ground's height under the robot from the last GPS fix (its z less the
+  /// antenna's height) and the fix's vertical sigma; none when that read had no fix.
+  std::optional<std::pair<double, double>> ground_fix_;
   nlohmann::json marks_ = nlohmann::json::object();  ///< scan id -> odometry at the scan
 };
 

@@ -112,7 +112,7 @@ const char* to_string(GpsQuality q) noexcept;
 
 struct GpsFix {
   double x = 0, y = 0, z = 0;  ///< antenna position in the world frame, metres
-  double sigma = 0;            ///< expected horizontal error (1 sigma), metres
+  double sigma = 0;            ///< expected horizontal error (1 sigma), metres; vertical: twice it
   int satellites = 0;          ///< satellites used
   GpsQuality quality = GpsQuality::differential;
   double time = 0;
@@ -123,6 +123,9 @@ class Gps {
   virtual ~Gps() = default;
   /// The current fix, or nullopt when too few satellites are visible (no fix).
   virtual std::optional<GpsFix> read() = 0;
+  /// The antenna's height above the ground under the robot, metres (fixes are of the
+  /// antenna: the ground's height is a fix's z less this).
+  virtual double antenna_height() const = 0;
 };
 
 struct CompassReading {
