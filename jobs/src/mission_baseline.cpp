@@ -36,8 +36,7 @@ nlohmann::json stage1_only(Context& ctx) {
 nlohmann::json seed_method(Context& ctx) {
   const auto t0 = std::chrono::steady_clock::now();
   planning::InitialViewConfig cfg = stage1_view_config(ctx.request);
-  cfg.targeted_rounds = 0;
-  cfg.improve = false;
+  seed_method_views(cfg, ctx.request);
   const planning::InitialViewResult plan = planning::plan_initial_views(ctx.site.map, cfg);
   std::vector<Point2> views;
   for (const auto& v : plan.views) views.push_back(v.position);

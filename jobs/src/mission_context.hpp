@@ -89,7 +89,10 @@ void save_checkpoint(Context& ctx);
 /// Loads the site, builds the scene (with injected obstacles), the robot and the store;
 /// plans stage 1 or restores the state from the checkpoint.
 void set_up(Context& ctx);
-/// Stage 1's view planning settings (also the baseline's, less its improvements).
+/// Stage 1's view planning settings (the seed's method's with --method seed).
 planning::InitialViewConfig stage1_view_config(const MissionRequest& request);
+/// Turns stage 1's settings into the seed's method's: no targeted resampling, no
+/// pruning, its own range (MissionConfig::Stage1::seed_planner_range_m).
+void seed_method_views(planning::InitialViewConfig& cfg, const MissionRequest& request);
 
 }  // namespace vantage::jobs::mission

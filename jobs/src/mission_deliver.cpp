@@ -2,6 +2,7 @@
 // (registered, else the fused estimate) in a TSDF (mapping/tsdf.hpp) of MissionConfig::Model::mesh_voxel_m.
 #include "mission_deliver.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 
@@ -27,6 +28,9 @@ using nlohmann::json;
 
 namespace {
 
+bool any_scanned(const MissionState& s) {
+  return std::any_of(s.views.begin(), s.views.end(), [](const ViewRecord& v) { return v.status == "scanned"; });
+}
 
 json mesh_and_cloud(Context& ctx) {
   mapping::TsdfVolume tsdf({.voxel_size = ctx.request.config.model.mesh_voxel_m, .max_range = ctx.request.scan.max_range});
@@ -48,8 +52,11 @@ json mesh_and_cloud(Context& ctx) {
   // Against the simulator's true surfaces, area-weighted over the triangles.
   const hw::SurfaceDistance truth(*ctx.scene);
   const hw::SurfaceError err = hw::mesh_surface_error(truth, mesh.vertices, mesh.triangles);
-  write_points(ctx.paths.cloud, ctx.model->merged_cloud());
-  return {{"mesh", "model.ply"}, {"points", "cloud.ply"}, {"vertices", mesh.vertices.size()},
+  // A mission that took no scan (every view unreachable or failed) still delivers its
+  // summary and report, saying so; there is no cloud to write.
+  const bool any = ctx.model->merged_cloud().size() > 0;
+  if (any) write_points(ctx.paths.cloud, ctx.model->merged_cloud());
+  return {{"mesh", "model.ply"}, {"points", any ? json("cloud.ply") : json(nullptr)}, {"vertices", mesh.vertices.size()},
           {"triangles", mesh.triangles.size()}, {"cloud_points", ctx.model->merged_cloud().size()},
           {"voxel_m", ctx.request.config.model.mesh_voxel_m}, {"error_mean_m", err.mean}, {"error_p95_m", err.p95}};
 }
@@ -262,8 +269,8 @@ json summary_json(const Context& ctx) {
           {"time_s", times},
           {"faults", s.faults},
           {"outputs", {{"store", "site.vantage"}, {"voxels", "voxels.vdb"}, {"mesh", "model.ply"},
-                       {"points", "cloud.ply"}, {"report", "report.html"}, {"summary", "summary.json"},
-                       {"regions", "regions.db"}}},
+                       {"points", s.views.empty() || !any_scanned(s) ? json(nullptr) : json("cloud.ply")},
+                       {"report", "report.html"}, {"summary", "summary.json"}, {"regions", "regions.db"}}},
           {"baseline", baseline}};
 }
 

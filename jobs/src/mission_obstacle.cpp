@@ -122,9 +122,22 @@ double map_margin(const MissionConfig::Obstacles& c, const Eigen::Matrix2d& posi
   return std::clamp(3 * sigma, std::min(kOnWall, c.map_margin_m), c.map_margin_m);
 }
 
+Ring2 clip_convex(const Ring2& ring, const Point2& at, const Point2& n) {
+  Ring2 out;
+  for (std::size_t i = 0; i < ring.size(); ++i) {
+    const Point2& a = ring[i];
+    const Point2& b = ring[(i + 1) % ring.size()];
+    const double da = (a - at).dot(n), db = (b - at).dot(n);
+    if (da >= 0) out.push_back(a);
+    if ((da >= 0) != (db >= 0)) out.push_back(a + (b - a) * (da / (da - db)));
+  }
+  return out.size() >= 3 ? out : Ring2{};
+}
+
 SensedObstacle classify_look(const planning::Roadmap& roadmap, const MissionConfig::Obstacles& c,
                              double stop_margin, std::vector<Point2> seen, const Point2& touched,
-                             const Point2& dir, double margin, std::string note) {
+                             const Point2& dir, double margin, std::string note, const Point2* robot,
+                             double keep) {
   SensedObstacle out;
   out.seen = std::move(seen);
   out.touched = touched;
@@ -154,6 +167,15 @@ SensedObstacle classify_look(const planning::Roadmap& roadmap, const MissionConf
     out.outline = {m + Point2(-h, -h), m + Point2(h, -h), m + Point2(h, h), m + Point2(-h, h)};
     if (out.note.empty()) out.note = "nothing seen at body height; a square put down";
   }
+  if (robot && !out.outline.empty()) {
+    const Point2 towards = touched - *robot;
+    const Point2 n = towards.norm() > 1e-9 ? Point2(towards.normalized()) : dir;
+    out.outline = clip_convex(out.outline, *robot + keep * n, n);
+    if (out.outline.empty()) {  // nothing of it beyond the robot: the look is no footprint
+      out.map_itself = false;
+      out.note = "what blocked lies within the robot's own clearance; nothing put down";
+    }
+  }
   return out;
 }
 
@@ -171,9 +193,10 @@ SensedObstacle sense_obstacle(Context& ctx, const hw::FollowResult& blocked, boo
   const auto est = ctx.localizer->estimate();
   const Point2 touched = blocked.obstacle_at + (Point2(est.x, est.y) - blocked.stopped_at);
   const double margin = again ? std::min(kOnWall, c.map_margin_m) : map_margin(c, est.covariance.topLeftCorner<2, 2>());
+  const Point2 robot(est.x, est.y);
   return classify_look(*ctx.roadmap, c, cfg.safety + 0.25,  // a path at the robot's radius from it stops short of nothing
                        std::move(seen), touched, (blocked.obstacle_at - blocked.stopped_at).normalized(), margin,
-                       std::move(note));
+                       std::move(note), &robot, cfg.robot_radius + 0.1);
 }
 
 }  // namespace vantage::jobs::mission

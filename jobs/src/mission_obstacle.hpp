@@ -53,9 +53,18 @@ double map_margin(const MissionConfig::Obstacles& c, const Eigen::Matrix2d& posi
 /// is on the map's edge, else the obstacle's footprint: the convex hull of the returns
 /// linked to it (within max_reach_m of it), grown by the stopping distance, or a square
 /// beyond it when nothing was seen there. `note` is kept (a failed look's reason).
+///
+/// The footprint never holds the robot: it stands at `robot` (the estimate), so the
+/// footprint is cut by the line `keep` metres from it, facing the point that blocked. A
+/// robot put down beside a tree whose crown reached body height was inside the
+/// footprint of its first look, and no path started for the rest of the mission.
 SensedObstacle classify_look(const planning::Roadmap& roadmap, const MissionConfig::Obstacles& c,
                              double stop_margin, std::vector<Point2> seen, const Point2& touched,
-                             const Point2& dir, double margin, std::string note = {});
+                             const Point2& dir, double margin, std::string note = {},
+                             const Point2* robot = nullptr, double keep = 0);
+/// The part of a convex ring on the side of the line through `at` (normal `n`, pointing
+/// into the part kept) where (p - at) . n >= 0.
+Ring2 clip_convex(const Ring2& ring, const Point2& at, const Point2& n);
 
 /// Looks at what blocked the robot (a coarse sweep of its scanner, from where it stands)
 /// and classifies it (classify_look) with the margin the estimate's uncertainty allows,

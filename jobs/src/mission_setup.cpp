@@ -116,11 +116,15 @@ planning::InitialViewConfig stage1_view_config(const MissionRequest& request) {
   cfg.scanner.max_range = std::min(request.scan.max_range, request.config.stage1.planner_range_m);
   cfg.scanner.min_range = request.scan.min_range;
   cfg.robot_radius = hw::SimConfig{}.drive_clearance();
-  if (request.method == "seed") {  // as written: the uniform samples' greedy cover
-    cfg.targeted_rounds = 0;
-    cfg.improve = false;
-  }
+  if (request.method == "seed") seed_method_views(cfg, request);
   return cfg;
+}
+
+void seed_method_views(planning::InitialViewConfig& cfg, const MissionRequest& request) {
+  // As written: the uniform samples' greedy cover, with the baseline's own range.
+  cfg.targeted_rounds = 0;
+  cfg.improve = false;
+  cfg.scanner.max_range = std::min(request.scan.max_range, request.config.stage1.seed_planner_range_m);
 }
 
 namespace {

@@ -286,6 +286,11 @@ bool drive_to(Context& ctx, const Point2& target, ViewRecord& view, std::string&
       back_off(ctx, r, follow, view);
       continue;
     }
+    if (seen.outline.empty()) {  // what blocked lies within the robot's own clearance
+      ctx.state.count_fault("blocked_unplaced");
+      back_off(ctx, r, follow, view);
+      continue;
+    }
     if (ctx.state.obstacles.size() >= static_cast<std::size_t>(c.max_obstacles)) {
       why = "blocked by " + r.obstacle + ", and " + std::to_string(c.max_obstacles) +
             " obstacles are on the map already (no more are added)";

@@ -102,5 +102,37 @@ TEST(ClassifyLook, NothingSeenOffTheMapInTheOpenIsAFallbackSquare) {
   EXPECT_EQ(seen.note, "look failed (scanner timeout)");
 }
 
+// The quad, seed 3, planner range 60 m: the robot was put down beside something the map
+// does not show; its first look's footprint held the robot, and no path started again.
+TEST(ClassifyLook, TheFootprintNeverHoldsTheRobot) {
+  const planning::Roadmap roadmap = wall_site();
+  std::vector<Point2> around;  // a crown at body height all round the robot at (0, 10)
+  for (int k = 0; k < 72; ++k) {
+    const double a = 2 * M_PI * k / 72;
+    around.emplace_back(0.8 * std::cos(a), 10 + 0.8 * std::sin(a));
+  }
+  const Point2 robot(0, 10), touched(0.8, 10);
+  const auto seen = mission::classify_look(roadmap, kDefaults, 0.75, around, touched, Point2(1, 0),
+                                           mission::kOnWall, {}, &robot, 0.6);
+  ASSERT_FALSE(seen.outline.empty());
+  EXPECT_FALSE(contains(seen.outline, robot));
+  for (const Point2& p : seen.outline) EXPECT_GE(p.x(), 0.6 - 1e-9) << p.transpose();
+  // The fallback square beyond a stop is cut the same way.
+  const auto square = mission::classify_look(roadmap, kDefaults, 0.75, {}, Point2(0.95, 10), Point2(1, 0),
+                                             mission::kOnWall, {}, &robot, 0.6);
+  ASSERT_FALSE(square.outline.empty());
+  EXPECT_FALSE(contains(square.outline, robot));
+  EXPECT_TRUE(contains(square.outline, Point2(2, 10)));
+}
+
+TEST(ClipConvex, KeepsThePartOnTheNormalsSide) {
+  const Ring2 square = {{0, 0}, {2, 0}, {2, 2}, {0, 2}};
+  const Ring2 half = mission::clip_convex(square, Point2(1, 0), Point2(1, 0));
+  ASSERT_EQ(half.size(), 4u);
+  for (const Point2& p : half) EXPECT_GE(p.x(), 1 - 1e-12);
+  EXPECT_TRUE(mission::clip_convex(square, Point2(3, 0), Point2(1, 0)).empty());
+  EXPECT_EQ(mission::clip_convex(square, Point2(-1, 0), Point2(1, 0)).size(), 4u);
+}
+
 }  // namespace
 }  // namespace vantage::jobs

@@ -154,6 +154,25 @@ TEST(Mission, ScannerFailuresAreRetriedThenTheViewIsSkipped) {
     }
 }
 
+// A scanner that never returns: no view is scanned, and the mission still ends with its
+// summary and report, saying so, instead of failing on an empty cloud (seen when every
+// view of a mission was skipped).
+TEST(Mission, AMissionThatTakesNoScanStillDeliversItsSummaryAndReport) {
+  TempDir dir;
+  Engine engine({.threads = 2});
+  MissionRequest req = small_request(dir.file("out"));
+  req.inject = "scanner-fail=1";
+  const MissionResult r = run_mission(engine, req);
+  ASSERT_TRUE(r.finished);
+  const json s = json::parse(r.summary_json);
+  for (const auto& v : s.at("views")) EXPECT_NE(v.at("status"), "scanned");
+  EXPECT_NE(s.at("stop_reason").get<std::string>().find("not scanned"), std::string::npos) << s.at("stop_reason");
+  EXPECT_TRUE(s.at("outputs").at("points").is_null());
+  EXPECT_FALSE(fs::exists(dir.file("out/cloud.ply")));
+  EXPECT_TRUE(fs::exists(dir.file("out/report.html")));
+  EXPECT_EQ(s.at("coverage").at("surface").get<double>(), 0.0);
+}
+
 TEST(Mission, ABlockedPathIsReplannedAroundTheObstacle) {
   TempDir dir;
   Engine engine({.threads = 2});

@@ -18,6 +18,9 @@ struct MissionConfig {
   /// Stage 1 (seed section 4.1): the initial views from the 2-D map.
   struct Stage1 {
     double planner_range_m = 40;  ///< views are planned for what lies this near
+    /// The seed's method (`--method seed`, the baseline of `--compare-baseline`) plans
+    /// with its own range, so that Vantage's does not move the baseline.
+    double seed_planner_range_m = 40;
   } stage1;
 
   /// Stage 2 (seed section 5): next-best views from the voxel model.
