@@ -172,6 +172,35 @@ void plan_stage1(Context& ctx) {
   ctx.state.add_time("plan", std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
 }
 
+/// Where a person puts the robot down for a tour that starts at `first`: there, or the
+/// nearest spot (rings of 0.25 m out to 5 m) with nothing of the scene within its radius
+/// and stopping distance at body height. The map does not show the parked vehicles: a
+/// robot put down against one (the quad, seed 3, planner range 60 m) could not turn
+/// without being stopped, and every view was skipped. Scene truth, as the person sees it.
+Point2 put_down_at(const hw::Scene& scene, const hw::SimConfig& sim, const Point2& first) {
+  const double reach = sim.robot_radius + sim.safety;
+  auto clear = [&](const Point2& p) {
+    const double g = scene.ground_height(p.x(), p.y());
+    for (double h : {sim.clearance + 0.05, 0.5 * sim.body_height, sim.body_height})
+      for (int k = 0; k < 36; ++k) {
+        hw::Ray r;
+        r.origin = Eigen::Vector3f(p.x(), p.y(), g + h);
+        r.direction = Eigen::Vector3f(std::cos(k * M_PI / 18), std::sin(k * M_PI / 18), 0);
+        r.tfar = static_cast<float>(reach);
+        const hw::Hit hit = scene.intersect(r);
+        if (hit.hit() && scene.mesh().objects[hit.object].kind != "ground") return false;
+      }
+    return true;
+  };
+  if (clear(first)) return first;
+  for (double r = 0.25; r <= 5.0; r += 0.25)
+    for (int k = 0; k < 24; ++k) {
+      const Point2 q = first + r * Point2(std::cos(k * M_PI / 12), std::sin(k * M_PI / 12));
+      if (clear(q)) return q;
+    }
+  return first;
+}
+
 void build_world(Context& ctx) {
   hw::SceneDescription scene = ctx.site.scene;
   int n = 0;
@@ -192,7 +221,7 @@ void build_world(Context& ctx) {
   sim.camera.width = references.image_width;
   sim.camera.height = references.image_height;
   sim.camera.time_of_day = kMissionTimeOfDay;
-  const Point2 start = ctx.state.tour.front();
+  const Point2 start = put_down_at(*ctx.scene, sim, ctx.state.tour.front());
   ctx.sim = std::make_unique<hw::Simulator>(ctx.scene, sim, start.x(), start.y(), 0.0);
   ctx.localizer = std::make_unique<Localizer>(*ctx.sim, localization::PlanarPose{start.x(), start.y(), 0},
                                               0.5, 3 * M_PI / 180);

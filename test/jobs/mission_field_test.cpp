@@ -97,12 +97,17 @@ TEST(MissionField, ASecondWriterOfAMissionsStoreFailsAtOnceAndReadersSeeWholeSca
   const std::string holder = "store in use by another writer (process " + std::to_string(mission.pid()) + ")";
   int tries = 0;
   bool imported = false;  // by an import that came after the mission had ended
-  for (; mission.running() && tries < 6; ++tries) {
+  bool done = false;      // the mission's work was over when a writer ran
+  for (; mission.running() && !done && tries < 6; ++tries) {
     for (const std::string& writer :
          {"store import " + store + " " + cloud, mission_args(out) + " --resume"}) {
       const auto t0 = std::chrono::steady_clock::now();
       const auto r = test::run_vantage(writer);
-      if (!mission.running()) {
+      // The mission lets go of its store when its work is done (summary.json written),
+      // a moment before its process exits: a writer may get in in that moment, on a
+      // loaded machine.
+      done = !mission.running() || (r.exit_code == 0 && std::filesystem::exists(out + "/summary.json"));
+      if (done) {
         imported = imported || (r.exit_code == 0 && writer.rfind("store import", 0) == 0);
         break;
       }
