@@ -5,6 +5,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <random>
 #include <set>
 
@@ -280,13 +281,17 @@ TEST(MissionCli, KilledAtRandomPointsResumesToTheSameViewsWithNoScanLostOrTakenT
     const double after = round < 8 ? std::max(0.3, share(rng) * wall) : 600.0;
     char cmd[64];
     std::snprintf(cmd, sizeof cmd, "timeout -s KILL %.2f ", after);
-    const int status = std::system((std::string(cmd) + "'" + VANTAGE_CLI_PATH + "' " + args + " >/dev/null 2>&1").c_str());
+    const std::string err = dir.file("round.err");
+    const int status =
+        std::system((std::string(cmd) + "'" + VANTAGE_CLI_PATH + "' " + args + " >/dev/null 2>'" + err + "'").c_str());
     const int code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
     if (code == 137) {
       ++kills;
       continue;
     }
-    ASSERT_EQ(code, 0) << "round " << round << ": " << args;
+    std::ifstream in(err);
+    const std::string said((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    ASSERT_EQ(code, 0) << "round " << round << ": " << args << "\n" << said.substr(said.size() > 2000 ? said.size() - 2000 : 0);
     finished = true;
   }
   ASSERT_TRUE(finished);
