@@ -5,8 +5,15 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
+
+#include <chrono>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
+#include <thread>
 #include <set>
 #include <string>
 #include <vector>
@@ -62,6 +69,22 @@ inline void expect_one_scan_per_scanned_view(const std::string& store_path, cons
   int scanned = 0;
   for (const auto& v : summary.at("views")) scanned += v.at("status") == "scanned";
   EXPECT_EQ(static_cast<int>(store.scans().size()), scanned);
+}
+
+/// Waits (at most 10 s) until nobody holds the store's writer lock (`STORE.lock`): a
+/// writer killed with SIGKILL lets go of it with its process, and on a loaded machine the
+/// next resume once found it still held. Returns whether it is free.
+inline bool store_lock_released(const std::string& store_path) {
+  const std::string lock_path = store_path + ".lock";
+  for (int i = 0; i < 100; ++i) {
+    if (!std::filesystem::exists(lock_path)) return true;
+    const int fd = ::open(lock_path.c_str(), O_RDWR | O_CLOEXEC);
+    const bool free = fd >= 0 && ::flock(fd, LOCK_EX | LOCK_NB) == 0;
+    if (fd >= 0) ::close(fd);  // releases the probe's own lock
+    if (free) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+  return false;
 }
 
 }  // namespace vantage::jobs::test_fixtures

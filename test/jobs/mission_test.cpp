@@ -3,11 +3,13 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <random>
 #include <set>
+#include <thread>
 
 #include <sys/wait.h>
 
@@ -287,6 +289,8 @@ TEST(MissionCli, KilledAtRandomPointsResumesToTheSameViewsWithNoScanLostOrTakenT
     const int code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
     if (code == 137) {
       ++kills;
+      ASSERT_TRUE(test_fixtures::store_lock_released(dir.file("killed/site.vantage")))
+          << "round " << round << ": the killed mission's store lock was not released in 10 s";
       continue;
     }
     std::ifstream in(err);

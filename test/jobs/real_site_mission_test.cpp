@@ -119,6 +119,8 @@ TEST(RealSiteMission, KilledAtRandomPointsResumesToTheSameViews) {
     const int code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
     if (code == 137) {
       ++kills;
+      ASSERT_TRUE(test_fixtures::store_lock_released(dir.file("killed/site.vantage")))
+          << "round " << round << ": the killed mission's store lock was not released in 10 s";
       continue;
     }
     ASSERT_EQ(code, 0) << "round " << round << ": " << args;
