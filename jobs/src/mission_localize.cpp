@@ -43,7 +43,7 @@ void Localizer::read_absolute_sensors() {
   ground_fix_.reset();
   if (fix) {
     filter_->update_gps({fix->x, fix->y, fix->sigma, fix->time});
-    ground_fix_ = {fix->z - robot_.gps().antenna_height(), 2 * fix->sigma};
+    ground_fix_ = fix->z - robot_.gps().antenna_height();
   }
   const hw::CompassReading c = robot_.compass().read();
   filter_->update_compass({c.heading, c.sigma, c.time});
@@ -63,7 +63,7 @@ loc::ScanPoseEstimate Localizer::scan_pose() const {
   // 1 mrad.
   return loc::scan_pose(filter_->estimate(),
                         {.mount_height = robot_.scanner().mount_height(),
-                         .ground_z = ground_fix_ ? ground_fix_->first : 0.0, .z_sigma = 0.3,
+                         .ground_z = ground_fix_.value_or(0.0), .z_sigma = 0.3,
                          .roll_sigma = 1e-3, .pitch_sigma = 1e-3});
 }
 
@@ -127,7 +127,7 @@ FilterState Localizer::save() const {
   f.extra = {{"snapshot", loc::snapshot_to_numbers(snap)},
              {"last_absolute", last_absolute_},
              {"marks", marks_}};
-  if (ground_fix_) f.extra["ground_fix"] = {ground_fix_->first, ground_fix_->second};
+  if (ground_fix_) f.extra["ground_z"] = *ground_fix_;
   return f;
 }
 
@@ -140,10 +140,7 @@ void Localizer::load(const FilterState& f) {
   filter_->restore(loc::snapshot_from_numbers(snapshot));
   last_absolute_ = extra["last_absolute"].number();
   ground_fix_.reset();
-  if (extra.has("ground_fix")) {
-    const CheckpointValue g = extra["ground_fix"];
-    ground_fix_ = {g[std::size_t{0}].number(), g[std::size_t{1}].number()};  // [z, sigma]
-  }
+  if (extra.has("ground_z")) ground_fix_ = extra["ground_z"].number();
   const CheckpointValue marks = extra["marks"];
   marks.require_object();
   marks_ = nlohmann::json::object();

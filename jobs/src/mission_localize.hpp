@@ -4,7 +4,6 @@
 // pose with its covariance, and registration results entering as pose measurements.
 #include <memory>
 #include <optional>
-#include <utility>
 
 #include "mission_state.hpp"
 #include "vantage/hw/robot.hpp"
@@ -52,8 +51,8 @@ class Localizer {
   std::unique_ptr<localization::PoseFilter> filter_;
   double last_absolute_ = -1e9;  ///< robot time of the last GPS/compass read
   /// The ground's height under the robot from the last GPS fix (its z less the
-  /// antenna's height) and the fix's vertical sigma; none when that read had no fix.
-  std::optional<std::pair<double, double>> ground_fix_;
+  /// antenna's height); none when that read had no fix.
+  std::optional<double> ground_fix_;
   nlohmann::json marks_ = nlohmann::json::object();  ///< scan id -> odometry at the scan
 };
 

@@ -179,6 +179,11 @@ SensedObstacle classify_look(const planning::Roadmap& roadmap, const MissionConf
   return out;
 }
 
+Point2 touched_point(const Context& ctx, const hw::FollowResult& blocked) {
+  const auto est = ctx.localizer->estimate();
+  return blocked.obstacle_at + (Point2(est.x, est.y) - blocked.stopped_at);
+}
+
 SensedObstacle sense_obstacle(Context& ctx, const hw::FollowResult& blocked, bool again) {
   const hw::SimConfig& cfg = ctx.sim->config();
   const MissionConfig::Obstacles& c = ctx.request.config.obstacles;
@@ -189,9 +194,8 @@ SensedObstacle sense_obstacle(Context& ctx, const hw::FollowResult& blocked, boo
   } catch (const hw::DeviceError& e) {
     note = std::string("look failed (") + e.what() + ")";
   }
-  // The point that blocked is where the robot believes it was, plus what it measured.
   const auto est = ctx.localizer->estimate();
-  const Point2 touched = blocked.obstacle_at + (Point2(est.x, est.y) - blocked.stopped_at);
+  const Point2 touched = touched_point(ctx, blocked);
   const double margin = again ? std::min(kOnWall, c.map_margin_m) : map_margin(c, est.covariance.topLeftCorner<2, 2>());
   const Point2 robot(est.x, est.y);
   return classify_look(*ctx.roadmap, c, cfg.safety + 0.25,  // a path at the robot's radius from it stops short of nothing

@@ -66,6 +66,10 @@ SensedObstacle classify_look(const planning::Roadmap& roadmap, const MissionConf
 /// into the part kept) where (p - at) . n >= 0.
 Ring2 clip_convex(const Ring2& ring, const Point2& at, const Point2& n);
 
+/// The point that blocked the robot, in the world frame of the estimate: where it
+/// believes it stopped plus what it measured.
+Point2 touched_point(const Context& ctx, const hw::FollowResult& blocked);
+
 /// Looks at what blocked the robot (a coarse sweep of its scanner, from where it stands)
 /// and classifies it (classify_look) with the margin the estimate's uncertainty allows,
 /// or kOnWall when `again` (the robot was stopped at this point before, and matching the

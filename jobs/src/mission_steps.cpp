@@ -272,8 +272,7 @@ bool drive_to(Context& ctx, const Point2& target, ViewRecord& view, std::string&
     // Stopped again where matching the map explained the last stop: that match moved
     // nothing that mattered, so what stands there is news even this near a wall (a
     // portico's column half a metre in front of it, the quad seed 2).
-    const auto now = ctx.localizer->estimate();
-    const Point2 touched = r.obstacle_at + (Point2(now.x, now.y) - r.stopped_at);
+    const Point2 touched = touched_point(ctx, r);
     const bool again = std::any_of(map_stops.begin(), map_stops.end(), [&](const Point2& p) {
       return (p - touched).norm() <= 2 * c.link_distance_m;
     });

@@ -66,6 +66,23 @@ std::vector<double> split_params(const BoundaryEdge& e, const std::vector<Bounda
   return ts;
 }
 
+/// split_params of every edge against the others near it (an R-tree over the edges).
+std::vector<std::vector<double>> split_points(const std::vector<BoundaryEdge>& edges) {
+  std::vector<Value> boxes;
+  boxes.reserve(edges.size());
+  for (std::uint32_t i = 0; i < edges.size(); ++i) boxes.emplace_back(box_of(edges[i].a, edges[i].b), i);
+  const Tree tree(boxes.begin(), boxes.end());
+  std::vector<std::vector<double>> out(edges.size());
+  std::vector<std::uint32_t> near;
+  for (std::uint32_t i = 0; i < edges.size(); ++i) {
+    near.clear();
+    tree.query(bgi::intersects(boxes[i].first),
+               boost::make_function_output_iterator([&](const Value& v) { near.push_back(v.second); }));
+    out[i] = split_params(edges[i], edges, near, i);
+  }
+  return out;
+}
+
 /// Metres: two boundary edges closer than this along their common line are one wall.
 constexpr double kCoincident = 1e-3;
 
@@ -135,9 +152,7 @@ std::vector<BoundaryEdge> without_buried_pieces(const std::vector<BoundaryEdge>&
   std::vector<Value> boxes;
   for (std::uint32_t i = 0; i < solids.size(); ++i) boxes.emplace_back(ring_box(solids[i].polygon->outer), i);
   const Tree solid_tree(boxes.begin(), boxes.end());
-  boxes.clear();
-  for (std::uint32_t i = 0; i < edges.size(); ++i) boxes.emplace_back(box_of(edges[i].a, edges[i].b), i);
-  const Tree edge_tree(boxes.begin(), boxes.end());
+  const std::vector<std::vector<double>> splits = split_points(edges);
   auto buried = [&](const BoundaryEdge& e, const Point2& on) {
     const Point2 probe = on + kCoincident * e.normal;
     bool in = false;
@@ -150,13 +165,9 @@ std::vector<BoundaryEdge> without_buried_pieces(const std::vector<BoundaryEdge>&
   };
   std::vector<BoundaryEdge> out;
   out.reserve(edges.size());
-  std::vector<std::uint32_t> near;
   for (std::uint32_t i = 0; i < edges.size(); ++i) {
     const BoundaryEdge& e = edges[i];
-    near.clear();
-    edge_tree.query(bgi::intersects(boxes[i].first),
-                    boost::make_function_output_iterator([&](const Value& v) { near.push_back(v.second); }));
-    std::vector<double> ts = split_params(e, edges, near, i);
+    std::vector<double> ts = splits[i];
     ts.push_back(1);
     double prev = 0, kept_from = -1;  // kept_from >= 0: a run of kept pieces from there
     auto close_run = [&](double to) {
@@ -300,21 +311,12 @@ PlanningScene::PlanningScene(const SiteMap& map, double robot_radius, double sit
   edges_ = without_buried_pieces(without_coincident_copies(std::move(edges_)), solids);
   for (const BoundaryEdge& e : edges_) boundary_length_ += e.length;
 
-  // Split edges where others cross or touch them (R-tree over the edges).
-  std::vector<Value> edge_boxes;
-  edge_boxes.reserve(edges_.size());
-  for (std::uint32_t i = 0; i < edges_.size(); ++i)
-    edge_boxes.emplace_back(box_of(edges_[i].a, edges_[i].b), i);
-  const Tree edge_tree(edge_boxes.begin(), edge_boxes.end());
-  std::vector<std::uint32_t> near;
+  // Split edges where others cross or touch them.
+  const std::vector<std::vector<double>> splits = split_points(edges_);
   for (std::uint32_t i = 0; i < edges_.size(); ++i) {
     const BoundaryEdge& e = edges_[i];
-    near.clear();
-    edge_tree.query(
-        bgi::intersects(box_of(e.a, e.b)),
-        boost::make_function_output_iterator([&](const Value& v) { near.push_back(v.second); }));
     double prev = 0;
-    for (double t : split_params(e, edges_, near, i)) {
+    for (double t : splits[i]) {
       if ((t - prev) * e.length > 1e-9)
         segments_.push_back(
             {e.a + prev * (e.b - e.a), e.a + t * (e.b - e.a), i, prev * e.length, t * e.length});
