@@ -177,7 +177,8 @@ struct ModelBuilder::Impl {
         if (f >= 0 && static_cast<std::size_t>(f) < ctx.map.features.size()) {
           const MapFeature& feature = ctx.map.features[static_cast<std::size_t>(f)];
           if (feature.id.rfind("found", 0) == 0) continue;  // put down on the way: not facade
-          if (feature.height && z > *feature.height + vs) continue;
+          const std::optional<double> h = planning::mapped_height_at(feature, p);
+          if (h && z > *h + vs) continue;
         }
         const Point2 ab = s.b - s.a;
         const double t = std::clamp((p - s.a).dot(ab) / std::max(ab.squaredNorm(), 1e-12), 0.0, 1.0);
@@ -231,6 +232,7 @@ struct ModelBuilder::Impl {
     int layer = 0;
     const mapping::DenseVolume volume = decision_volume(layer);
     const planning::NbvConfig cfg = nbv_config(scanner.head<2>(), 0);
+    const double cos_grazing = std::cos(cfg.max_grazing);
     for (const mapping::Index3& t : mapping::frontier(volume)) {
       const Eigen::Vector3d c = (t.cast<double>().array() + 0.5).matrix() * volume.voxel_size;
       const double d = (c - scanner).norm();
@@ -238,7 +240,13 @@ struct ModelBuilder::Impl {
       // Out of the scanner's vertical field of view it was not in sight at all.
       const double elevation = std::atan2(c.z() - scanner.z(), (c - scanner).head<2>().norm());
       if (elevation < ctx.request.scan.v_min || elevation > ctx.request.scan.v_max) continue;
-      if (clear_line(volume, t, scanner)) given_up.set(t, mapping::VoxelState::occupied);
+      // Seen too flat, a surface returns nothing from here but may from elsewhere.
+      const Eigen::Vector3d n = planning::target_normal(volume, t);
+      if (!n.isZero() && n.dot(scanner - c) < cos_grazing * d) continue;
+      // The line of sight leaves through the open face the tally would use.
+      const int face = planning::open_face_towards(planning::open_faces(volume, t), scanner - c);
+      if (face < 0) continue;
+      if (clear_line(volume, t + planning::face_offset(face), scanner)) given_up.set(t, mapping::VoxelState::occupied);
     }
   }
 

@@ -9,6 +9,22 @@ namespace vantage::planning {
 
 using mapping::VoxelState;
 
+std::optional<double> mapped_height_at(const MapFeature& f, const Point2& p) {
+  if (f.parts.empty()) return f.height;
+  std::optional<double> tallest, lowest;
+  bool inside = false, unknown = false;
+  for (const FootprintPart& part : f.parts) {
+    unknown = unknown || !part.height;
+    if (part.height) lowest = std::min(lowest.value_or(*part.height), *part.height);
+    if (!in_polygon(part.polygon, p)) continue;
+    if (!part.height) return std::nullopt;
+    inside = true;
+    tallest = std::max(tallest.value_or(*part.height), *part.height);
+  }
+  if (inside) return tallest;
+  return unknown ? std::nullopt : lowest;  // a part of unknown height may be the lowest
+}
+
 void assume_open_air(DenseVolume& volume, const SiteMap& map) {
   const double vs = volume.voxel_size;
   const Index3& o = volume.origin;
@@ -23,14 +39,16 @@ void assume_open_air(DenseVolume& volume, const SiteMap& map) {
       lo = lo.cwiseMin(p);
       hi = hi.cwiseMax(p);
     }
-    const int top = f.height ? static_cast<int>(std::ceil(*f.height / vs)) + 1 : nz + o.z();
     for (int y = std::max(0, static_cast<int>(std::floor(lo.y() / vs)) - o.y());
          y <= std::min(ny - 1, static_cast<int>(std::floor(hi.y() / vs)) - o.y()); ++y)
       for (int x = std::max(0, static_cast<int>(std::floor(lo.x() / vs)) - o.x());
            x <= std::min(nx - 1, static_cast<int>(std::floor(hi.x() / vs)) - o.x()); ++x) {
         const Point2 c((x + o.x() + 0.5) * vs, (y + o.y() + 0.5) * vs);
         int& s = solid_to[static_cast<std::size_t>(y) * nx + x];
-        if (top - o.z() > s && in_polygon(f.polygon, c)) s = top - o.z();
+        if (!in_polygon(f.polygon, c)) continue;
+        const std::optional<double> h = mapped_height_at(f, c);
+        const int top = h ? static_cast<int>(std::ceil(*h / vs)) + 1 : nz + o.z();
+        s = std::max(s, top - o.z());
       }
   }
   // The layer that holds z = 0 is the ground where unseen outside the footprints: not

@@ -56,23 +56,6 @@ struct PairRule {
   }
 };
 
-// Surface normal at a target (seed section 5, grazing-angle constraint): the direction
-// from its unseen towards its seen-empty 26-neighbours; zero when there is none.
-Eigen::Vector3d target_normal(const DenseVolume& v, const Index3& t) {
-  Eigen::Vector3d n = Eigen::Vector3d::Zero();
-  for (int dz = -1; dz <= 1; ++dz)
-    for (int dy = -1; dy <= 1; ++dy)
-      for (int dx = -1; dx <= 1; ++dx) {
-        const Index3 o(dx, dy, dz);
-        if (o.isZero() || !v.contains(t + o)) continue;
-        const VoxelState s = v.at(t + o);
-        if (s == VoxelState::empty) n += o.cast<double>().normalized();
-        if (s == VoxelState::unseen) n -= o.cast<double>().normalized();
-      }
-  const double len = n.norm();
-  return len > 1e-9 ? Eigen::Vector3d(n / len) : Eigen::Vector3d::Zero();
-}
-
 // Bits (dx+1) + 3(dy+1) + 9(dz+1) of the 26-neighbours that are not seen-empty.
 std::uint32_t blocked_neighbours(const DenseVolume& v, const Index3& c) {
   std::uint32_t m = 0;
@@ -147,6 +130,49 @@ void check_inputs(const DenseVolume& v, const std::vector<Index3>& targets, cons
 
 }  // namespace
 
+Eigen::Vector3d target_normal(const DenseVolume& v, const Index3& t) {
+  Eigen::Vector3d n = Eigen::Vector3d::Zero();
+  for (int dz = -1; dz <= 1; ++dz)
+    for (int dy = -1; dy <= 1; ++dy)
+      for (int dx = -1; dx <= 1; ++dx) {
+        const Index3 o(dx, dy, dz);
+        if (o.isZero() || !v.contains(t + o)) continue;
+        const VoxelState s = v.at(t + o);
+        if (s == VoxelState::empty) n += o.cast<double>().normalized();
+        if (s == VoxelState::unseen) n -= o.cast<double>().normalized();
+      }
+  const double len = n.norm();
+  return len > 1e-9 ? Eigen::Vector3d(n / len) : Eigen::Vector3d::Zero();
+}
+
+std::uint8_t open_faces(const DenseVolume& v, const Index3& t) {
+  std::uint8_t m = 0;
+  for (int k = 0; k < 6; ++k) {
+    const Index3 n = t + face_offset(k);
+    if (v.contains(n) && v.at(n) == VoxelState::empty) m |= static_cast<std::uint8_t>(1u << k);
+  }
+  return m;
+}
+
+Index3 face_offset(int face) {
+  Index3 o = Index3::Zero();
+  o[face / 2] = face % 2 ? 1 : -1;
+  return o;
+}
+
+int open_face_towards(std::uint8_t faces, const Eigen::Vector3d& d) {
+  int best = -1;
+  double out = 0;
+  for (int k = 0; k < 6; ++k) {
+    const double c = k % 2 ? d[k / 2] : -d[k / 2];
+    if ((faces >> k & 1u) && c > out) {
+      best = k;
+      out = c;
+    }
+  }
+  return best;
+}
+
 int candidate_layer(const DenseVolume& volume, const NbvConfig& config) {
   return static_cast<int>(std::floor(config.scanner_height / volume.voxel_size));
 }
@@ -183,11 +209,15 @@ Tally tally_brute_force(const DenseVolume& v, const std::vector<Index3>& targets
     const std::int64_t tw = weights.empty() ? 1000 : weights[ti];
     if (tw == 0) continue;  // counts nothing
     const Eigen::Vector3d n = rule.grazing ? target_normal(v, t) : Eigen::Vector3d::Zero();
+    const std::uint8_t faces = open_faces(v, t);
     for (std::size_t c = 0; c < cands.size(); ++c) {
-      const bool clear = detail::segment_clear<false>(v.states.data(), st.s, t, cands[c],
-                                                      static_cast<std::ptrdiff_t>(v.offset(t)),
-                                                      static_cast<std::ptrdiff_t>(v.offset(cands[c])));
       const Index3 d = cands[c] - t;
+      const int face = open_face_towards(faces, d.cast<double>());
+      if (face < 0) continue;
+      const Index3 a = t + face_offset(face);
+      const bool clear = detail::segment_clear<false>(v.states.data(), st.s, a, cands[c],
+                                                      static_cast<std::ptrdiff_t>(v.offset(a)),
+                                                      static_cast<std::ptrdiff_t>(v.offset(cands[c])));
       const std::int64_t q = d.cast<std::int64_t>().squaredNorm();
       if (!clear || !rule.in_range(q) || !rule.in_fov(d)) continue;
       const std::int64_t w = rule.weight_of(n, d, q);
@@ -233,17 +263,6 @@ Tally tally_fast(const DenseVolume& v, const std::vector<Index3>& targets, const
   for (std::size_t c = 0; c < nc; ++c) cblocked.emplace_back(blocked_neighbours(v, cands[c]));
   const double r2 = config.max_range * config.max_range / rule.vs2;
   const int reach = static_cast<int>(std::floor(std::sqrt(r2))) + 1;
-  const bool walled_skip = rule.min2 > 3 * rule.vs2;
-  // Dominant-offset codes a ray from a target can take towards the layer: z component
-  // -1 or 0 (layer below), 0 (same layer), +1 or 0 (above); never the zero offset.
-  std::uint32_t reachable[3] = {0, 0, 0};
-  for (int f = 0; f < 27; ++f) {
-    if (f == 13) continue;
-    const int fz = f / 9 - 1;
-    if (fz <= 0) reachable[0] |= 1u << f;
-    if (fz == 0) reachable[1] |= 1u << f;
-    if (fz >= 0) reachable[2] |= 1u << f;
-  }
   const std::vector<std::uint8_t> room = detail::empty_room(v, layer);
   struct Local {
     std::vector<std::int64_t> count, weighted;
@@ -262,14 +281,14 @@ Tally tally_fast(const DenseVolume& v, const std::vector<Index3>& targets, const
       if (tw == 0) continue;  // counts nothing
       const int dz = layer - t.z();
       if (static_cast<double>(dz) * dz > r2) continue;  // range pruning: no candidate reachable
-      const DirBlocked tblocked(blocked_neighbours(v, t));
-      // With one-step rays out of range, a target none of whose first steps towards the
-      // layer (dominant offsets with z towards it, or 0) is free sees no candidate (the
-      // walled-in target is the extreme case).
-      const std::uint32_t towards = reachable[dz < 0 ? 0 : dz > 0 ? 2 : 1];
-      if (walled_skip && (tblocked.all & towards) == towards) continue;
+      // Rays leave through an open face (open_face_towards): its empty neighbour's
+      // blocked neighbours, tabled once per face. A target with none sees no candidate.
+      const std::uint8_t faces = open_faces(v, t);
+      if (faces == 0) continue;
+      DirBlocked fblocked[6] = {DirBlocked(0), DirBlocked(0), DirBlocked(0), DirBlocked(0), DirBlocked(0), DirBlocked(0)};
+      for (int k = 0; k < 6; ++k)
+        if (faces >> k & 1u) fblocked[k] = DirBlocked(blocked_neighbours(v, t + face_offset(k)));
       const Eigen::Vector3d n = rule.grazing ? target_normal(v, t) : Eigen::Vector3d::Zero();
-      const std::ptrdiff_t ot = static_cast<std::ptrdiff_t>(v.offset(t));
       const Index3 lt = t - v.origin;
       for (int dy = std::max(-reach, -lt.y()); dy <= std::min(reach, ny - 1 - lt.y()); ++dy) {
         const double rem = r2 - static_cast<double>(dz) * dz - static_cast<double>(dy) * dy;
@@ -283,13 +302,18 @@ Tally tally_fast(const DenseVolume& v, const std::vector<Index3>& targets, const
           const Index3 d(it->first - lt.x(), dy, dz);
           const std::int64_t q = d.cast<std::int64_t>().squaredNorm();
           if (!rule.in_range(q) || !rule.in_fov(d)) continue;
+          const int face = open_face_towards(faces, d.cast<double>());
+          if (face < 0) continue;
+          const Index3 fo = face_offset(face);
           int m = 0;
-          const int f = dominant_code(d, m);
-          if (tblocked.blocked(f, m) || cblocked[static_cast<std::size_t>(c)].blocked(26 - f, m)) continue;
+          const int f = dominant_code(d - fo, m);
+          if (fblocked[face].blocked(f, m) || cblocked[static_cast<std::size_t>(c)].blocked(26 - f, m)) continue;
           const std::int64_t w = rule.weight_of(n, d, q);
           if (w < 0) continue;
           const Index3& b = cands[static_cast<std::size_t>(c)];
-          if (!detail::segment_clear_skip(v.states.data(), room.data(), st.s, t, b, ot,
+          const Index3 a = t + fo;
+          if (!detail::segment_clear_skip(v.states.data(), room.data(), st.s, a, b,
+                                          static_cast<std::ptrdiff_t>(v.offset(a)),
                                           static_cast<std::ptrdiff_t>(v.offset(b))))
             continue;
           ++l.count[static_cast<std::size_t>(c)];

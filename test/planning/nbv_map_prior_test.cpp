@@ -49,6 +49,46 @@ TEST(NbvMapPrior, AirIsEmptyGroundIsGroundAndFootprintsStayUnseenToTheirHeight) 
   }
 }
 
+TEST(NbvMapPrior, ADissolvedBlockStandsToEachPartsOwnHeight) {
+  // Terraced houses dissolved into one block (dissolve_footprints): a 12 m house at
+  // x 0..4, a 6 m one at x 4..10, a 1 m gap closed at x 10..11, a 9 m one at x 11..14.
+  // The block's height is the tallest, but over the 6 m house there is air: taking the
+  // block as 12 m everywhere made walls above that roof that no scan can see.
+  MapFeature block = box("block", 0, 0, 14, 4, 12.0);
+  const std::pair<double, double> spans[] = {{0, 4}, {4, 10}, {11, 14}};
+  const double heights[] = {12, 6, 9};
+  for (int k = 0; k < 3; ++k) {
+    FootprintPart part;
+    part.polygon = box("", spans[k].first, 0, spans[k].second, 4, std::nullopt).polygon;
+    part.height = heights[k];
+    block.parts.push_back(part);
+  }
+  EXPECT_EQ(mapped_height_at(block, {2, 2}), 12.0);
+  EXPECT_EQ(mapped_height_at(block, {7, 2}), 6.0);
+  EXPECT_EQ(mapped_height_at(block, {10.5, 2}), 6.0);  // between parts: the lowest
+  EXPECT_EQ(mapped_height_at(block, {12, 2}), 9.0);
+  block.parts[2].height.reset();
+  EXPECT_EQ(mapped_height_at(block, {12, 2}), std::nullopt);
+  EXPECT_EQ(mapped_height_at(block, {10.5, 2}), std::nullopt);  // that part may be the lowest
+  EXPECT_EQ(mapped_height_at(block, {7, 2}), 6.0);
+  block.parts[2].height = 9.0;
+
+  DenseVolume v;
+  v.voxel_size = 1.0;
+  v.origin = Index3(-2, -2, -1);
+  v.dims = Index3(18, 8, 16);
+  v.states.assign(static_cast<std::size_t>(v.dims.prod()), VoxelState::unseen);
+  SiteMap map;
+  map.features.push_back(block);
+  assume_open_air(v, map);
+  EXPECT_EQ(v.at({2, 2, 12}), VoxelState::unseen);  // the tall house to 12 m (+ a voxel)
+  EXPECT_EQ(v.at({2, 2, 13}), VoxelState::empty);
+  EXPECT_EQ(v.at({7, 2, 6}), VoxelState::unseen);
+  EXPECT_EQ(v.at({7, 2, 7}), VoxelState::empty);    // over the low roof: air
+  EXPECT_EQ(v.at({12, 2, 9}), VoxelState::unseen);
+  EXPECT_EQ(v.at({12, 2, 10}), VoxelState::empty);
+}
+
 TEST(NbvMapPrior, AFarCandidateSeesTheUpperFacadeOfATowerOverALowHouse) {
   // A tower at x 30..34 (40 m), a house at x 20..24 (6 m); the robot has seen nothing
   // above its own layer. Without the prior the unseen air hides every facade voxel.
@@ -65,6 +105,7 @@ TEST(NbvMapPrior, AFarCandidateSeesTheUpperFacadeOfATowerOverALowHouse) {
   NbvConfig cfg;
   cfg.min_range = 0;
   cfg.max_range = 80;
+  cfg.max_grazing = 70 * M_PI / 180;  // the mission's: the corridor's own ceiling counts only near by
   cfg.min_elevation = -45 * M_PI / 180;
   cfg.max_elevation = 60 * M_PI / 180;
   const std::vector<Index3> cands{{2, 1, 1}, {18, 1, 1}};

@@ -81,20 +81,41 @@ TEST(NbvTally, OcclusionByOccupiedAndByUnseen) {
 }
 
 TEST(NbvTally, RayThroughAVoxelEdgeIsBlockedByEitherSide) {
-  DenseVolume v = filled({3, 3, 3}, VoxelState::empty);
-  const Index3 t(0, 0, 1), c(2, 2, 1);  // passes the edges at (0.5, 0.5) and (1.5, 1.5)
+  DenseVolume v = filled({4, 3, 3}, VoxelState::empty);
+  // Seen from c, t's open face is +x (d = (3, 2, 0) lies furthest out of it), so the
+  // ray runs from (1, 0, 1) to c and passes the edges at (1.5, 0.5) and (2.5, 1.5).
+  const Index3 t(0, 0, 1), c(3, 2, 1);
   v.set(t, VoxelState::unseen);
   NbvConfig cfg;
   cfg.min_range = 0;
   EXPECT_EQ(tally_fast(v, {t}, {c}, cfg).count[0], 1);
-  for (const Index3& side : {Index3(1, 0, 1), Index3(0, 1, 1), Index3(2, 1, 1), Index3(1, 1, 1)}) {
+  for (const Index3& side : {Index3(2, 0, 1), Index3(1, 1, 1), Index3(3, 1, 1), Index3(2, 1, 1)}) {
     v.set(side, VoxelState::occupied);
     EXPECT_EQ(tally_brute_force(v, {t}, {c}, cfg).count[0], 0) << side.transpose();
     EXPECT_EQ(tally_fast(v, {t}, {c}, cfg).count[0], 0) << side.transpose();
     v.set(side, VoxelState::empty);
   }
-  v.set({2, 0, 1}, VoxelState::occupied);  // not touched
+  v.set({3, 0, 1}, VoxelState::occupied);  // not touched
   EXPECT_EQ(tally_fast(v, {t}, {c}, cfg).count[0], 1);
+}
+
+TEST(NbvTally, AWallSeenSteeplyFromBelowIsNotHiddenByItsOwnNextVoxel) {
+  // A wall at x = 10 (unseen from x 10 on), empty air in front of it. A target 30 m up
+  // seen from 12 m in front: 68 deg above the horizontal, so a ray from the target's
+  // centre would cross the wall's voxel below it first. It leaves through the open
+  // face instead, and only a real occluder in the air hides it.
+  DenseVolume v = filled({12, 1, 34}, VoxelState::empty);
+  for (int z = 0; z < 34; ++z)
+    for (int x = 10; x < 12; ++x) v.set({x, 0, z}, VoxelState::unseen);
+  const Index3 t(10, 0, 31), c(0, 0, 1);
+  NbvConfig cfg;
+  cfg.min_range = 0;
+  cfg.max_grazing = 75 * M_PI / 180;
+  EXPECT_EQ(tally_brute_force(v, {t}, {c}, cfg).count[0], 1);
+  EXPECT_EQ(tally_fast(v, {t}, {c}, cfg).count[0], 1);
+  v.set({5, 0, 16}, VoxelState::occupied);  // on the line of sight
+  EXPECT_EQ(tally_brute_force(v, {t}, {c}, cfg).count[0], 0);
+  EXPECT_EQ(tally_fast(v, {t}, {c}, cfg).count[0], 0);
 }
 
 TEST(NbvTally, RangeConstraint) {

@@ -100,19 +100,38 @@ int candidate_layer(const DenseVolume& volume, const NbvConfig& config);
 std::vector<Index3> nbv_candidates(const PlanningScene& scene, const DenseVolume& volume, int layer,
                                    int step = 1);
 
+/// Surface normal at a target (seed section 5, grazing-angle constraint): the direction
+/// from its unseen towards its seen-empty 26-neighbours; zero when there is none.
+Eigen::Vector3d target_normal(const DenseVolume& volume, const Index3& t);
+
+/// Bits k = 0..5 (faces -x, +x, -y, +y, -z, +z) of the seen-empty face neighbours of t.
+std::uint8_t open_faces(const DenseVolume& volume, const Index3& t);
+
+/// The open face (0..5, as in open_faces) through which a target is seen from direction
+/// d (target to viewer): the one d lies furthest out of (largest component along its
+/// axis, the first on ties); -1 when d lies out of none. The tallies and the mission's
+/// give-up test trace the ray from that face's empty neighbour, not from the target's
+/// centre: a ray from the centre of a facade voxel seen more than 45 deg off its face
+/// (a tall wall's upper floors from the street) crosses the wall's next voxel first,
+/// so every steep view of a wall would count as blocked by the wall itself.
+int open_face_towards(std::uint8_t faces, const Eigen::Vector3d& d);
+/// The unit offset of face k (0..5) from a voxel to that neighbour.
+Index3 face_offset(int face);
+
 /// Seen surface: occupied voxels with a seen-empty face neighbour (overlap targets).
 std::vector<Index3> seen_surface(const DenseVolume& volume);
 
-/// The seed's loops as written: every target, every candidate, the whole ray traced,
-/// then the constraints checked. The reference for tally_fast.
+/// The seed's loops as written: every target, every candidate, the whole ray traced
+/// (from the open face towards the candidate, see open_face_towards), then the
+/// constraints checked. The reference for tally_fast.
 Tally tally_brute_force(const DenseVolume& volume, const std::vector<Index3>& targets,
                         const std::vector<Index3>& candidates, const NbvConfig& config,
                         bool grazing = true, const TargetWeights& weights = {});
 
 /// The same tallies, fast: candidates within range only (a disk on the candidate
 /// layer, visited through per-row candidate lists), rays stopped at their first blocking
-/// voxel, endpoint neighbourhoods tabled once per target and candidate (first steps),
-/// targets with no free first step towards the layer skipped, empty space skipped in
+/// voxel, endpoint neighbourhoods tabled once per open face and candidate (first
+/// steps), targets with no open face skipped, empty space skipped in
 /// jumps (a coarse level of all-empty 4^3 blocks), parallel over targets in the
 /// caller's arena.
 /// `cancelled` is polled between tasks (a Cancelled Error when it returns true).
@@ -152,7 +171,16 @@ struct NbvResult {
 /// facade counts: the seen air alone never reaches the upper floors of a tower behind
 /// lower houses (issue 14, Higashimurayama). Unmapped things in that air (trees, vans)
 /// block once a scan has seen them. Footprints in the volume's world frame (metres).
+/// A dissolved block stands to the height of the part over each column (mapped_height_at).
 void assume_open_air(DenseVolume& volume, const SiteMap& map);
+
+/// The height the map gives a building or obstacle at p, a point of its footprint: for a
+/// block dissolved from several footprints (MapFeature::parts), the tallest part that
+/// holds p, else (between parts) its lowest part's, as the simulated scene builds it;
+/// else the feature's own. Nullopt where it is not known (a part without a height).
+/// The block's own height is its tallest part's: over its lower parts it would stand
+/// as walls above their roofs that no scan will ever see.
+std::optional<double> mapped_height_at(const MapFeature& feature, const Point2& p);
 
 /// One decision: frontier, tally (fast, or brute force), constraints, score.
 NbvResult next_best_view(const DenseVolume& volume, const std::vector<Index3>& candidates,
