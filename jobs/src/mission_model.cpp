@@ -217,7 +217,11 @@ struct ModelBuilder::Impl {
       for (const MapFeature& f : ctx.map.features)
         if (f.height) hi.z() = std::max(hi.z(), static_cast<int>(std::ceil(*f.height / vs)) + 2);
     mapping::DenseVolume volume = voxels.to_dense(lo, hi);
-    if (with_given_up && ctx.request.config.stage2.map_prior) planning::assume_open_air(volume, ctx.site.map);
+    if (with_given_up && ctx.request.config.stage2.map_prior) {
+      const double v_max = ctx.request.config.stage2.field_of_view ? ctx.request.scan.v_max : M_PI / 2;
+      planning::assume_open_air(volume, planning::with_seen_heights(ctx.site.map, volume, positions, v_max,
+                                                                     ctx.request.scan.max_range));
+    }
     if (with_given_up)
       given_up.for_each([&](const mapping::Index3& ijk, mapping::VoxelState) {
         if (volume.contains(ijk) && volume.at(ijk) == mapping::VoxelState::unseen)

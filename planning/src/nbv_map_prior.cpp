@@ -25,6 +25,61 @@ std::optional<double> mapped_height_at(const MapFeature& f, const Point2& p) {
   return unknown ? std::nullopt : lowest;  // a part of unknown height may be the lowest
 }
 
+namespace {
+
+/// The seen top (metres) of a footprint, or nullopt: see with_seen_heights.
+std::optional<double> seen_top(const Polygon2& footprint, const DenseVolume& v,
+                               const std::vector<Eigen::Vector3d>& scanners, double tan_up, double max_range) {
+  if (footprint.outer.size() < 3) return std::nullopt;
+  const double vs = v.voxel_size;
+  Point2 lo = footprint.outer.front(), hi = lo;
+  for (const Point2& p : footprint.outer) {
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
+  }
+  const Index3& o = v.origin;
+  int top = -1;  // voxel z index, absolute
+  for (int y = std::max(0, static_cast<int>(std::floor(lo.y() / vs)) - 1 - o.y());
+       y <= std::min(v.dims.y() - 1, static_cast<int>(std::floor(hi.y() / vs)) + 1 - o.y()); ++y)
+    for (int x = std::max(0, static_cast<int>(std::floor(lo.x() / vs)) - 1 - o.x());
+         x <= std::min(v.dims.x() - 1, static_cast<int>(std::floor(hi.x() / vs)) + 1 - o.x()); ++x) {
+      const Point2 c((x + o.x() + 0.5) * vs, (y + o.y() + 0.5) * vs);
+      if (!in_polygon(footprint, c) && ring_distance(footprint.outer, c) > vs) continue;
+      for (int z = v.dims.z() - 1; z >= 0 && z + o.z() > top; --z)
+        if (v.states[v.offset(o + Index3(x, y, z))] == VoxelState::occupied) {
+          top = z + o.z();
+          break;
+        }
+    }
+  if (top < 1) return std::nullopt;  // nothing seen above the ground's layer
+  const double z_top = (top + 1) * vs, above = z_top + 3 * vs;
+  for (const Eigen::Vector3d& s : scanners) {
+    const Point2 p = s.head<2>();
+    if (in_polygon(footprint, p)) continue;
+    const double d = ring_distance(footprint.outer, p);
+    if (s.z() + d * tan_up >= above && std::hypot(d, above - s.z()) <= max_range) return z_top;
+  }
+  return std::nullopt;
+}
+
+}  // namespace
+
+SiteMap with_seen_heights(const SiteMap& map, const DenseVolume& seen, const std::vector<Eigen::Vector3d>& scanners,
+                          double max_elevation, double max_range) {
+  SiteMap out = map;
+  const double tan_up = std::tan(std::min(max_elevation, 1.5));
+  for (MapFeature& f : out.features) {
+    if (f.kind != FeatureKind::building && f.kind != FeatureKind::obstacle) continue;
+    if (f.parts.empty()) {
+      if (!f.height) f.height = seen_top(f.polygon, seen, scanners, tan_up, max_range);
+      continue;
+    }
+    for (FootprintPart& part : f.parts)
+      if (!part.height) part.height = seen_top(part.polygon, seen, scanners, tan_up, max_range);
+  }
+  return out;
+}
+
 void assume_open_air(DenseVolume& volume, const SiteMap& map) {
   const double vs = volume.voxel_size;
   const Index3& o = volume.origin;

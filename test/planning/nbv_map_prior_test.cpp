@@ -89,6 +89,36 @@ TEST(NbvMapPrior, ADissolvedBlockStandsToEachPartsOwnHeight) {
   EXPECT_EQ(v.at({12, 2, 10}), VoxelState::empty);
 }
 
+TEST(NbvMapPrior, AnUnknownHeightIsTheSeenTopOnceAScanCouldHaveSeenAboveIt) {
+  // A house at x 10..14 with no height tag; its west wall seen to 8 m (voxels z 0..7).
+  DenseVolume v;
+  v.voxel_size = 1.0;
+  v.origin = Index3(-30, -2, -1);
+  v.dims = Index3(50, 8, 40);
+  v.states.assign(static_cast<std::size_t>(v.dims.prod()), VoxelState::unseen);
+  SiteMap map;
+  map.features.push_back(box("house", 10, 0, 14, 4, std::nullopt));
+  map.features.push_back(box("tagged", -20, 0, -16, 4, 5.0));
+  const double up = 60 * M_PI / 180;
+  EXPECT_FALSE(with_seen_heights(map, v, {{-10, 2, 1}}, up, 80).features[0].height);  // nothing seen
+  for (int z = 0; z < 8; ++z)
+    for (int y = 0; y < 4; ++y) v.set({10, y, z}, VoxelState::occupied);
+  // From 20 m the field of view reached 35 m up the wall: it ends at 8 m.
+  const SiteMap far = with_seen_heights(map, v, {{-10, 2, 1}}, up, 80);
+  ASSERT_TRUE(far.features[0].height);
+  EXPECT_DOUBLE_EQ(*far.features[0].height, 8.0);
+  EXPECT_DOUBLE_EQ(*far.features[1].height, 5.0);  // a mapped height is kept
+  // From 2 m it reached 4.5 m: what is above 8 m was never in view.
+  EXPECT_FALSE(with_seen_heights(map, v, {{8, 2, 1}}, up, 80).features[0].height);
+  // Out of range of the top it is no evidence either.
+  EXPECT_FALSE(with_seen_heights(map, v, {{-10, 2, 1}}, up, 15).features[0].height);
+  // The prior then stands the house to 8 m (+ a voxel) and takes the air above.
+  DenseVolume prior = v;
+  assume_open_air(prior, far);
+  EXPECT_EQ(prior.at({12, 2, 8}), VoxelState::unseen);
+  EXPECT_EQ(prior.at({12, 2, 9}), VoxelState::empty);
+}
+
 TEST(NbvMapPrior, AFarCandidateSeesTheUpperFacadeOfATowerOverALowHouse) {
   // A tower at x 30..34 (40 m), a house at x 20..24 (6 m); the robot has seen nothing
   // above its own layer. Without the prior the unseen air hides every facade voxel.

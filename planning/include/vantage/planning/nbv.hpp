@@ -174,6 +174,18 @@ struct NbvResult {
 /// A dissolved block stands to the height of the part over each column (mapped_height_at).
 void assume_open_air(DenseVolume& volume, const SiteMap& map);
 
+/// The map with the heights it leaves unknown (a building, or a part of a block, with no
+/// height tag: most of OpenStreetMap) taken from what the scans saw: the top of the
+/// highest seen-occupied voxel on or inside its footprint (within a voxel of its outline),
+/// once some scan stood where the scanner's field of view (up to `max_elevation` above
+/// the horizontal, within `max_range`) reached three voxels above that top: the rays
+/// aimed above it found no wall. Otherwise the height stays unknown. Without this, an
+/// unknown height stands as walls up to the top of the decision volume, above a real
+/// roof, where no scan will ever see anything (issue 14: Oulu, 23 of 31 buildings).
+/// `scanners` are the scan positions (world frame).
+SiteMap with_seen_heights(const SiteMap& map, const DenseVolume& seen, const std::vector<Eigen::Vector3d>& scanners,
+                          double max_elevation, double max_range);
+
 /// The height the map gives a building or obstacle at p, a point of its footprint: for a
 /// block dissolved from several footprints (MapFeature::parts), the tallest part that
 /// holds p, else (between parts) its lowest part's, as the simulated scene builds it;
