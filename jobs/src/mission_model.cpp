@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <map>
+#include <set>
 #include <unordered_map>
 
 #include "mission_fuse.hpp"
@@ -254,6 +255,50 @@ struct ModelBuilder::Impl {
     }
   }
 
+  /// The (x, y) voxel columns within facade_margin_m of a wall of a building or obstacle
+  /// of the site's map, as the site gives it (not the robot's found obstacles): where
+  /// the seen facade is counted. Built on first use.
+  std::vector<std::pair<int, int>> wall_columns;
+  bool wall_columns_built = false;
+
+  /// Seen-occupied voxels above the ground's layer in the wall columns: the seen facade
+  /// as the robot knows it (the stall rule's measure). All occupied voxels would count
+  /// the ground, which the scanner returns to 29 m: every view far from the last adds
+  /// some, so a stage 2 that no longer finds facade (Oulu) never stalled.
+  std::int64_t seen_facade() {
+    const double vs = voxels.voxel_size();
+    if (!wall_columns_built) {
+      wall_columns_built = true;
+      const double margin = ctx.request.config.stage2.facade_margin_m + 0.5 * vs;
+      std::set<std::pair<int, int>> cells;
+      for (const MapFeature* f : ctx.site.map.obstacles()) {
+        auto add_ring = [&](const Ring2& ring) {
+          for (std::size_t i = 0; i < ring.size(); ++i) {
+            const Point2 a = ring[i], b = ring[(i + 1) % ring.size()], ab = b - a;
+            const Point2 lo = a.cwiseMin(b).array() - margin, hi = a.cwiseMax(b).array() + margin;
+            for (int y = static_cast<int>(std::floor(lo.y() / vs)); y <= static_cast<int>(std::floor(hi.y() / vs)); ++y)
+              for (int x = static_cast<int>(std::floor(lo.x() / vs)); x <= static_cast<int>(std::floor(hi.x() / vs)); ++x) {
+                const Point2 c((x + 0.5) * vs, (y + 0.5) * vs);
+                const double t = std::clamp((c - a).dot(ab) / std::max(ab.squaredNorm(), 1e-12), 0.0, 1.0);
+                if ((c - (a + t * ab)).norm() <= margin) cells.emplace(x, y);
+              }
+          }
+        };
+        add_ring(f->polygon.outer);
+        for (const Ring2& hole : f->polygon.holes) add_ring(hole);
+      }
+      wall_columns.assign(cells.begin(), cells.end());
+    }
+    mapping::Index3 lo, hi;
+    if (!voxels.bounds(lo, hi)) return 0;
+    std::int64_t n = 0;
+    for (const auto& [x, y] : wall_columns) {
+      if (x < lo.x() || x > hi.x() || y < lo.y() || y > hi.y()) continue;
+      for (int z = std::max(1, lo.z()); z <= hi.z(); ++z) n += voxels.get({x, y, z}) == mapping::VoxelState::occupied;
+    }
+    return n;
+  }
+
   /// Integrates scan points (scanner frame) at `pose` into every model.
   double integrate(const PointCloud& cloud, const Pose& pose, bool into_registration_model) {
     const PointCloud world = transformed(cloud, pose);
@@ -358,7 +403,7 @@ ScanOutcome ModelBuilder::process(std::int64_t id) {
   // Scans that did not register join the model at their fused pose all the same: it is
   // the best pose there is for them, and later scans need the overlap.
   out.coverage_after = m.integrate(cloud, final_pose, true);
-  out.surface_after = static_cast<std::int64_t>(m.voxels.count(mapping::VoxelState::occupied));
+  out.surface_after = m.seen_facade();
   if (is_stage2(info)) m.give_up_unresolved(final_pose.translation());
   return out;
 }

@@ -21,7 +21,7 @@ struct ScanOutcome {
   Pose truth = Pose::Identity();
   Pose initial = Pose::Identity();
   double coverage_after = 0;
-  std::int64_t surface_after = -1;  ///< occupied voxels of the model after it
+  std::int64_t surface_after = -1;  ///< seen facade after it (ModelBuilder: occupied voxels near the map's walls)
 };
 
 /// One stage-2 decision (seed section 5).

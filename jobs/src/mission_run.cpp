@@ -130,15 +130,15 @@ bool run_stage1(Context& ctx) {
 }
 
 /// A stage 2 that makes no progress: views in a row not scanned, or scans that grow the
-/// model's seen surface by next to nothing (issue 14, item 5). What the robot knows, not
-/// the simulator's truth: the occupied voxels of its own model. The stop reason, else
+/// model's seen facade by next to nothing (issue 14, item 5). What the robot knows, not
+/// the simulator's truth: the occupied voxels of its own model near the map's walls. The stop reason, else
 /// empty. Needs every stage-2 scan processed (surface_after set), as at the top of the loop.
 std::string stage2_stalled(const Context& ctx) {
   const MissionState& s = ctx.state;
   const MissionConfig::Stage2& c = ctx.request.config.stage2;
   int unscanned = 0;
   std::size_t stage2_scans = 0;
-  std::vector<std::int64_t> after;  // seen surface after each scan of both stages, in order
+  std::vector<std::int64_t> after;  // seen facade after each scan of both stages, in order
   for (const auto& v : s.views) {
     if (v.index < 0) continue;
     if (v.stage == 2) unscanned = v.status == "scanned" ? 0 : unscanned + 1;
@@ -154,7 +154,7 @@ std::string stage2_stalled(const Context& ctx) {
     const double gain = static_cast<double>(after.back() - before) / static_cast<double>(std::max<std::int64_t>(1, before));
     if (gain < c.stall_gain) {
       char buf[200];
-      std::snprintf(buf, sizeof buf, "the last %zu views grew the seen surface by %.2f %% (< %.2f %%)", n, 100 * gain,
+      std::snprintf(buf, sizeof buf, "the last %zu views grew the seen facade by %.2f %% (< %.2f %%)", n, 100 * gain,
                     100 * c.stall_gain);
       return buf;
     }

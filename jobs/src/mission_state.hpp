@@ -49,8 +49,9 @@ struct ViewRecord {
   nlohmann::json pose_error;    ///< registered vs truth, or null
   nlohmann::json pose_error_initial;
   double coverage_after = 0;  ///< the simulator's truth: for reports, never for decisions
-  /// Occupied voxels of the robot's model after this scan; -1 before it is processed
-  /// (or in a checkpoint older than the field).
+  /// The robot's seen facade after this scan (occupied voxels near the map's walls, the
+  /// stall rule's measure); -1 before it is processed (or in a checkpoint older than the
+  /// field).
   std::int64_t surface_after = -1;
   nlohmann::json nbv;  ///< stage 2: gain, score, frontier, candidates, figure, time_s
   /// The scan's own returns at body height matched to the map's walls before its pose

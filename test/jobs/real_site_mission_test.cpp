@@ -160,10 +160,10 @@ TEST(MissionStopRules, ScansThatGrowTheSeenSurfaceTooLittleEndStageTwo) {
   MissionRequest r = short_request(mission_site(), dir.file("out"));
   r.max_views = 0;
   r.config.stage2.stall_views = 1;
-  r.config.stage2.stall_gain = 0.5;  // no single scan grows the seen surface by half
+  r.config.stage2.stall_gain = 0.5;  // no single scan grows the seen facade by half
   const MissionResult m = run_mission(engine, r);
   ASSERT_TRUE(m.finished);
-  EXPECT_NE(m.stop_reason.find("the last 1 views grew the seen surface by"), std::string::npos) << m.stop_reason;
+  EXPECT_NE(m.stop_reason.find("the last 1 views grew the seen facade by"), std::string::npos) << m.stop_reason;
   EXPECT_EQ(m.stage2_views, 1);
   // The rule reads the robot's own model, recorded per view.
   const json s = json::parse(m.summary_json);

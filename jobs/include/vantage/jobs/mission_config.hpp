@@ -45,10 +45,11 @@ struct MissionConfig {
     /// voxel faces, voxel_size^2 each; weighted targets with the facade prior).
     double min_gain_m2 = 10;
     int max_unscanned_in_row = 5;     ///< stops after this many views in a row not scanned
-    /// Stops when the last `stall_views` scans together grew the model's seen surface
-    /// (occupied voxels) by less than `stall_gain` of it. 0 views: off.
+    /// Stops when the last `stall_views` scans together grew the model's seen facade
+    /// (occupied voxels within facade_margin_m of a wall of the site's map, above the
+    /// ground's layer) by less than `stall_gain` of it. 0 views: off.
     int stall_views = 5;
-    double stall_gain = 0.002;        ///< a fraction of the seen surface (0.002 = 0.2 %)
+    double stall_gain = 0.002;        ///< a fraction of the seen facade (0.002 = 0.2 %)
   } stage2;
 
   /// Unmapped obstacles met on the way (issue 14, item 4).
