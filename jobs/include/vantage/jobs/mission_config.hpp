@@ -49,7 +49,7 @@ struct MissionConfig {
     /// (occupied voxels within facade_margin_m of a wall of the site's map, above the
     /// ground's layer) by less than `stall_gain` of it. 0 views: off.
     int stall_views = 5;
-    double stall_gain = 0.002;        ///< a fraction of the seen facade (0.002 = 0.2 %)
+    double stall_gain = 0.0005;       ///< a fraction of the seen facade (0.0005 = 0.05 %)
   } stage2;
 
   /// Unmapped obstacles met on the way (issue 14, item 4).
