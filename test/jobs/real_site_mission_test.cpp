@@ -154,7 +154,7 @@ TEST(MissionStopRules, ViewsInARowThatCouldNotBeScannedEndStageTwo) {
   EXPECT_EQ(stage2[stage2.size() - 2], "skipped");
 }
 
-TEST(MissionStopRules, ScansThatGrowTheSeenSurfaceTooLittleEndStageTwo) {
+TEST(MissionStopRules, ScansThatGrowTheSeenFacadeTooLittleEndStageTwo) {
   TempDir dir;
   Engine engine({.threads = 2});
   MissionRequest r = short_request(mission_site(), dir.file("out"));
@@ -167,8 +167,11 @@ TEST(MissionStopRules, ScansThatGrowTheSeenSurfaceTooLittleEndStageTwo) {
   EXPECT_EQ(m.stage2_views, 1);
   // The rule reads the robot's own model, recorded per view.
   const json s = json::parse(m.summary_json);
-  for (const auto& v : s.at("views"))
-    if (v.at("status") == "scanned") EXPECT_GT(v.at("surface_after").get<std::int64_t>(), 0);
+  for (const auto& v : s.at("views")) {
+    if (v.at("status") == "scanned") {
+      EXPECT_GT(v.at("surface_after").get<std::int64_t>(), 0);
+    }
+  }
 }
 
 TEST(MissionStopRules, BadStopRuleSettingsNameTheKey) {
