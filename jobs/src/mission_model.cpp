@@ -19,6 +19,7 @@
 #include "vantage/mapping/integrate.hpp"
 #include "vantage/mapping/png_image.hpp"
 #include "vantage/registration/icp.hpp"
+#include "vantage/storage/polygon2.hpp"
 
 namespace vantage::jobs::mission {
 
@@ -258,8 +259,7 @@ struct ModelBuilder::Impl {
   /// The (x, y) voxel columns within facade_margin_m of a wall of a building or obstacle
   /// of the site's map, as the site gives it (not the robot's found obstacles): where
   /// the seen facade is counted. Built on first use.
-  std::vector<std::pair<int, int>> wall_columns;
-  bool wall_columns_built = false;
+  std::optional<std::vector<std::pair<int, int>>> wall_columns;
 
   /// Seen-occupied voxels above the ground's layer in the wall columns: the seen facade
   /// as the robot knows it (the stall rule's measure). All occupied voxels would count
@@ -267,32 +267,30 @@ struct ModelBuilder::Impl {
   /// some, so a stage 2 that no longer finds facade (Oulu) never stalled.
   std::int64_t seen_facade() {
     const double vs = voxels.voxel_size();
-    if (!wall_columns_built) {
-      wall_columns_built = true;
+    if (!wall_columns) {
       const double margin = ctx.request.config.stage2.facade_margin_m + 0.5 * vs;
       std::set<std::pair<int, int>> cells;
+      auto add_ring = [&](const Ring2& ring) {
+        if (ring.empty()) return;
+        Point2 rlo = ring.front(), rhi = rlo;
+        for (const Point2& p : ring) {
+          rlo = rlo.cwiseMin(p);
+          rhi = rhi.cwiseMax(p);
+        }
+        for (int y = static_cast<int>(std::floor((rlo.y() - margin) / vs)); y * vs <= rhi.y() + margin; ++y)
+          for (int x = static_cast<int>(std::floor((rlo.x() - margin) / vs)); x * vs <= rhi.x() + margin; ++x)
+            if (ring_distance(ring, Point2((x + 0.5) * vs, (y + 0.5) * vs)) <= margin) cells.emplace(x, y);
+      };
       for (const MapFeature* f : ctx.site.map.obstacles()) {
-        auto add_ring = [&](const Ring2& ring) {
-          for (std::size_t i = 0; i < ring.size(); ++i) {
-            const Point2 a = ring[i], b = ring[(i + 1) % ring.size()], ab = b - a;
-            const Point2 lo = a.cwiseMin(b).array() - margin, hi = a.cwiseMax(b).array() + margin;
-            for (int y = static_cast<int>(std::floor(lo.y() / vs)); y <= static_cast<int>(std::floor(hi.y() / vs)); ++y)
-              for (int x = static_cast<int>(std::floor(lo.x() / vs)); x <= static_cast<int>(std::floor(hi.x() / vs)); ++x) {
-                const Point2 c((x + 0.5) * vs, (y + 0.5) * vs);
-                const double t = std::clamp((c - a).dot(ab) / std::max(ab.squaredNorm(), 1e-12), 0.0, 1.0);
-                if ((c - (a + t * ab)).norm() <= margin) cells.emplace(x, y);
-              }
-          }
-        };
         add_ring(f->polygon.outer);
         for (const Ring2& hole : f->polygon.holes) add_ring(hole);
       }
-      wall_columns.assign(cells.begin(), cells.end());
+      wall_columns.emplace(cells.begin(), cells.end());
     }
     mapping::Index3 lo, hi;
     if (!voxels.bounds(lo, hi)) return 0;
     std::int64_t n = 0;
-    for (const auto& [x, y] : wall_columns) {
+    for (const auto& [x, y] : *wall_columns) {
       if (x < lo.x() || x > hi.x() || y < lo.y() || y > hi.y()) continue;
       for (int z = std::max(1, lo.z()); z <= hi.z(); ++z) n += voxels.get({x, y, z}) == mapping::VoxelState::occupied;
     }

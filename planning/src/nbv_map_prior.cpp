@@ -27,30 +27,40 @@ std::optional<double> mapped_height_at(const MapFeature& f, const Point2& p) {
 
 namespace {
 
+/// Calls fn(x, y, centre) for each column (volume-relative x, y) of `v` whose cell lies
+/// in the bounding box of `ring` grown by `pad` cells.
+template <class Fn>
+void for_each_column_near(const DenseVolume& v, const Ring2& ring, int pad, Fn&& fn) {
+  if (ring.empty()) return;
+  const double vs = v.voxel_size;
+  const Index3& o = v.origin;
+  Point2 lo = ring.front(), hi = lo;
+  for (const Point2& p : ring) {
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
+  }
+  for (int y = std::max(0, static_cast<int>(std::floor(lo.y() / vs)) - pad - o.y());
+       y <= std::min(v.dims.y() - 1, static_cast<int>(std::floor(hi.y() / vs)) + pad - o.y()); ++y)
+    for (int x = std::max(0, static_cast<int>(std::floor(lo.x() / vs)) - pad - o.x());
+         x <= std::min(v.dims.x() - 1, static_cast<int>(std::floor(hi.x() / vs)) + pad - o.x()); ++x)
+      fn(x, y, Point2((x + o.x() + 0.5) * vs, (y + o.y() + 0.5) * vs));
+}
+
 /// The seen top (metres) of a footprint, or nullopt: see with_seen_heights.
 std::optional<double> seen_top(const Polygon2& footprint, const DenseVolume& v,
                                const std::vector<Eigen::Vector3d>& scanners, double tan_up, double max_range) {
   if (footprint.outer.size() < 3) return std::nullopt;
   const double vs = v.voxel_size;
-  Point2 lo = footprint.outer.front(), hi = lo;
-  for (const Point2& p : footprint.outer) {
-    lo = lo.cwiseMin(p);
-    hi = hi.cwiseMax(p);
-  }
   const Index3& o = v.origin;
   int top = -1;  // voxel z index, absolute
-  for (int y = std::max(0, static_cast<int>(std::floor(lo.y() / vs)) - 1 - o.y());
-       y <= std::min(v.dims.y() - 1, static_cast<int>(std::floor(hi.y() / vs)) + 1 - o.y()); ++y)
-    for (int x = std::max(0, static_cast<int>(std::floor(lo.x() / vs)) - 1 - o.x());
-         x <= std::min(v.dims.x() - 1, static_cast<int>(std::floor(hi.x() / vs)) + 1 - o.x()); ++x) {
-      const Point2 c((x + o.x() + 0.5) * vs, (y + o.y() + 0.5) * vs);
-      if (!in_polygon(footprint, c) && ring_distance(footprint.outer, c) > vs) continue;
-      for (int z = v.dims.z() - 1; z >= 0 && z + o.z() > top; --z)
-        if (v.states[v.offset(o + Index3(x, y, z))] == VoxelState::occupied) {
-          top = z + o.z();
-          break;
-        }
-    }
+  for_each_column_near(v, footprint.outer, 1, [&](int x, int y, const Point2& c) {
+    if (!in_polygon(footprint, c) && ring_distance(footprint.outer, c) > vs) return;
+    for (int z = v.dims.z() - 1; z >= 0 && z + o.z() > top; --z)
+      if (v.states[v.offset(o + Index3(x, y, z))] == VoxelState::occupied) {
+        top = z + o.z();
+        break;
+      }
+  });
   if (top < 1) return std::nullopt;  // nothing seen above the ground's layer
   const double z_top = (top + 1) * vs, above = z_top + 3 * vs;
   for (const Eigen::Vector3d& s : scanners) {
@@ -88,23 +98,14 @@ void assume_open_air(DenseVolume& volume, const SiteMap& map) {
   // 0 outside every footprint.
   std::vector<int> solid_to(static_cast<std::size_t>(nx) * ny, 0);
   for (const MapFeature& f : map.features) {
-    if ((f.kind != FeatureKind::building && f.kind != FeatureKind::obstacle) || f.polygon.outer.empty()) continue;
-    Point2 lo = f.polygon.outer.front(), hi = lo;
-    for (const Point2& p : f.polygon.outer) {
-      lo = lo.cwiseMin(p);
-      hi = hi.cwiseMax(p);
-    }
-    for (int y = std::max(0, static_cast<int>(std::floor(lo.y() / vs)) - o.y());
-         y <= std::min(ny - 1, static_cast<int>(std::floor(hi.y() / vs)) - o.y()); ++y)
-      for (int x = std::max(0, static_cast<int>(std::floor(lo.x() / vs)) - o.x());
-           x <= std::min(nx - 1, static_cast<int>(std::floor(hi.x() / vs)) - o.x()); ++x) {
-        const Point2 c((x + o.x() + 0.5) * vs, (y + o.y() + 0.5) * vs);
-        int& s = solid_to[static_cast<std::size_t>(y) * nx + x];
-        if (!in_polygon(f.polygon, c)) continue;
-        const std::optional<double> h = mapped_height_at(f, c);
-        const int top = h ? static_cast<int>(std::ceil(*h / vs)) + 1 : nz + o.z();
-        s = std::max(s, top - o.z());
-      }
+    if (f.kind != FeatureKind::building && f.kind != FeatureKind::obstacle) continue;
+    for_each_column_near(volume, f.polygon.outer, 0, [&](int x, int y, const Point2& c) {
+      if (!in_polygon(f.polygon, c)) return;
+      const std::optional<double> h = mapped_height_at(f, c);
+      const int top = h ? static_cast<int>(std::ceil(*h / vs)) + 1 : nz + o.z();
+      int& s = solid_to[static_cast<std::size_t>(y) * nx + x];
+      s = std::max(s, top - o.z());
+    });
   }
   // The layer that holds z = 0 is the ground where unseen outside the footprints: not
   // a target (the facade is), and it bounds the air from below.

@@ -22,12 +22,18 @@ MapFeature box(const std::string& id, double x0, double y0, double x1, double y1
   return f;
 }
 
-TEST(NbvMapPrior, AirIsEmptyGroundIsGroundAndFootprintsStayUnseenToTheirHeight) {
+/// 1 m voxels, all unseen.
+DenseVolume unseen_volume(const Index3& origin, const Index3& dims) {
   DenseVolume v;
   v.voxel_size = 1.0;
-  v.origin = Index3(0, 0, -1);
-  v.dims = Index3(20, 6, 12);  // z from -1 to 10
-  v.states.assign(static_cast<std::size_t>(v.dims.prod()), VoxelState::unseen);
+  v.origin = origin;
+  v.dims = dims;
+  v.states.assign(static_cast<std::size_t>(dims.prod()), VoxelState::unseen);
+  return v;
+}
+
+TEST(NbvMapPrior, AirIsEmptyGroundIsGroundAndFootprintsStayUnseenToTheirHeight) {
+  DenseVolume v = unseen_volume({0, 0, -1}, {20, 6, 12});  // z from -1 to 10
   v.set(Index3(1, 1, 3), VoxelState::occupied);  // something seen stays as it was
   SiteMap map;
   map.features.push_back(box("tall", 10, 0, 14, 6, std::nullopt));  // no height: up to the top
@@ -73,11 +79,7 @@ TEST(NbvMapPrior, ADissolvedBlockStandsToEachPartsOwnHeight) {
   EXPECT_EQ(mapped_height_at(block, {7, 2}), 6.0);
   block.parts[2].height = 9.0;
 
-  DenseVolume v;
-  v.voxel_size = 1.0;
-  v.origin = Index3(-2, -2, -1);
-  v.dims = Index3(18, 8, 16);
-  v.states.assign(static_cast<std::size_t>(v.dims.prod()), VoxelState::unseen);
+  DenseVolume v = unseen_volume({-2, -2, -1}, {18, 8, 16});
   SiteMap map;
   map.features.push_back(block);
   assume_open_air(v, map);
@@ -91,11 +93,7 @@ TEST(NbvMapPrior, ADissolvedBlockStandsToEachPartsOwnHeight) {
 
 TEST(NbvMapPrior, AnUnknownHeightIsTheSeenTopOnceAScanCouldHaveSeenAboveIt) {
   // A house at x 10..14 with no height tag; its west wall seen to 8 m (voxels z 0..7).
-  DenseVolume v;
-  v.voxel_size = 1.0;
-  v.origin = Index3(-30, -2, -1);
-  v.dims = Index3(50, 8, 40);
-  v.states.assign(static_cast<std::size_t>(v.dims.prod()), VoxelState::unseen);
+  DenseVolume v = unseen_volume({-30, -2, -1}, {50, 8, 40});
   SiteMap map;
   map.features.push_back(box("house", 10, 0, 14, 4, std::nullopt));
   map.features.push_back(box("tagged", -20, 0, -16, 4, 5.0));
@@ -122,11 +120,7 @@ TEST(NbvMapPrior, AnUnknownHeightIsTheSeenTopOnceAScanCouldHaveSeenAboveIt) {
 TEST(NbvMapPrior, AFarCandidateSeesTheUpperFacadeOfATowerOverALowHouse) {
   // A tower at x 30..34 (40 m), a house at x 20..24 (6 m); the robot has seen nothing
   // above its own layer. Without the prior the unseen air hides every facade voxel.
-  DenseVolume v;
-  v.voxel_size = 1.0;
-  v.origin = Index3(0, 0, -1);
-  v.dims = Index3(36, 3, 45);
-  v.states.assign(static_cast<std::size_t>(v.dims.prod()), VoxelState::unseen);
+  DenseVolume v = unseen_volume({0, 0, -1}, {36, 3, 45});
   for (int x = 0; x < 20; ++x)
     for (int y = 0; y < 3; ++y) v.set(Index3(x, y, 1), VoxelState::empty);  // the candidate layer
   SiteMap map;
