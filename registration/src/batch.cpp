@@ -69,6 +69,46 @@ double prior_disagreement(const ScanInput& target, const ScanInput& source, cons
   return d.dot(S.ldlt().solve(d));
 }
 
+/// BatchResult::group of each scan over `edges`.
+std::vector<int> groups_of(const std::vector<ScanInput>& scans, const std::vector<PoseGraphEdge>& edges) {
+  std::vector<std::size_t> parent(scans.size());
+  for (std::size_t i = 0; i < parent.size(); ++i) parent[i] = i;
+  const auto root = [&](std::size_t i) {
+    while (parent[i] != i) i = parent[i] = parent[parent[i]];
+    return i;
+  };
+  std::vector<char> joined(scans.size(), 0);
+  for (const auto& e : edges) {
+    parent[root(e.source)] = root(e.target);
+    joined[e.source] = joined[e.target] = 1;
+  }
+  std::map<std::size_t, std::size_t> size;
+  std::map<std::size_t, bool> fixed;
+  for (std::size_t i = 0; i < scans.size(); ++i)
+    if (joined[i]) {
+      ++size[root(i)];
+      fixed[root(i)] = fixed[root(i)] || scans[i].fixed;
+    }
+  // Main first (a fixed scan, then size, then the first scan's index), then by that order.
+  std::vector<std::size_t> roots;
+  std::map<std::size_t, std::size_t> first;
+  for (std::size_t i = 0; i < scans.size(); ++i)
+    if (joined[i] && !first.contains(root(i))) {
+      first[root(i)] = i;
+      roots.push_back(root(i));
+    }
+  std::stable_sort(roots.begin(), roots.end(), [&](std::size_t a, std::size_t b) {
+    if (fixed[a] != fixed[b]) return fixed[a];
+    return size[a] > size[b];
+  });
+  std::map<std::size_t, int> label;
+  for (std::size_t k = 0; k < roots.size(); ++k) label[roots[k]] = static_cast<int>(k);
+  std::vector<int> group(scans.size(), -1);
+  for (std::size_t i = 0; i < scans.size(); ++i)
+    if (joined[i]) group[i] = label[root(i)];
+  return group;
+}
+
 }  // namespace
 
 
@@ -163,6 +203,7 @@ BatchResult solve_batch(const std::vector<ScanInput>& scans, std::vector<PairRes
     if (accepted) edges.push_back({p.target, p.source, p.icp.T_target_source, p.icp.information});
   }
   res.edges = edges.size();
+  res.group = groups_of(scans, edges);
   res.quality.resize(scans.size());
   if (scans.empty()) {
     res.message = "no scans";
@@ -180,9 +221,13 @@ BatchResult solve_batch(const std::vector<ScanInput>& scans, std::vector<PairRes
       q.rmse = st.rmse / st.edges;
       q.inlier_fraction = st.inliers / st.edges;
       q.iterations = st.iterations;
-      if (st.submap > 0)
+      if (st.submap > 0 && st.edges == 1)
         std::snprintf(buf, sizeof buf, "pose graph: no pair registered, the submap of its %d nearest scans did; %zu edges in all",
                       st.submap, edges.size());
+      else if (st.submap > 0)
+        std::snprintf(buf, sizeof buf,
+                      "pose graph: %d of %d pairs registered, an island joined by the submap of its %d nearest scans; %zu edges in all",
+                      st.edges - 1, st.tried - 1, st.submap, edges.size());
       else
         std::snprintf(buf, sizeof buf, "pose graph: %d of %d pairs registered, %zu edges in all", st.edges, st.tried,
                       edges.size());

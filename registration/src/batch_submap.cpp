@@ -2,6 +2,8 @@
 // union of its registered neighbours (batch.hpp, BatchConfig::submap_neighbors). A scan
 // at the end of a lane shares a few per cent of its points with each neighbour, too
 // little for any one pair's overlap test, but its neighbours together see most of it.
+// A scan on an island (pairs join it only to scans with no edge to the main group) gets
+// the same try against the main group, so that not its priors alone place the island.
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
@@ -39,10 +41,12 @@ std::vector<PairResult> register_to_submaps(const std::vector<ScanInput>& scans,
   config.validate();
   if (prepared.size() != scans.size() || solved.quality.size() != scans.size() || solved.T_world_scan.size() != scans.size())
     throw bad_input("register_to_submaps: one prepared cloud, pose and quality per scan is needed");
-  std::vector<std::size_t> failed;
+  std::vector<std::size_t> failed;  // or on an island
   if (!solved.ok || config.submap_neighbors < 1) return {};
+  const bool grouped = solved.group.size() == scans.size();
+  const auto island = [&](std::size_t i) { return grouped && solved.group[i] > 0; };
   for (std::size_t i = 0; i < scans.size(); ++i)
-    if (solved.quality[i].status != RegistrationStatus::registered) failed.push_back(i);
+    if (solved.quality[i].status != RegistrationStatus::registered || island(i)) failed.push_back(i);
   std::vector<PairResult> out(failed.size());
   std::vector<char> tried(failed.size(), 0);
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, failed.size(), 1), [&](const auto& r) {
@@ -52,6 +56,7 @@ std::vector<PairResult> register_to_submaps(const std::vector<ScanInput>& scans,
       std::vector<std::pair<double, std::size_t>> near;
       for (std::size_t j = 0; j < scans.size(); ++j) {
         if (solved.quality[j].status != RegistrationStatus::registered) continue;
+        if (island(i) && solved.group[j] != 0) continue;  // an island's own scans cannot place it
         const double d = (solved.T_world_scan[j].translation() - at).norm();
         if (d <= 2 * config.max_pair_distance) near.emplace_back(d, j);  // a union sees farther than one scan
       }

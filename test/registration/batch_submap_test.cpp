@@ -104,9 +104,55 @@ TEST(BatchSubmap, AScanNoPairRegistersIsRegisteredAgainstTheUnionOfItsNeighbours
     const Eigen::AngleAxisd e(after.T_world_scan[i].rotation() * truth[i].rotation().transpose());
     EXPECT_LT(e.angle(), 0.1 * M_PI / 180) << "scan " << i;
   }
+  // Tried for the scan that failed, and for scans 2 and 3: their pair joins them to each
+  // other, to no scan of the anchor's group; against that group alone (x in [0, 20]) they
+  // overlap nothing. Scan 4's submap edge goes to its nearest scan (3), so two groups stay.
   std::size_t submaps = 0;
   for (const auto& p : after.pairs) submaps += p.submap_scans > 0;
-  EXPECT_EQ(submaps, 1u);  // tried only for the scan that failed
+  EXPECT_EQ(submaps, 3u);
+  EXPECT_EQ(before.group, (std::vector<int>{0, 0, 1, 1, -1}));
+  EXPECT_EQ(after.group, (std::vector<int>{0, 0, 1, 1, 1}));
+}
+
+TEST(BatchSubmap, AnIslandThatItsPriorsAlonePlaceIsRegisteredAgainstTheMainGroup) {
+  // Every scan sees the whole street. Scans 0-3 stand at x = 0-12 and pair with one
+  // another; scans 4 and 5 at x = 26 and 30 pair only with each other (the others are
+  // beyond max_pair_distance): an island. Both their initial heights are 0.25 m high, which
+  // their pair cannot tell: the priors alone place the island there.
+  Street street;
+  std::vector<Pose> truth;
+  std::vector<ScanInput> scans(6);
+  PoseCovariance c = PoseCovariance::Zero();
+  c.diagonal() << 0.05 * 0.05, 0.05 * 0.05, 0.3 * 0.3, 1e-4, 1e-4, 0.01 * 0.01;
+  const double xs[6] = {0, 4, 8, 12, 26, 30};
+  for (int i = 0; i < 6; ++i) {
+    truth.push_back(at(xs[i], 0.5 * (i % 2), 10.0 * i));
+    scans[i].id = i + 1;
+    scans[i].points = street.scan(0, 40, truth.back());
+    scans[i].T_world_scan = truth.back() * at(0.03 * (i % 3 - 1), 0.02 * (i % 2), 0.3 * (i % 3 - 1));
+    scans[i].T_world_scan.translation().z() = truth.back().translation().z() + (i >= 4 ? 0.25 : 0.0);
+    scans[i].covariance = c;
+  }
+  scans[0].T_world_scan = truth[0];
+  scans[0].fixed = true;
+  BatchConfig cfg;
+  cfg.icp = IcpConfig::pyramid(0.5, 3, 0.1);
+  cfg.max_pair_distance = 10;
+  BatchConfig pairs_only = cfg;
+  pairs_only.submap_neighbors = 0;
+  const BatchResult before = register_batch(scans, pairs_only);
+  ASSERT_TRUE(before.ok) << before.message;
+  EXPECT_EQ(before.group, (std::vector<int>{0, 0, 0, 0, 1, 1})) << before.message;
+  for (int i = 4; i < 6; ++i) EXPECT_GT(before.T_world_scan[i].translation().z() - truth[i].translation().z(), 0.1) << i;
+
+  const BatchResult after = register_batch(scans, cfg);
+  ASSERT_TRUE(after.ok) << after.message;
+  EXPECT_EQ(after.group, (std::vector<int>(6, 0))) << after.message;
+  for (int i = 0; i < 6; ++i) {
+    EXPECT_EQ(after.quality[i].status, RegistrationStatus::registered) << i;
+    EXPECT_LT((after.T_world_scan[i].translation() - truth[i].translation()).norm(), 0.01) << "scan " << i;
+  }
+  EXPECT_NE(after.quality[4].note.find("an island joined by the submap"), std::string::npos) << after.quality[4].note;
 }
 
 TEST(BatchSubmap, RegisterToSubmapsChecksItsInputs) {

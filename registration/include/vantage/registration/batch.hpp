@@ -50,7 +50,12 @@ struct BatchConfig {
   /// `submap_neighbors` nearest registered scans within twice `max_pair_distance` at the graph's
   /// poses, in the nearest one's frame: scan-to-model registration, as the robot does while
   /// it drives. A match that passes the prior gate becomes an edge to that nearest scan and
-  /// the graph is solved again. 0 turns the pass off.
+  /// the graph is solved again. The same try is made for each scan that its pairs join
+  /// only to an island, a group of scans with no edge to the main group (the one holding a
+  /// fixed scan, else the largest): an island is held in place by its priors alone, and one
+  /// wrong pair inside it moves it all (two stage-1 scans of the quad, seed 4, 0.3 m off in
+  /// height). Its members are then registered against the main group only. 0 turns the
+  /// pass off.
   int submap_neighbors = 8;
   /// Names the bad field; throws a BadInput Error.
   void validate() const;
@@ -73,6 +78,9 @@ struct BatchResult {
   std::vector<PairResult> pairs;             ///< every candidate pair tried
   std::size_t edges = 0;                     ///< pairs accepted into the graph
   std::size_t rejected_by_priors = 0;        ///< converged pairs the prior gate turned away
+  /// Per scan, its group over the accepted edges: 0 the main group (the one holding a fixed
+  /// scan, else the largest, the first of equals), 1, 2, ... the islands, -1 no edge.
+  std::vector<int> group;
   PoseGraphResult graph;
   std::string message;
   double time_s = 0;
@@ -93,9 +101,9 @@ std::vector<PairResult> register_pairs(const std::vector<PreparedCloud>& prepare
                                        const std::vector<ScanPair>& pairs, const IcpConfig& config,
                                        const std::function<void()>& done = {});
 
-/// The submap pass (BatchConfig::submap_neighbors) for every scan `solved` left failed:
-/// one ICP per such scan, in parallel, from its initial pose relative to the nearest
-/// registered scan's graph pose. Returns the tries (PairResult::submap_scans > 0), to be
+/// The submap pass (BatchConfig::submap_neighbors) for every scan `solved` left failed or
+/// on an island: one ICP per such scan, in parallel, from its initial pose relative to the
+/// nearest registered scan's graph pose (of the main group, for an island's scan). Returns the tries (PairResult::submap_scans > 0), to be
 /// appended to the pairs and solved again. `prepared` as from prepare_scans.
 std::vector<PairResult> register_to_submaps(const std::vector<ScanInput>& scans, const std::vector<PreparedCloud>& prepared,
                                             const BatchResult& solved, const BatchConfig& config,
