@@ -31,7 +31,14 @@ struct PlanViewsArgs {
   double overlap = 0, min_gain = planning::InitialViewConfig{}.min_gain;
   double robot_radius = planning::InitialViewConfig{}.robot_radius;
   bool json = false, all_free_space = false;
+  std::string cover = "smallest";
 };
+
+nlohmann::json smallest_cover_json(const planning::SmallestCoverStats& e) {
+  if (e.views_before == 0) return nullptr;  // not run
+  return {{"views_before", e.views_before}, {"views", e.views_after}, {"lower_bound", e.lower_bound},
+          {"atoms", e.atoms}, {"rows", e.rows}, {"columns", e.columns}, {"swaps", e.swaps}, {"time_s", e.time_s}};
+}
 
 // A number in [lo, hi], or (lo, hi] when lo_open; the message names the unit.
 CLI::Validator within(double lo, double hi, bool lo_open, const std::string& unit) {
@@ -63,6 +70,7 @@ int run_plan_views(const PlanViewsArgs& a, const GlobalOptions& globals) {
   c.overlap = a.overlap;
   c.min_gain = a.min_gain;
   c.robot_radius = a.robot_radius;
+  c.smallest_cover = a.cover == "smallest";
   req.reachable_only = !a.all_free_space;
   req.views_path = a.output;
   req.svg_path = a.svg;
@@ -92,6 +100,7 @@ int run_plan_views(const PlanViewsArgs& a, const GlobalOptions& globals) {
                            {"reachable_coverage", r.reachable_coverage},
                            {"candidates", r.candidates},
                            {"targeted_candidates", r.targeted_candidates},
+                           {"smallest_cover", smallest_cover_json(r.smallest)},
                            {"time_s", r.time_s},
                            {"wall_time_s", res.report.wall_time_s},
                            {"seed", a.seed},
@@ -109,7 +118,7 @@ void register_plan_views_command(CLI::App& app, const GlobalOptions& globals) {
   CLI::App* cmd = app.add_subcommand(
       "plan-views",
       "Plan the initial scanning positions from a 2-D site map (randomized art gallery with "
-      "range, grazing-angle and field-of-view constraints, greedy set cover)");
+      "range, grazing-angle and field-of-view constraints, greedy set cover, then the fewest views that image the same)");
   cmd->add_option("MAP", a->map, "Site map: .geojson/.json FeatureCollection or .osm XML")
       ->required();
   cmd->add_option("--samples", a->samples,
@@ -146,6 +155,11 @@ void register_plan_views_command(CLI::App& app, const GlobalOptions& globals) {
   cmd->add_option("--min-gain", a->min_gain,
                   "Stop adding views when none adds more new boundary than this (metres)")
       ->check(within(0, 1e6, false, "m"))
+      ->capture_default_str();
+  cmd->add_option("--cover", a->cover,
+                  "smallest: after the greedy cover, the fewest views found that image the same "
+                  "boundary (a local search); greedy: the greedy cover and its improvement only")
+      ->check(CLI::IsMember({"smallest", "greedy"}))
       ->capture_default_str();
   cmd->add_option("--robot-radius", a->robot_radius,
                   "Robot radius: free space is shrunk by it (metres)")

@@ -116,6 +116,7 @@ planning::InitialViewConfig stage1_view_config(const MissionRequest& request) {
   cfg.scanner.max_range = std::min(request.scan.max_range, request.config.stage1.planner_range_m);
   cfg.scanner.min_range = request.scan.min_range;
   cfg.robot_radius = hw::SimConfig{}.drive_clearance();
+  cfg.smallest_cover = request.config.stage1.smallest_cover;
   if (request.method == "seed") seed_method_views(cfg, request);
   return cfg;
 }
@@ -124,6 +125,8 @@ void seed_method_views(planning::InitialViewConfig& cfg, const MissionRequest& r
   // As written: the uniform samples' greedy cover, with the baseline's own range.
   cfg.targeted_rounds = 0;
   cfg.improve = false;
+  cfg.smallest_cover = false;
+  cfg.samples = static_cast<std::size_t>(request.config.stage1.seed_samples);
   cfg.scanner.max_range = std::min(request.scan.max_range, request.config.stage1.seed_planner_range_m);
 }
 

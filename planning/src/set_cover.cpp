@@ -91,6 +91,25 @@ std::vector<CoverStep> replay_cover(const std::vector<Candidate>& candidates,
   return steps;
 }
 
+std::vector<CoverStep> greedy_order(const std::vector<Candidate>& candidates,
+                                    const std::vector<std::size_t>& chosen, std::size_t edge_count) {
+  std::vector<IntervalSet> covered(edge_count);
+  std::vector<std::size_t> left = chosen;
+  std::sort(left.begin(), left.end());
+  std::vector<CoverStep> steps;
+  while (!left.empty()) {
+    std::size_t best = 0;
+    double best_gain = -1;
+    for (std::size_t k = 0; k < left.size(); ++k) {
+      const double g = evaluate(candidates[left[k]], covered).gain;
+      if (g > best_gain) best_gain = g, best = k;
+    }
+    steps.push_back(take(left[best], candidates[left[best]], covered));
+    left.erase(left.begin() + static_cast<std::ptrdiff_t>(best));
+  }
+  return steps;
+}
+
 std::vector<IntervalSet> covered_sets(const std::vector<CoverStep>& steps, std::size_t edge_count) {
   std::vector<IntervalSet> covered(edge_count);
   for (const CoverStep& s : steps)

@@ -89,6 +89,8 @@ void InitialViewConfig::validate() const {
   require(targeted_rounds >= 0 && targeted_rounds <= 100, "targeted_rounds",
           std::to_string(targeted_rounds), "must be in [0, 100]");
   targeted.validate();
+  require(smallest.max_swaps <= 100'000'000, "smallest.max_swaps", std::to_string(smallest.max_swaps),
+          "must be at most 100000000");
 }
 
 std::string InitialViewResult::brief_report() const {
@@ -98,7 +100,9 @@ std::string InitialViewResult::brief_report() const {
                 "unreachable), %zu candidates (%zu targeted), %.3f s",
                 views.size(), 100 * coverage, boundary_length, 100 * reachable_coverage,
                 unreachable_length, candidates, targeted_candidates, time_s);
-  return buf;
+  std::string out = buf;
+  if (smallest.views_before > 0) out += "; smallest cover: " + smallest.note;
+  return out;
 }
 
 InitialViewResult plan_initial_views(const SiteMap& map, const InitialViewConfig& config,
@@ -178,6 +182,14 @@ InitialViewResult plan_initial_views(const PlanningScene& scene, const InitialVi
       };
     steps = exchange_pairs(cands, steps, n_edges, cover, sampler, config.targeted.exchange_pairs);
     steps = prune_redundant(cands, steps, n_edges, cover);
+    res.cover_time_s += seconds_since(t);
+  }
+  if (config.smallest_cover && config.overlap == 0) {
+    hooks.throw_if_cancelled();
+    t = Clock::now();
+    SmallestCoverOptions smallest = config.smallest;
+    smallest.seed ^= config.seed;
+    steps = smallest_cover(cands, steps, n_edges, smallest, &res.smallest);
     res.cover_time_s += seconds_since(t);
   }
   res.candidates = cands.size();

@@ -21,6 +21,11 @@ struct MissionConfig {
     /// The seed's method (`--method seed`, the baseline of `--compare-baseline`) plans
     /// with its own range, so that Vantage's does not move the baseline.
     double seed_planner_range_m = 40;
+    /// And draws its own count of candidates, the seed's 1000, whatever --samples says.
+    int seed_samples = 1000;
+    /// After the greedy cover, the fewest views found that image the same boundary
+    /// (planning::smallest_cover); the seed's method keeps its greedy cover.
+    bool smallest_cover = true;
   } stage1;
 
   /// Stage 2 (seed section 5): next-best views from the voxel model.

@@ -10,8 +10,10 @@
 //   score = new_length + overlap_weight * overlap_length.
 // Not thread-safe; pure functions of their arguments.
 #include <cstddef>
+#include <cstdint>
 #include <functional>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "vantage/planning/interval_set.hpp"
@@ -69,6 +71,41 @@ std::vector<CoverStep> exchange_pairs(std::vector<Candidate>& candidates,
                                       const CoverOptions& options,
                                       const ReplacementSampler& sample = {},
                                       std::size_t sampled_pairs = 256);
+
+/// The chosen candidates as a sequence of views in greedy order: each next the one that
+/// adds the most (ties to the lower index), every one of them kept.
+std::vector<CoverStep> greedy_order(const std::vector<Candidate>& candidates,
+                                    const std::vector<std::size_t>& chosen, std::size_t edge_count);
+
+/// Stretches shorter than this (metres) are not asked of smallest_cover.
+inline constexpr double kMinAtom = 1e-6;
+
+struct SmallestCoverOptions {
+  std::size_t max_swaps = 20000;  ///< of the local search (deterministic: not a time limit)
+  std::uint64_t seed = 1;         ///< of its random choices
+  /// Steps of the row and column reduction beyond which that reduction is skipped.
+  std::size_t reduction_budget = 300'000'000;
+};
+
+struct SmallestCoverStats {
+  std::size_t views_before = 0, views_after = 0;
+  std::size_t atoms = 0;              ///< stretches to image
+  std::size_t rows = 0, columns = 0;  ///< of the set-covering problem after the reduction
+  double lower_bound = 0;             ///< no cover of those stretches has fewer views
+  bool optimal = false;               ///< views_after reached the lower bound
+  std::size_t swaps = 0;              ///< of the local search
+  double time_s = 0;
+  std::string note;
+};
+
+/// The fewest candidates found that image every stretch `start` images (each atom between
+/// the candidates' piece endpoints longer than kMinAtom): the covering problem reduced,
+/// then a row-weighting local search from `start` (smallest_cover.cpp). Returns them in
+/// greedy order, or `start` itself when no smaller cover is found. No overlap rule: callers
+/// with CoverOptions::overlap > 0 keep their greedy cover.
+std::vector<CoverStep> smallest_cover(const std::vector<Candidate>& candidates, const std::vector<CoverStep>& start,
+                                      std::size_t edge_count, const SmallestCoverOptions& options = {},
+                                      SmallestCoverStats* stats = nullptr);
 
 /// Whether the candidate images all of `piece`.
 bool images(const Candidate& candidate, const EdgePiece& piece);

@@ -7,7 +7,8 @@
 //     the scanner's range, grazing-angle, facing and field-of-view constraints,
 //  3. greedy set cover over boundary length, with the overlap rule for registration,
 //  4. targeted resampling of what is still uncovered and a new cover, for a few rounds,
-//  5. pruning of views the others make redundant.
+//  5. pruning of views the others make redundant,
+//  6. the fewest views found that image the same boundary (a local search).
 // Lengths are metres, angles radians, positions in the map's local frame.
 //
 // Thread-safety: plan_initial_views() may run concurrently on different inputs; it runs
@@ -41,6 +42,11 @@ struct InitialViewConfig {
   /// After the cover: drop views the others make redundant and replace pairs of views
   /// by one candidate where possible (set_cover.hpp).
   bool improve = true;
+  /// Then the fewest candidates found that image what that cover images (set_cover.hpp,
+  /// smallest_cover; 5-10 % fewer views than the greedy cover on street maps). Skipped
+  /// with an overlap rule.
+  bool smallest_cover = true;
+  SmallestCoverOptions smallest;
   /// `all`: every visibility sweep (uniform, targeted, exchange) takes every segment of
   /// the map, the benchmark's brute-force baseline; free-space and line-of-sight tests
   /// keep their R-trees. Same result either way.
@@ -76,6 +82,7 @@ struct InitialViewResult {
   std::size_t targets = 0;  ///< target points of targeted resampling
   int rounds = 0;           ///< targeted rounds run
   double time_s = 0, visibility_time_s = 0, cover_time_s = 0, targeted_time_s = 0;
+  SmallestCoverStats smallest;  ///< of smallest_cover, when it ran (views_before > 0)
 
   /// One line: views, coverage, reachable coverage, candidates, time.
   std::string brief_report() const;
