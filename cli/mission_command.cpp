@@ -20,6 +20,13 @@ namespace vantage::cli {
 
 namespace {
 
+/// A fraction as a percentage, as short as it is exact (0.0005: "0.05").
+std::string percent_text(double fraction) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%g", 100 * fraction);
+  return b;
+}
+
 struct MissionArgs {
   jobs::MissionRequest req;
   bool json = false;
@@ -118,14 +125,15 @@ std::function<void()> add_mission_settings(CLI::App* cmd, jobs::MissionRequest& 
       ->check(CLI::PositiveNumber);
   cmd->add_option_function<int>(
          "--stall-views", [o](int v) { o->stall_views = v; },
-         "Stage 2 stops when its last N scans together grow the seen surface by less than --stall-gain (count; 0 = "
+         "Stage 2 stops when its last N scans together grow the seen facade by less than --stall-gain (count; 0 = "
          "off; default " + std::to_string(d2.stall_views) + ")")
       ->check(CLI::NonNegativeNumber);
   cmd->add_option_function<double>(
          "--stall-gain", [o](double percent) { o->stall_gain = percent / 100; },
-         "Growth of the seen surface (occupied voxels) the last --stall-views scans must make (percent; default 0.2)")
+         "Growth of the seen facade (occupied voxels within stage2.facade_margin_m of a mapped wall) the last "
+         "--stall-views scans must make (percent; default " + percent_text(d2.stall_gain) + ")")
       ->check(CLI::Range(0.0, 100.0));
-  cmd->add_option("--samples", q.samples, "Stage-1 candidate samples (count)")->capture_default_str();
+  cmd->add_option("--samples", q.samples, "Stage-1 candidate samples (count; the seed's method, also as --compare-baseline's baseline, draws stage1.seed_samples)")->capture_default_str();
   cmd->add_option_function<double>(
          "--scan-resolution",
          [&q](double deg) {

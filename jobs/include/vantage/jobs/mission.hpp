@@ -52,7 +52,7 @@ struct MissionRequest {
   int scan_attempts = 3;          ///< tries per view before it is skipped
   /// Every other constant, stage 2's stopping rules included (--config FILE.json).
   MissionConfig config;
-  int samples = 1000;             ///< stage-1 candidate samples (the seed's 1000)
+  int samples = 1000;  ///< stage-1 candidate samples (the seed's 1000)
   double speed = 1.0;             ///< metres per second
   /// Where the facade coverage ceiling is cached per site; empty: $VANTAGE_CACHE_DIR,
   /// $XDG_CACHE_HOME/vantage or ~/.cache/vantage.
