@@ -5,6 +5,7 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 namespace vantage::jobs::mission {
 
@@ -87,6 +88,46 @@ MapMatch match_to_map(const planning::PlanningScene& scene, const std::vector<Po
   }
   out.success = true;
   return out;
+}
+
+MapMatch wide_match_to_map(const planning::PlanningScene& scene, const std::vector<Point2>& returns,
+                           const Point2& pivot, const WideMatchConfig& cfg) {
+  struct Found {
+    MapMatch m;
+    Point2 at;
+  };
+  std::vector<Found> found;
+  const int n = static_cast<int>(std::floor(cfg.radius / cfg.step));
+  std::vector<Point2> shifted(returns.size());
+  for (int i = -n; i <= n; ++i)
+    for (int j = -n; j <= n; ++j) {
+      const Point2 s(i * cfg.step, j * cfg.step);
+      if (s.norm() > cfg.radius) continue;
+      for (std::size_t k = 0; k < returns.size(); ++k) shifted[k] = returns[k] + s;
+      MapMatch m = match_to_map(scene, shifted, pivot + s, cfg.match);
+      if (!m.success) continue;
+      // As one correction about `pivot`: the shift, then the match about the shifted pivot.
+      m.correction.head<2>() += s;
+      const Point2 at = pivot + m.correction.head<2>();
+      if (!scene.is_free(at)) continue;  // the robot stands in free space
+      found.push_back({std::move(m), at});
+    }
+  MapMatch out;
+  if (found.empty()) {
+    out.note = "no match within " + std::to_string(static_cast<int>(cfg.radius)) + " m ends where the robot can stand";
+    return out;
+  }
+  std::stable_sort(found.begin(), found.end(), [](const Found& a, const Found& b) { return a.m.inliers > b.m.inliers; });
+  for (std::size_t k = 1; k < found.size(); ++k)
+    if ((found[k].at - found[0].at).norm() > cfg.step &&
+        static_cast<double>(found[k].m.inliers) >= cfg.ambiguity * static_cast<double>(found[0].m.inliers)) {
+      char buf[200];
+      std::snprintf(buf, sizeof buf, "ambiguous: matches %.1f m apart with %zu and %zu returns on the walls",
+                    (found[k].at - found[0].at).norm(), found[0].m.inliers, found[k].m.inliers);
+      out.note = buf;
+      return out;
+    }
+  return found[0].m;
 }
 
 }  // namespace vantage::jobs::mission

@@ -36,4 +36,20 @@ struct MapMatch {
 MapMatch match_to_map(const planning::PlanningScene& scene, const std::vector<Point2>& returns,
                       const Point2& pivot, const MapMatchConfig& config = {});
 
+/// For an estimate metres off, beyond match_to_map's first gate (no path starts from it:
+/// it lies inside a building; Higashimurayama, 5.9 m after a lane without GPS):
+/// match_to_map from every shift of a grid within `radius` of the estimate, and of those
+/// that end where the robot can stand, the one with the most returns on the walls, when no
+/// match elsewhere (more than `step` away) comes within `ambiguity` of its count: terraced
+/// houses repeat, and a match one house along is no fix. (Higashimurayama: the best match
+/// put all 5,872 returns on walls, the next, 15.7 m away, 4,871.)
+struct WideMatchConfig {
+  double radius = 10;       ///< metres
+  double step = 2;          ///< metres between the grid's shifts
+  double ambiguity = 0.95;  ///< a second match with this share of the best's returns: no fix
+  MapMatchConfig match{.max_distance = 1.5};
+};
+MapMatch wide_match_to_map(const planning::PlanningScene& scene, const std::vector<Point2>& returns,
+                           const Point2& pivot, const WideMatchConfig& config = {});
+
 }  // namespace vantage::jobs::mission

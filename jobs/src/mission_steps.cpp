@@ -151,10 +151,18 @@ bool mostly_the_map(const Context& ctx, const std::vector<Point2>& returns, cons
 /// (mission_map_match.hpp), the correction a pose fix of the filter. `what` says why
 /// (what stopped the robot, or that its estimate was no place to plan from). Returns
 /// whether the filter took the fix.
-bool relocalize(Context& ctx, const ViewRecord& view, const std::string& what, const std::vector<Point2>& returns) {
+bool relocalize(Context& ctx, const ViewRecord& view, const std::string& what, const std::vector<Point2>& returns,
+                bool estimate_impossible = false) {
   const auto est = ctx.localizer->estimate();
   const Point2 pivot(est.x, est.y);
-  const MapMatch m = match_to_map(*ctx.planning_scene, returns, pivot);
+  MapMatch m = match_to_map(*ctx.planning_scene, returns, pivot);
+  // An estimate no path starts from is wrong by what the near match may not reach: search
+  // wider, and take a strong, unambiguous match that puts the robot where it can stand.
+  if (estimate_impossible && !(strong(m, returns.size()) && ctx.planning_scene->is_free(pivot + m.correction.head<2>()))) {
+    const MapMatch wide = wide_match_to_map(*ctx.planning_scene, returns, pivot);
+    if (strong(wide, returns.size())) m = wide;
+    else if (!wide.note.empty()) m.note = (m.note.empty() ? "" : m.note + "; ") + "wider search: " + wide.note;
+  }
   bool accepted = false;
   if (m.success) {
     // Only now, with the map's walls where the robot met them, is the estimate known to
@@ -227,7 +235,7 @@ bool drive_to(Context& ctx, const Point2& target, ViewRecord& view, std::string&
       const bool bad_start = why.rfind("no path: from ", 0) == 0;
       if (!bad_start || attempt == c.max_replans) return false;
       try {
-        if (!relocalize(ctx, view, "a pose estimate no path starts from", look_at_body_height(ctx))) return false;
+        if (!relocalize(ctx, view, "a pose estimate no path starts from", look_at_body_height(ctx), true)) return false;
       } catch (const hw::DeviceError&) {
         return false;
       }

@@ -246,6 +246,79 @@ TEST(MapMatch, ASingleWallLeavesTheDirectionAlongItUncertain) {
   EXPECT_GT(m.covariance(1, 1), 1.0);  // along the wall: nothing known
 }
 
+/// Three houses of different sizes around a yard, the robot at the origin; the returns of
+/// its look on their walls facing it.
+struct Yard {
+  planning::PlanningScene scene;
+  std::vector<Point2> returns;  // at the truth
+  static SiteMap map() {
+    auto rect = [](double x0, double y0, double x1, double y1) {
+      MapFeature f;
+      f.kind = FeatureKind::building;
+      f.polygon.outer = {{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}};
+      return f;
+    };
+    SiteMap m;
+    m.features = {rect(5, -20, 15, 20), rect(-20, 8, 4, 18), rect(-25, -14, -9, -6)};
+    MapFeature site;
+    site.kind = FeatureKind::site;
+    site.generated = true;
+    site.polygon.outer = {{-60, -60}, {60, -60}, {60, 60}, {-60, 60}};
+    m.features.push_back(site);
+    return m;
+  }
+  Yard() : scene(map(), 0.5, 0) {
+    std::mt19937 rng(3);
+    std::normal_distribution<double> noise(0, 0.01);
+    for (double y = -15; y <= 15; y += 0.2) returns.emplace_back(5 + noise(rng), y);    // east house, west wall
+    for (double x = -18; x <= 3; x += 0.2) returns.emplace_back(x, 8 + noise(rng));     // north house, south wall
+    for (double x = -24; x <= -10; x += 0.2) returns.emplace_back(x, -6 + noise(rng));  // south-west house, north wall
+    for (double y = -13; y <= -7; y += 0.2) returns.emplace_back(-9 + noise(rng), y);   // and its east wall
+  }
+};
+
+TEST(MapMatch, AnEstimateEightMetresOffIsRecoveredByTheWideSearchNotTheNearOne) {
+  // Higashimurayama seed 1 with the smallest cover: 5.9 m of drift in a lane without GPS
+  // put the estimate inside a house, and the near match (3 m gate) did not recover it.
+  const Yard yard;
+  const Point2 error(8.5, -0.3);  // the estimate: inside the east house
+  std::vector<Point2> returns;
+  for (const Point2& p : yard.returns) returns.push_back(p + error);
+  ASSERT_FALSE(yard.scene.is_free(error));
+  const mission::MapMatch near = mission::match_to_map(yard.scene, returns, error);
+  EXPECT_FALSE(near.success && (error + near.correction.head<2>()).norm() < 0.1) << "the near match is not what recovers it";
+  const mission::MapMatch wide = mission::wide_match_to_map(yard.scene, returns, error);
+  ASSERT_TRUE(wide.success) << wide.note;
+  EXPECT_LT((error + wide.correction.head<2>()).norm(), 0.05) << wide.correction.transpose();
+  EXPECT_NEAR(wide.correction.z(), 0, 1e-3);
+  EXPECT_GT(2 * wide.inliers, returns.size());
+}
+
+TEST(MapMatch, TheWideSearchRefusesARepeatedStreetItCannotTellApart) {
+  // Terraced houses in a row, the same every 10 m: a match one house along fits as well.
+  SiteMap map;
+  for (int k = -6; k <= 6; ++k) {
+    MapFeature f;
+    f.kind = FeatureKind::building;
+    f.polygon.outer = {{10.0 * k - 4, 5}, {10.0 * k + 4, 5}, {10.0 * k + 4, 15}, {10.0 * k - 4, 15}};
+    map.features.push_back(f);
+  }
+  MapFeature site;
+  site.kind = FeatureKind::site;
+  site.generated = true;
+  site.polygon.outer = {{-90, -60}, {90, -60}, {90, 60}, {-90, 60}};
+  map.features.push_back(site);
+  const planning::PlanningScene scene(map, 0.5, 0);
+  std::vector<Point2> returns;  // the facades' south walls and the gaps' sides, seen from the origin
+  for (int k = -2; k <= 2; ++k) {
+    for (double x = 10.0 * k - 4; x <= 10.0 * k + 4; x += 0.2) returns.emplace_back(x + 0.3, 5);
+    for (double y = 5; y <= 9; y += 0.2) returns.emplace_back(10.0 * k + 4 + 0.3, y);
+  }
+  const mission::MapMatch wide = mission::wide_match_to_map(scene, returns, Point2(0.3, 0));
+  EXPECT_FALSE(wide.success);
+  EXPECT_NE(wide.note.find("ambiguous"), std::string::npos) << wide.note;
+}
+
 TEST(MapMatch, TooFewReturnsOnTheMapIsNoMatch) {
   SiteMap map;
   MapFeature site;
