@@ -24,11 +24,11 @@ struct MissionConfig {
     /// And draws its own count of candidates, the seed's 1000, whatever --samples says.
     int seed_samples = 1000;
     /// After the greedy cover, the fewest views found that image the same boundary
-    /// (planning::smallest_cover); the seed's method keeps its greedy cover. Off by default:
-    /// on the quad it saves views (with --samples 3000, 18.4 % fewer than the seed's method
-    /// instead of 12.1 %), but on Higashimurayama seed 1 its tour let the pose estimate drift
-    /// 5.9 m into a house, beyond the map match's reach, and the mission stopped at 85.7 %
-    /// of the ceiling (bench/README.md, session 9).
+    /// (planning::smallest_cover); the seed's method keeps its greedy cover. Off by default
+    /// until the real crops' seeds 1-3 have run with it: on the quad it saves views (with
+    /// --samples 3000, 18.4 % fewer than the seed's method instead of 12.1 %); on
+    /// Higashimurayama seed 1 its tour let the pose estimate drift 5.9 m into a house, which
+    /// only the wider relocalization (wide_match_to_map) recovers (bench/README.md, session 9).
     bool smallest_cover = false;
   } stage1;
 
