@@ -216,6 +216,18 @@ void fix_on_map(Context& ctx, const hw::ScanResult& scan, ViewRecord& view) {
                     {"strong", is_strong}, {"accepted", accepted}};
 }
 
+/// After "no path: ...": an estimate inside a building, or nearer to one than the robot
+/// could stand, is off, so look, match the map and say whether the fix was taken (then plan
+/// again). Any other reason, or a look the scanner fails, is no fix.
+bool relocalized_after_no_path(Context& ctx, const ViewRecord& view, const std::string& why) {
+  if (why.rfind("no path: from ", 0) != 0) return false;
+  try {
+    return relocalize(ctx, view, "a pose estimate no path starts from", look_at_body_height(ctx), true);
+  } catch (const hw::DeviceError&) {
+    return false;
+  }
+}
+
 }  // namespace
 
 bool drive_to(Context& ctx, const Point2& target, ViewRecord& view, std::string& why) {
@@ -230,15 +242,7 @@ bool drive_to(Context& ctx, const Point2& target, ViewRecord& view, std::string&
     } catch (const Error& e) {
       if (e.kind() != ErrorKind::BadInput) throw;
       why = std::string("no path: ") + e.what();
-      // An estimate inside a building, or nearer to one than the robot could stand, is
-      // off: look, match the map and plan again, once per attempt.
-      const bool bad_start = why.rfind("no path: from ", 0) == 0;
-      if (!bad_start || attempt == c.max_replans) return false;
-      try {
-        if (!relocalize(ctx, view, "a pose estimate no path starts from", look_at_body_height(ctx), true)) return false;
-      } catch (const hw::DeviceError&) {
-        return false;
-      }
+      if (attempt == c.max_replans || !relocalized_after_no_path(ctx, view, why)) return false;
       continue;
     }
     if (path.points.size() < 2 || path.length_m < 1e-6) return true;  // already there

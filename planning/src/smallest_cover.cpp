@@ -123,110 +123,234 @@ std::size_t disjoint_rows(const std::vector<std::vector<int>>& row_cols, std::si
   return n;
 }
 
-/// The row-weighting local search from `start` (a cover); returns the smallest cover found.
-std::vector<std::uint32_t> row_weighting_search(const std::vector<std::vector<int>>& col_rows,
-                                                const std::vector<std::vector<int>>& row_cols,
-                                                const std::vector<std::uint32_t>& start, std::size_t max_swaps,
-                                                std::uint64_t seed, std::size_t& swaps) {
-  const std::size_t n_cols = col_rows.size(), n_rows = row_cols.size();
-  std::vector<long long> weight(n_rows, 1), score(n_cols, 0);
-  std::vector<int> cover(n_rows, 0);
-  std::vector<char> in(n_cols, 0);
-  std::vector<std::size_t> stamp(n_cols, 0);
-  std::vector<std::uint32_t> sel;
-  // Uncovered rows, for a random pick in O(1).
-  std::vector<int> uncovered, slot(n_rows, -1);
-  const auto mark_uncovered = [&](int r) {
-    slot[static_cast<std::size_t>(r)] = static_cast<int>(uncovered.size());
-    uncovered.push_back(r);
-  };
-  const auto mark_covered = [&](int r) {
-    const int k = slot[static_cast<std::size_t>(r)];
-    uncovered[static_cast<std::size_t>(k)] = uncovered.back();
-    slot[static_cast<std::size_t>(uncovered.back())] = k;
-    uncovered.pop_back();
-    slot[static_cast<std::size_t>(r)] = -1;
-  };
+/// The row-weighting local search over a covering problem given both ways (the rows of
+/// each column, the columns of each row).
+class RowWeightingSearch {
+ public:
+  RowWeightingSearch(const std::vector<std::vector<int>>& col_rows, const std::vector<std::vector<int>>& row_cols)
+      : col_rows_(col_rows), row_cols_(row_cols), weight_(row_cols.size(), 1), score_(col_rows.size(), 0),
+        cover_(row_cols.size(), 0), in_(col_rows.size(), 0), stamp_(col_rows.size(), 0), slot_(row_cols.size(), -1) {
+    for (std::size_t r = 0; r < row_cols_.size(); ++r) {
+      mark_uncovered(static_cast<int>(r));
+      for (int c : row_cols_[r]) score_[static_cast<std::size_t>(c)] += weight_[r];
+    }
+  }
+
+  /// From `start` (a cover), at most `max_swaps` swaps; returns the smallest cover found.
+  std::vector<std::uint32_t> run(const std::vector<std::uint32_t>& start, std::size_t max_swaps, std::uint64_t seed,
+                                 std::size_t& swaps) {
+    const auto none = static_cast<std::uint32_t>(col_rows_.size());
+    std::size_t now = 1;  // the start's views share one stamp
+    for (std::uint32_t c : start) add(c, now);
+    std::vector<std::uint32_t> best = sel_;
+    std::mt19937_64 rng(seed);
+    std::uint32_t just_added = none;
+    swaps = 0;
+    while (swaps < max_swaps && sel_.size() > 1) {
+      if (uncovered_.empty()) {  // a cover: keep it, and try one view fewer
+        best = sel_;
+        drop(least_loss(none), ++now);
+        continue;
+      }
+      ++swaps;
+      const std::uint32_t out = least_loss(just_added);
+      drop(out, ++now);
+      const int r = uncovered_[std::uniform_int_distribution<std::size_t>(0, uncovered_.size() - 1)(rng)];
+      just_added = best_for(r, out);
+      add(just_added, ++now);
+      for (int u : uncovered_) {  // what is still uncovered weighs more
+        ++weight_[static_cast<std::size_t>(u)];
+        for (int o : row_cols_[static_cast<std::size_t>(u)]) ++score_[static_cast<std::size_t>(o)];
+      }
+    }
+    if (uncovered_.empty() && sel_.size() < best.size()) best = sel_;
+    return best;
+  }
+
+ private:
+  void mark_uncovered(int r) {
+    slot_[static_cast<std::size_t>(r)] = static_cast<int>(uncovered_.size());
+    uncovered_.push_back(r);
+  }
+  void mark_covered(int r) {
+    const int k = slot_[static_cast<std::size_t>(r)];
+    uncovered_[static_cast<std::size_t>(k)] = uncovered_.back();
+    slot_[static_cast<std::size_t>(uncovered_.back())] = k;
+    uncovered_.pop_back();
+    slot_[static_cast<std::size_t>(r)] = -1;
+  }
   // score: for a chosen column minus the weight only it covers, else the weight of the
   // uncovered rows it would cover.
-  for (std::size_t r = 0; r < n_rows; ++r) {
-    mark_uncovered(static_cast<int>(r));
-    for (int c : row_cols[r]) score[static_cast<std::size_t>(c)] += weight[r];
-  }
-  const auto add = [&](std::uint32_t c, std::size_t now) {
-    in[c] = 1;
-    stamp[c] = now;
-    sel.push_back(c);
-    score[c] = -score[c];
-    for (int r : col_rows[c]) {
+  void add(std::uint32_t c, std::size_t now) {
+    in_[c] = 1;
+    stamp_[c] = now;
+    sel_.push_back(c);
+    score_[c] = -score_[c];
+    for (int r : col_rows_[c]) {
       const auto ru = static_cast<std::size_t>(r);
-      if (cover[ru] == 0) {
+      if (cover_[ru] == 0) {
         mark_covered(r);
-        for (int o : row_cols[ru])
-          if (static_cast<std::uint32_t>(o) != c) score[static_cast<std::size_t>(o)] -= weight[ru];
-      } else if (cover[ru] == 1) {
-        for (int o : row_cols[ru])
-          if (in[static_cast<std::size_t>(o)] && static_cast<std::uint32_t>(o) != c) score[static_cast<std::size_t>(o)] += weight[ru];
+        for (int o : row_cols_[ru])
+          if (static_cast<std::uint32_t>(o) != c) score_[static_cast<std::size_t>(o)] -= weight_[ru];
+      } else if (cover_[ru] == 1) {
+        for (int o : row_cols_[ru])
+          if (in_[static_cast<std::size_t>(o)] && static_cast<std::uint32_t>(o) != c) score_[static_cast<std::size_t>(o)] += weight_[ru];
       }
-      ++cover[ru];
-    }
-  };
-  const auto drop = [&](std::uint32_t c, std::size_t now) {
-    in[c] = 0;
-    stamp[c] = now;
-    sel.erase(std::find(sel.begin(), sel.end(), c));
-    score[c] = -score[c];
-    for (int r : col_rows[c]) {
-      const auto ru = static_cast<std::size_t>(r);
-      --cover[ru];
-      if (cover[ru] == 0) {
-        mark_uncovered(r);
-        for (int o : row_cols[ru])
-          if (static_cast<std::uint32_t>(o) != c) score[static_cast<std::size_t>(o)] += weight[ru];
-      } else if (cover[ru] == 1) {
-        for (int o : row_cols[ru])
-          if (in[static_cast<std::size_t>(o)]) score[static_cast<std::size_t>(o)] -= weight[ru];
-      }
-    }
-  };
-  // The chosen column whose loss is least (ties: the longest chosen), not `tabu`.
-  const auto least_loss = [&](std::uint32_t tabu) {
-    std::uint32_t best = sel.front() == tabu && sel.size() > 1 ? sel[1] : sel.front();
-    for (std::uint32_t c : sel)
-      if (c != tabu && (score[c] > score[best] || (score[c] == score[best] && stamp[c] < stamp[best]))) best = c;
-    return best;
-  };
-  std::size_t now = 1;
-  for (std::uint32_t c : start) add(c, now);
-  std::vector<std::uint32_t> best = sel;
-  std::mt19937_64 rng(seed);
-  std::uint32_t just_added = static_cast<std::uint32_t>(n_cols);
-  swaps = 0;
-  while (swaps < max_swaps && sel.size() > 1) {
-    if (uncovered.empty()) {  // a cover: keep it, and try one view fewer
-      best = sel;
-      drop(least_loss(static_cast<std::uint32_t>(n_cols)), ++now);
-      continue;
-    }
-    ++swaps;
-    const std::uint32_t out = least_loss(just_added);
-    drop(out, ++now);
-    const int r = uncovered[std::uniform_int_distribution<std::size_t>(0, uncovered.size() - 1)(rng)];
-    std::uint32_t pick = static_cast<std::uint32_t>(n_cols);
-    for (int o : row_cols[static_cast<std::size_t>(r)]) {
-      const auto c = static_cast<std::uint32_t>(o);
-      if (c == out && row_cols[static_cast<std::size_t>(r)].size() > 1) continue;
-      if (pick == n_cols || score[c] > score[pick] || (score[c] == score[pick] && stamp[c] < stamp[pick])) pick = c;
-    }
-    add(pick, ++now);
-    just_added = pick;
-    for (int u : uncovered) {  // what is still uncovered weighs more
-      ++weight[static_cast<std::size_t>(u)];
-      for (int o : row_cols[static_cast<std::size_t>(u)]) ++score[static_cast<std::size_t>(o)];
+      ++cover_[ru];
     }
   }
-  if (uncovered.empty() && sel.size() < best.size()) best = sel;
-  return best;
+  void drop(std::uint32_t c, std::size_t now) {
+    in_[c] = 0;
+    stamp_[c] = now;
+    sel_.erase(std::find(sel_.begin(), sel_.end(), c));
+    score_[c] = -score_[c];
+    for (int r : col_rows_[c]) {
+      const auto ru = static_cast<std::size_t>(r);
+      --cover_[ru];
+      if (cover_[ru] == 0) {
+        mark_uncovered(r);
+        for (int o : row_cols_[ru])
+          if (static_cast<std::uint32_t>(o) != c) score_[static_cast<std::size_t>(o)] += weight_[ru];
+      } else if (cover_[ru] == 1) {
+        for (int o : row_cols_[ru])
+          if (in_[static_cast<std::size_t>(o)]) score_[static_cast<std::size_t>(o)] -= weight_[ru];
+      }
+    }
+  }
+  bool better(std::uint32_t c, std::uint32_t than) const {  // higher score, then the older stamp
+    return score_[c] > score_[than] || (score_[c] == score_[than] && stamp_[c] < stamp_[than]);
+  }
+  /// The chosen column whose loss is least, not `tabu`.
+  std::uint32_t least_loss(std::uint32_t tabu) const {
+    std::uint32_t best = sel_.front() == tabu && sel_.size() > 1 ? sel_[1] : sel_.front();
+    for (std::uint32_t c : sel_)
+      if (c != tabu && better(c, best)) best = c;
+    return best;
+  }
+  /// The column to add for uncovered row r: the best of its columns but `out`, just dropped.
+  std::uint32_t best_for(int r, std::uint32_t out) const {
+    const auto& cols = row_cols_[static_cast<std::size_t>(r)];
+    auto pick = static_cast<std::uint32_t>(col_rows_.size());
+    for (int o : cols) {
+      const auto c = static_cast<std::uint32_t>(o);
+      if (c == out && cols.size() > 1) continue;
+      if (pick == col_rows_.size() || better(c, pick)) pick = c;
+    }
+    return pick;
+  }
+
+  const std::vector<std::vector<int>>& col_rows_;
+  const std::vector<std::vector<int>>& row_cols_;
+  std::vector<long long> weight_, score_;
+  std::vector<int> cover_;
+  std::vector<char> in_;
+  std::vector<std::size_t> stamp_;  // when each column last went in or out
+  std::vector<std::uint32_t> sel_;
+  std::vector<int> uncovered_, slot_;  // uncovered rows, for a random pick in O(1); each row's place
+};
+
+/// The atoms of the boundary (the stretches between all candidates' piece endpoints on
+/// each edge), whether `start` images each (longer than kMinAtom), and which candidates
+/// image each required one.
+struct Atoms {
+  std::vector<char> required;
+  std::vector<Row> by_atom;
+};
+
+Atoms required_atoms(const std::vector<Candidate>& cands, const std::vector<CoverStep>& start, std::size_t edge_count) {
+  std::vector<std::vector<double>> cuts(edge_count);
+  for (const Candidate& c : cands)
+    for (const EdgePiece& p : c.pieces) {
+      cuts[p.edge].push_back(p.lo);
+      cuts[p.edge].push_back(p.hi);
+    }
+  for (auto& v : cuts) {
+    std::sort(v.begin(), v.end());
+    v.erase(std::unique(v.begin(), v.end(), [](double a, double b) { return b - a <= kIntervalEps; }), v.end());
+  }
+  std::vector<std::size_t> first_atom(edge_count + 1, 0);
+  for (std::size_t e = 0; e < edge_count; ++e) first_atom[e + 1] = first_atom[e] + (cuts[e].empty() ? 0 : cuts[e].size() - 1);
+  Atoms out;
+  out.required.assign(first_atom[edge_count], 0);
+  out.by_atom.resize(first_atom[edge_count]);
+  const std::vector<IntervalSet> covered = covered_sets(start, edge_count);
+  for (std::size_t e = 0; e < edge_count; ++e)
+    for (std::size_t k = 0; k + 1 < cuts[e].size(); ++k) {
+      const double lo = cuts[e][k], hi = cuts[e][k + 1];
+      out.required[first_atom[e] + k] = hi - lo > kMinAtom && covered[e].covered(lo, hi) >= hi - lo - 1e-9;
+    }
+  const auto index_of = [&](std::uint32_t e, double x) {
+    return static_cast<std::size_t>(std::lower_bound(cuts[e].begin(), cuts[e].end(), x - kIntervalEps) - cuts[e].begin());
+  };
+  for (std::uint32_t c = 0; c < cands.size(); ++c)
+    for (const EdgePiece& p : cands[c].pieces)
+      for (std::size_t k = index_of(p.edge, p.lo), end = index_of(p.edge, p.hi); k < end; ++k)
+        if (out.required[first_atom[p.edge] + k]) out.by_atom[first_atom[p.edge] + k].push_back(c);
+  return out;
+}
+
+/// A few rounds of the reductions (a dropped column can make rows equal or nested): `rows`
+/// unique and without dropped columns on return, `alive_rows` per row, `alive_cols` and
+/// `dominator` per candidate.
+void reduce(std::vector<Row>& rows, std::vector<char>& alive_rows, std::vector<char>& alive_cols,
+            std::vector<std::uint32_t>& dominator, std::size_t budget) {
+  alive_rows.assign(rows.size(), 1);
+  for (int round = 0; round < 3; ++round) {
+    std::vector<Row> live;
+    for (std::size_t r = 0; r < rows.size(); ++r) {
+      if (!alive_rows[r]) continue;
+      Row kept;
+      for (std::uint32_t c : rows[r])
+        if (alive_cols[c]) kept.push_back(c);
+      live.push_back(std::move(kept));
+    }
+    std::sort(live.begin(), live.end());
+    live.erase(std::unique(live.begin(), live.end()), live.end());
+    rows = std::move(live);
+    alive_rows.assign(rows.size(), 1);
+    const bool r_done = drop_implied_rows(rows, alive_rows, alive_cols.size(), budget);
+    const bool c_done = drop_dominated_columns(rows, alive_rows, alive_cols, dominator, budget);
+    if (!r_done && !c_done) break;
+  }
+}
+
+/// The reduced problem, its columns renumbered: both ways round.
+struct Problem {
+  std::vector<std::uint32_t> cols;  ///< column -> candidate
+  std::vector<int> col_of;          ///< candidate -> column, -1 if dropped
+  std::vector<std::vector<int>> col_rows, row_cols;
+};
+
+Problem compact(const std::vector<Row>& rows, const std::vector<char>& alive_rows, const std::vector<char>& alive_cols) {
+  Problem pb;
+  pb.col_of.assign(alive_cols.size(), -1);
+  for (std::uint32_t c = 0; c < alive_cols.size(); ++c)
+    if (alive_cols[c]) {
+      pb.col_of[c] = static_cast<int>(pb.cols.size());
+      pb.cols.push_back(c);
+    }
+  pb.col_rows.resize(pb.cols.size());
+  for (std::size_t r = 0; r < rows.size(); ++r) {
+    if (!alive_rows[r]) continue;
+    const int row = static_cast<int>(pb.row_cols.size());
+    pb.row_cols.emplace_back();
+    for (std::uint32_t c : rows[r])
+      if (pb.col_of[c] >= 0) pb.col_rows[static_cast<std::size_t>(pb.col_of[c])].push_back(row);
+  }
+  for (std::size_t c = 0; c < pb.col_rows.size(); ++c)
+    for (int r : pb.col_rows[c]) pb.row_cols[static_cast<std::size_t>(r)].push_back(static_cast<int>(c));
+  return pb;
+}
+
+/// Whether the chosen candidates image every required atom (checked, not assumed).
+bool images_every_atom(const Atoms& atoms, const std::vector<std::size_t>& chosen, std::size_t n_cands) {
+  std::vector<char> picked(n_cands, 0);
+  for (std::size_t c : chosen) picked[c] = 1;
+  for (std::size_t a = 0; a < atoms.by_atom.size(); ++a)
+    if (atoms.required[a] && !atoms.by_atom[a].empty() &&
+        std::none_of(atoms.by_atom[a].begin(), atoms.by_atom[a].end(), [&](std::uint32_t c) { return picked[c] != 0; }))
+      return false;
+  return true;
 }
 
 }  // namespace
@@ -243,99 +367,33 @@ std::vector<CoverStep> smallest_cover(const std::vector<Candidate>& cands, const
   };
   if (start.size() < 2) return finish(start);
 
-  // Atoms per edge: the stretches between all candidates' piece endpoints.
-  std::vector<std::vector<double>> cuts(edge_count);
-  for (const Candidate& c : cands)
-    for (const EdgePiece& p : c.pieces) {
-      cuts[p.edge].push_back(p.lo);
-      cuts[p.edge].push_back(p.hi);
-    }
-  for (auto& v : cuts) {
-    std::sort(v.begin(), v.end());
-    v.erase(std::unique(v.begin(), v.end(), [](double a, double b) { return b - a <= kIntervalEps; }), v.end());
-  }
-  std::vector<std::size_t> first_atom(edge_count + 1, 0);
-  for (std::size_t e = 0; e < edge_count; ++e) first_atom[e + 1] = first_atom[e] + (cuts[e].empty() ? 0 : cuts[e].size() - 1);
-  const std::size_t n_atoms = first_atom[edge_count];
-  // An atom is required when the given cover images it (and it is longer than a micrometre).
-  const std::vector<IntervalSet> covered = covered_sets(start, edge_count);
-  std::vector<char> required(n_atoms, 0);
-  for (std::size_t e = 0; e < edge_count; ++e)
-    for (std::size_t k = 0; k + 1 < cuts[e].size(); ++k) {
-      const double lo = cuts[e][k], hi = cuts[e][k + 1];
-      required[first_atom[e] + k] = hi - lo > kMinAtom && covered[e].covered(lo, hi) >= hi - lo - 1e-9;
-    }
-  std::vector<Row> by_atom(n_atoms);
-  const auto index_of = [&](std::uint32_t e, double x) {
-    return static_cast<std::size_t>(std::lower_bound(cuts[e].begin(), cuts[e].end(), x - kIntervalEps) - cuts[e].begin());
-  };
-  for (std::uint32_t c = 0; c < cands.size(); ++c)
-    for (const EdgePiece& p : cands[c].pieces)
-      for (std::size_t k = index_of(p.edge, p.lo), end = index_of(p.edge, p.hi); k < end; ++k)
-        if (required[first_atom[p.edge] + k]) by_atom[first_atom[p.edge] + k].push_back(c);
+  const Atoms atoms = required_atoms(cands, start, edge_count);
   std::vector<Row> rows;
-  for (std::size_t a = 0; a < n_atoms; ++a)
-    if (required[a] && !by_atom[a].empty()) rows.push_back(by_atom[a]);
+  for (std::size_t a = 0; a < atoms.by_atom.size(); ++a)
+    if (atoms.required[a] && !atoms.by_atom[a].empty()) rows.push_back(atoms.by_atom[a]);
   st.atoms = rows.size();
-  std::sort(rows.begin(), rows.end());
-  rows.erase(std::unique(rows.begin(), rows.end()), rows.end());
-
-  // Reduction, a few rounds (a dropped column can make rows equal or nested).
-  std::vector<char> alive_rows(rows.size(), 1), alive_cols(cands.size(), 1);
+  std::vector<char> alive_rows, alive_cols(cands.size(), 1);
   std::vector<std::uint32_t> dominator(cands.size());
   std::iota(dominator.begin(), dominator.end(), 0u);
-  for (int round = 0; round < 3; ++round) {
-    std::vector<Row> live;
-    for (std::size_t r = 0; r < rows.size(); ++r) {
-      if (!alive_rows[r]) continue;
-      Row kept;
-      for (std::uint32_t c : rows[r])
-        if (alive_cols[c]) kept.push_back(c);
-      live.push_back(std::move(kept));
-    }
-    std::sort(live.begin(), live.end());
-    live.erase(std::unique(live.begin(), live.end()), live.end());
-    rows = std::move(live);
-    alive_rows.assign(rows.size(), 1);
-    const bool r_done = drop_implied_rows(rows, alive_rows, cands.size(), options.reduction_budget);
-    const bool c_done = drop_dominated_columns(rows, alive_rows, alive_cols, dominator, options.reduction_budget);
-    if (!r_done && !c_done) break;
-  }
-  std::vector<std::uint32_t> cols;  // solver column -> candidate
-  std::vector<int> col_of(cands.size(), -1);
-  for (std::uint32_t c = 0; c < cands.size(); ++c)
-    if (alive_cols[c]) {
-      col_of[c] = static_cast<int>(cols.size());
-      cols.push_back(c);
-    }
-  std::vector<std::vector<int>> col_entries(cols.size());
-  int n_rows = 0;
-  for (std::size_t r = 0; r < rows.size(); ++r) {
-    if (!alive_rows[r]) continue;
-    for (std::uint32_t c : rows[r])
-      if (col_of[c] >= 0) col_entries[static_cast<std::size_t>(col_of[c])].push_back(n_rows);
-    ++n_rows;
-  }
-  st.rows = static_cast<std::size_t>(n_rows);
-  st.columns = cols.size();
+  reduce(rows, alive_rows, alive_cols, dominator, options.reduction_budget);
+  const Problem pb = compact(rows, alive_rows, alive_cols);
+  st.rows = pb.row_cols.size();
+  st.columns = pb.cols.size();
 
   // The given cover, each dropped view replaced by the candidate that dominates it.
   std::vector<std::uint32_t> start_cols;
   for (const CoverStep& s : start) {
     std::uint32_t c = static_cast<std::uint32_t>(s.candidate);
     while (dominator[c] != c) c = dominator[c];
-    if (col_of[c] >= 0) start_cols.push_back(static_cast<std::uint32_t>(col_of[c]));
+    if (pb.col_of[c] >= 0) start_cols.push_back(static_cast<std::uint32_t>(pb.col_of[c]));
   }
   std::sort(start_cols.begin(), start_cols.end());
   start_cols.erase(std::unique(start_cols.begin(), start_cols.end()), start_cols.end());
-  std::vector<std::vector<int>> row_cols(static_cast<std::size_t>(n_rows));
-  for (std::size_t c = 0; c < col_entries.size(); ++c)
-    for (int r : col_entries[c]) row_cols[static_cast<std::size_t>(r)].push_back(static_cast<int>(c));
-  st.lower_bound = static_cast<double>(disjoint_rows(row_cols, cols.size()));
+  st.lower_bound = static_cast<double>(disjoint_rows(pb.row_cols, pb.cols.size()));
   const std::vector<std::uint32_t> best =
-      row_weighting_search(col_entries, row_cols, start_cols, options.max_swaps, options.seed, st.swaps);
+      RowWeightingSearch(pb.col_rows, pb.row_cols).run(start_cols, options.max_swaps, options.seed, st.swaps);
   std::vector<std::size_t> chosen;
-  for (std::uint32_t c : best) chosen.push_back(cols[c]);
+  for (std::uint32_t c : best) chosen.push_back(pb.cols[c]);
   st.optimal = static_cast<double>(chosen.size()) <= st.lower_bound;
 
   // Kept only when smaller and when it images every required atom (checked, not assumed).
@@ -343,14 +401,9 @@ std::vector<CoverStep> smallest_cover(const std::vector<Candidate>& cands, const
     st.note = "no smaller cover found";
     return finish(start);
   }
-  std::vector<char> picked(cands.size(), 0);
-  for (std::size_t c : chosen) picked[c] = 1;
-  for (std::size_t a = 0; a < n_atoms; ++a) {
-    if (!required[a] || by_atom[a].empty()) continue;
-    if (std::none_of(by_atom[a].begin(), by_atom[a].end(), [&](std::uint32_t c) { return picked[c] != 0; })) {
-      st.note = "the search's cover missed a stretch; the given cover is kept";
-      return finish(start);
-    }
+  if (!images_every_atom(atoms, chosen, cands.size())) {
+    st.note = "the search's cover missed a stretch; the given cover is kept";
+    return finish(start);
   }
   st.views_after = chosen.size();
   char buf[160];

@@ -82,29 +82,22 @@ std::vector<int> groups_of(const std::vector<ScanInput>& scans, const std::vecto
     parent[root(e.source)] = root(e.target);
     joined[e.source] = joined[e.target] = 1;
   }
-  std::map<std::size_t, std::size_t> size;
-  std::map<std::size_t, bool> fixed;
-  for (std::size_t i = 0; i < scans.size(); ++i)
+  const std::size_t n = scans.size();
+  std::vector<std::size_t> size(n, 0), roots;  // roots in the order of their first scan
+  std::vector<char> fixed(n, 0);
+  for (std::size_t i = 0; i < n; ++i)
     if (joined[i]) {
-      ++size[root(i)];
-      fixed[root(i)] = fixed[root(i)] || scans[i].fixed;
+      const std::size_t r = root(i);
+      if (size[r]++ == 0) roots.push_back(r);
+      fixed[r] = fixed[r] || scans[i].fixed;
     }
-  // Main first (a fixed scan, then size, then the first scan's index), then by that order.
-  std::vector<std::size_t> roots;
-  std::map<std::size_t, std::size_t> first;
-  for (std::size_t i = 0; i < scans.size(); ++i)
-    if (joined[i] && !first.contains(root(i))) {
-      first[root(i)] = i;
-      roots.push_back(root(i));
-    }
+  // The main group first (a fixed scan, then size, then the first scan's index).
   std::stable_sort(roots.begin(), roots.end(), [&](std::size_t a, std::size_t b) {
-    if (fixed[a] != fixed[b]) return fixed[a];
-    return size[a] > size[b];
+    return fixed[a] != fixed[b] ? fixed[a] != 0 : size[a] > size[b];
   });
-  std::map<std::size_t, int> label;
+  std::vector<int> label(n, -1), group(n, -1);
   for (std::size_t k = 0; k < roots.size(); ++k) label[roots[k]] = static_cast<int>(k);
-  std::vector<int> group(scans.size(), -1);
-  for (std::size_t i = 0; i < scans.size(); ++i)
+  for (std::size_t i = 0; i < n; ++i)
     if (joined[i]) group[i] = label[root(i)];
   return group;
 }

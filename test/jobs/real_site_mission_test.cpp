@@ -188,22 +188,28 @@ TEST(MissionStopRules, BadStopRuleSettingsNameTheKey) {
   }
 }
 
+/// A building over the box [x0, x1] x [y0, y1].
+MapFeature box_building(double x0, double y0, double x1, double y1) {
+  MapFeature f;
+  f.kind = FeatureKind::building;
+  f.polygon.outer = {{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}};
+  return f;
+}
+
+/// A generated site outline, the box [-half_x, half_x] x [-half_y, half_y].
+MapFeature generated_site(double half_x, double half_y) {
+  MapFeature site;
+  site.kind = FeatureKind::site;
+  site.generated = true;
+  site.polygon.outer = {{-half_x, -half_y}, {half_x, -half_y}, {half_x, half_y}, {-half_x, half_y}};
+  return site;
+}
+
 /// Returns on the walls of an L of buildings seen from an estimate that is off by a known
 /// shift and turn: the match recovers them.
 TEST(MapMatch, RecoversAKnownPoseErrorFromReturnsOnTheMapsWalls) {
   SiteMap map;
-  auto rect = [](double x0, double y0, double x1, double y1) {
-    MapFeature f;
-    f.kind = FeatureKind::building;
-    f.polygon.outer = {{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}};
-    return f;
-  };
-  map.features = {rect(5, -20, 15, 20), rect(-20, 8, 4, 18)};
-  MapFeature site;
-  site.kind = FeatureKind::site;
-  site.generated = true;
-  site.polygon.outer = {{-60, -60}, {60, -60}, {60, 60}, {-60, 60}};
-  map.features.push_back(site);
+  map.features = {box_building(5, -20, 15, 20), box_building(-20, 8, 4, 18), generated_site(60, 60)};
   const planning::PlanningScene scene(map, 0.5, 0);
   // True pose at the origin; the estimate is 0.3 m east, 0.2 m south and 2 degrees off.
   const Eigen::Vector3d error(0.3, -0.2, 2 * M_PI / 180);
@@ -252,19 +258,9 @@ struct Yard {
   planning::PlanningScene scene;
   std::vector<Point2> returns;  // at the truth
   static SiteMap map() {
-    auto rect = [](double x0, double y0, double x1, double y1) {
-      MapFeature f;
-      f.kind = FeatureKind::building;
-      f.polygon.outer = {{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}};
-      return f;
-    };
     SiteMap m;
-    m.features = {rect(5, -20, 15, 20), rect(-20, 8, 4, 18), rect(-25, -14, -9, -6)};
-    MapFeature site;
-    site.kind = FeatureKind::site;
-    site.generated = true;
-    site.polygon.outer = {{-60, -60}, {60, -60}, {60, 60}, {-60, 60}};
-    m.features.push_back(site);
+    m.features = {box_building(5, -20, 15, 20), box_building(-20, 8, 4, 18), box_building(-25, -14, -9, -6),
+                  generated_site(60, 60)};
     return m;
   }
   Yard() : scene(map(), 0.5, 0) {
@@ -297,17 +293,8 @@ TEST(MapMatch, AnEstimateEightMetresOffIsRecoveredByTheWideSearchNotTheNearOne) 
 TEST(MapMatch, TheWideSearchRefusesARepeatedStreetItCannotTellApart) {
   // Terraced houses in a row, the same every 10 m: a match one house along fits as well.
   SiteMap map;
-  for (int k = -6; k <= 6; ++k) {
-    MapFeature f;
-    f.kind = FeatureKind::building;
-    f.polygon.outer = {{10.0 * k - 4, 5}, {10.0 * k + 4, 5}, {10.0 * k + 4, 15}, {10.0 * k - 4, 15}};
-    map.features.push_back(f);
-  }
-  MapFeature site;
-  site.kind = FeatureKind::site;
-  site.generated = true;
-  site.polygon.outer = {{-90, -60}, {90, -60}, {90, 60}, {-90, 60}};
-  map.features.push_back(site);
+  for (int k = -6; k <= 6; ++k) map.features.push_back(box_building(10.0 * k - 4, 5, 10.0 * k + 4, 15));
+  map.features.push_back(generated_site(90, 60));
   const planning::PlanningScene scene(map, 0.5, 0);
   std::vector<Point2> returns;  // the facades' south walls and the gaps' sides, seen from the origin
   for (int k = -2; k <= 2; ++k) {

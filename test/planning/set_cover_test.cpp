@@ -5,16 +5,12 @@
 
 #include <random>
 
+#include "cover_fixtures.hpp"
+
 namespace vantage::planning {
 namespace {
 
-Candidate cand(std::vector<EdgePiece> pieces) {
-  Candidate c;
-  normalize_pieces(pieces);
-  c.pieces = std::move(pieces);
-  c.visible_length = total_length(c.pieces);
-  return c;
-}
+using test::cand;
 
 TEST(IntervalSet, MergesAndMeasures) {
   IntervalSet s;
@@ -63,17 +59,7 @@ TEST(GreedyCover, StopsBelowMinGain) {
 // The lazy priority queue must choose exactly what re-evaluating everything chooses.
 TEST(GreedyCover, LazyEvaluationMatchesNaiveGreedy) {
   std::mt19937_64 rng(11);
-  std::uniform_real_distribution<double> u(0, 20);
-  std::uniform_int_distribution<std::uint32_t> edge(0, 9);
-  std::vector<Candidate> cands;
-  for (int i = 0; i < 200; ++i) {
-    std::vector<EdgePiece> pieces;
-    for (int k = 0; k < 6; ++k) {
-      const double a = u(rng), b = u(rng);
-      pieces.push_back({edge(rng), std::min(a, b), std::max(a, b)});
-    }
-    cands.push_back(cand(pieces));
-  }
+  const std::vector<Candidate> cands = test::random_candidates(rng, 200, 6, 10, 20);
   CoverOptions opt;
   opt.min_gain = 0;
   const auto lazy = greedy_cover(cands, 10, opt);

@@ -5,6 +5,8 @@
 
 #include <random>
 
+#include "cover_fixtures.hpp"
+
 #include "vantage/storage/site_map_io.hpp"
 #include "vantage/planning/set_cover.hpp"
 #include "vantage/planning/view_planner.hpp"
@@ -12,13 +14,7 @@
 namespace vantage::planning {
 namespace {
 
-Candidate cand(std::vector<EdgePiece> pieces) {
-  Candidate c;
-  normalize_pieces(pieces);
-  c.pieces = std::move(pieces);
-  c.visible_length = total_length(c.pieces);
-  return c;
-}
+using test::cand;
 
 std::vector<std::size_t> chosen(const std::vector<CoverStep>& steps) {
   std::vector<std::size_t> c;
@@ -72,19 +68,9 @@ TEST(SmallestCover, TwoHalvesInsteadOfTheGreedyMiddleAndBothEnds) {
 
 TEST(SmallestCover, FindsTheMinimumOfSmallRandomInstances) {
   std::mt19937_64 rng(5);
-  std::uniform_real_distribution<double> u(0, 10);
-  std::uniform_int_distribution<std::uint32_t> edge(0, 3);
   int fewer_than_greedy = 0;
   for (int instance = 0; instance < 150; ++instance) {
-    std::vector<Candidate> cands;
-    for (int i = 0; i < 14; ++i) {
-      std::vector<EdgePiece> pieces;
-      for (int k = 0; k < 3; ++k) {
-        const double a = u(rng), b = u(rng);
-        pieces.push_back({edge(rng), std::min(a, b), std::max(a, b)});
-      }
-      cands.push_back(cand(pieces));
-    }
+    const std::vector<Candidate> cands = test::random_candidates(rng, 14, 3, 4, 10);
     CoverOptions opt;
     opt.min_gain = 0;
     const auto greedy = greedy_cover(cands, 4, opt);
