@@ -6,6 +6,9 @@
 #
 #   bench/real_sites.sh [OUT] [SEEDS]      default OUT=out/real-sites, SEEDS="1 2 3"
 #
+# VANTAGE_MISSION_ARGS adds mission flags to every run (e.g. "--config my.json") to try a
+# setting against the defaults.
+#
 # Needs a build (scripts/build.sh). Each mission takes 2-7 minutes on 2 cores alone, the
 # first of a site more for its coverage ceiling (cached in OUT/cache for the other seeds).
 set -euo pipefail
@@ -14,6 +17,7 @@ vantage="${VANTAGE:-$root/build/cli/vantage}"
 data="${VANTAGE_SHARED_DATA:-$root/../shared/data}/osm"
 out="${1:-$root/out/real-sites}"
 seeds="${2:-1 2 3}"
+read -r -a extra <<<"${VANTAGE_MISSION_ARGS:-}"
 [[ -x "$vantage" ]] || { echo "real_sites: build first (scripts/build.sh): no $vantage" >&2; exit 2; }
 [[ -d "$data" ]] || { echo "real_sites: no OSM extracts in $data" >&2; exit 2; }
 mkdir -p "$out"
@@ -35,7 +39,7 @@ for s in "${sites[@]}"; do
     [[ -f "$dir/summary.json" ]] && continue  # rerun by deleting the folder
     rm -rf "$dir"
     start=$SECONDS
-    "$vantage" mission "$out/$name.osm" -o "$dir" --seed "$seed" --compare-baseline --cache-dir "$out/cache" >"$dir.log" 2>&1 || true
+    "$vantage" mission "$out/$name.osm" -o "$dir" --seed "$seed" --compare-baseline --cache-dir "$out/cache" "${extra[@]}" >"$dir.log" 2>&1 || true
     echo "{\"wall_s\": $((SECONDS - start))}" >"$dir.time.json"
   done
 done

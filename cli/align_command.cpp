@@ -5,6 +5,7 @@
 #include <iostream>
 
 #include "commands.hpp"
+#include "data_scale_output.hpp"
 #include "run_support.hpp"
 #include "vantage/engine/error.hpp"
 #include "vantage/jobs/register_job.hpp"
@@ -28,6 +29,7 @@ struct AlignArgs {
 int run_align(AlignArgs& a, const GlobalOptions& globals) {
   auto& c = a.req.config;
   if (a.max_distance > 0) c = registration::IcpConfig::pyramid(a.max_distance, a.levels, a.voxel);
+  a.req.scale_to_data = !(a.max_distance > 0);
   c.kernel = registration::parse_robust_kernel(a.kernel, "--kernel");
   c.normal_neighbors = a.neighbors;
   c.min_inlier_fraction = a.min_overlap;
@@ -35,6 +37,7 @@ int run_align(AlignArgs& a, const GlobalOptions& globals) {
   JobRunner runner(globals, "align");
   const auto r = jobs::align_files(runner.engine(), a.req, runner.options());
   const auto& icp = r.icp;
+  say_scale(r.scale, "clouds");
   if (!icp.converged) warn(icp.message);
   if (a.json) {
     nlohmann::json j{{"T", pose_to_row_major(icp.T_target_source)},
@@ -47,7 +50,8 @@ int run_align(AlignArgs& a, const GlobalOptions& globals) {
                      {"source_points", r.source_points},
                      {"target_points", r.target_points},
                      {"time_s", icp.time_s},
-                     {"message", icp.message}};
+                     {"message", icp.message},
+                     {"scale", scale_json(r.scale)}};
     std::cout << j.dump() << "\n";
   } else {
     std::printf("%s after %d iterations: rmse %.6g m, %.1f %% of %zu source points matched, %.3f s\n",
@@ -71,7 +75,7 @@ void register_align_command(CLI::App& app, const GlobalOptions& globals) {
                   "default identity)");
   cmd->add_option("--max-distance", a->max_distance,
                   "Largest correspondence distance at the finest level (metres); coarser levels use 3x, 9x, "
-                  "...; default: the outdoor schedule 2.5, 0.75, 0.2 m")
+                  "...; default: the outdoor schedule 2.5, 0.75, 0.2 m, scaled down to clouds less than 20 m across")
       ->check(CLI::PositiveNumber);
   cmd->add_option("--levels", a->levels, "Coarse-to-fine levels with --max-distance (count)")
       ->check(CLI::Range(1, 8))
@@ -90,7 +94,7 @@ void register_align_command(CLI::App& app, const GlobalOptions& globals) {
       ->capture_default_str();
   cmd->add_flag("--json", a->json,
                 "Print one JSON object: T (16 numbers, row-major), converged, status, iterations, rmse (m), "
-                "inlier_fraction, time_s");
+                "inlier_fraction, time_s, message, scale {extent, spacing (m), factor}");
   add_command(cmd, [a, &globals] { return run_align(*a, globals); });
 }
 

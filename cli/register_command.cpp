@@ -6,6 +6,7 @@
 #include <iostream>
 
 #include "commands.hpp"
+#include "data_scale_output.hpp"
 #include "run_support.hpp"
 #include "vantage/engine/error.hpp"
 #include "vantage/jobs/register_job.hpp"
@@ -35,8 +36,10 @@ int run_incremental(RegisterArgs& a, const GlobalOptions& globals) {
   jobs::IncrementalRequest req;
   req.store_path = a.req.store_path;
   req.config.icp = a.req.config.icp;
+  req.scale_to_data = true;
   JobRunner runner(globals, "register");
   const auto r = jobs::register_new_scans(runner.engine(), req, runner.options());
+  say_scale(r.scale, "scans");
   std::size_t registered = 0;
   nlohmann::json scans = nlohmann::json::array();
   for (std::size_t i = 0; i < r.ids.size(); ++i) {
@@ -49,7 +52,7 @@ int run_incremental(RegisterArgs& a, const GlobalOptions& globals) {
          " scans could not be registered and keep their poses");
   if (a.json) {
     std::cout << nlohmann::json{{"mode", "incremental"}, {"scans", scans}, {"registered", registered},
-                                {"failed", r.ids.size() - registered}, {"already", r.already},
+                                {"failed", r.ids.size() - registered}, {"already", r.already}, {"scale", scale_json(r.scale)},
                                 {"time_s", r.report.wall_time_s}}
                      .dump()
               << "\n";
@@ -68,6 +71,7 @@ int run_register(RegisterArgs& a, const GlobalOptions& globals) {
   a.req.config.graph.loss = registration::parse_robust_kernel(a.loss, "--loss");
   JobRunner runner(globals, "register");
   const auto r = jobs::register_store(runner.engine(), a.req, runner.options());
+  say_scale(r.scale, "scans");
   const auto& b = r.batch;
   std::size_t registered = 0;
   for (const auto& q : b.quality) registered += q.status == RegistrationStatus::registered;
@@ -83,13 +87,15 @@ int run_register(RegisterArgs& a, const GlobalOptions& globals) {
                        {"source", r.ids[p.source]},
                        {"status", to_string(p.icp.status)},
                        {"rmse", p.icp.rmse},
-                       {"inlier_fraction", p.icp.inlier_fraction}});
+                       {"inlier_fraction", p.icp.inlier_fraction},
+                       {"message", p.icp.message}});
     std::cout << nlohmann::json{{"mode", "batch"},
                                 {"scans", scans},
                                 {"registered", registered},
                                 {"failed", b.quality.size() - registered},
                                 {"pairs", pairs},
                                 {"edges", b.edges},
+                                {"scale", scale_json(r.scale)},
                                 {"graph",
                                  {{"ok", b.graph.ok},
                                   {"iterations", b.graph.iterations},
@@ -103,8 +109,12 @@ int run_register(RegisterArgs& a, const GlobalOptions& globals) {
     std::printf("%zu of %zu scans registered (%zu of %zu pairs as pose-graph edges), %.2f s\n", registered,
                 b.quality.size(), b.edges, b.pairs.size(), r.report.wall_time_s);
     for (std::size_t i = 0; i < r.ids.size(); ++i)
-      std::printf("  scan %lld: %s, rmse %.4f m, %s\n", static_cast<long long>(r.ids[i]), to_string(b.quality[i].status),
+      std::printf("  scan %lld: %s, rmse %.4g m, %s\n", static_cast<long long>(r.ids[i]), to_string(b.quality[i].status),
                   b.quality[i].rmse, b.quality[i].note.c_str());
+    for (const auto& p : b.pairs)
+      if (!p.icp.converged)
+        std::printf("  pair %lld-%lld: %s: %s\n", static_cast<long long>(r.ids[p.target]),
+                    static_cast<long long>(r.ids[p.source]), to_string(p.icp.status), p.icp.message.c_str());
   }
   return 0;
 }
@@ -113,14 +123,16 @@ int run_register(RegisterArgs& a, const GlobalOptions& globals) {
 
 void register_register_command(CLI::App& app, const GlobalOptions& globals) {
   auto a = std::make_shared<RegisterArgs>();
+  a->req.scale_to_data = true;
   auto& c = a->req.config;
   CLI::App* cmd = app.add_subcommand(
       "register", "Register every scan of a store (pairwise ICP + pose graph) and write the registered poses");
   cmd->add_option("STORE", a->req.store_path, "Scan store file")->required();
-  cmd->add_option("--max-pair-distance", c.max_pair_distance,
-                  "Largest distance between two scanners for their scans to be paired (metres)")
-      ->check(CLI::PositiveNumber)
-      ->capture_default_str();
+  auto* pair_distance = cmd->add_option("--max-pair-distance", c.max_pair_distance,
+                                        "Largest distance between two scanners for their scans to be paired "
+                                        "(metres; scaled down with the rest for scans less than 20 m across)")
+                            ->check(CLI::PositiveNumber)
+                            ->capture_default_str();
   cmd->add_option("--neighbors", c.max_neighbors, "Partners tried per scan, nearest first (count)")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
@@ -142,15 +154,21 @@ void register_register_command(CLI::App& app, const GlobalOptions& globals) {
   cmd->add_option("--loss-scale", c.graph.loss_scale, "Where the robust loss bends (standard deviations)")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
-  cmd->add_option("--prior-sigma", c.graph.default_translation_sigma,
-                  "Position sigma of initial poses stored without a covariance (metres)")
-      ->check(CLI::PositiveNumber)
-      ->capture_default_str();
+  auto* prior_sigma = cmd->add_option("--prior-sigma", c.graph.default_translation_sigma,
+                                      "Position sigma of initial poses stored without a covariance (metres; "
+                                      "scaled down like the pair distance)")
+                          ->check(CLI::PositiveNumber)
+                          ->capture_default_str();
   cmd->add_flag("--json", a->json,
                 "Print one JSON object: mode, scans [{id, status, rmse (m), inlier_fraction, iterations, note, "
-                "T_world_scan (16, row-major)}], registered, failed, time_s; batch adds pairs, edges, graph; "
+                "T_world_scan (16, row-major)}], registered, failed, time_s, scale {extent, spacing (m), factor}; batch adds pairs (with "
+                "their message), edges, graph; "
                 "incremental adds already");
-  add_command(cmd, [a, &globals] { return run_register(*a, globals); });
+  add_command(cmd, [a, &globals, pair_distance, prior_sigma] {
+    a->req.pair_distance_set = pair_distance->count() > 0;
+    a->req.prior_sigma_set = prior_sigma->count() > 0;
+    return run_register(*a, globals);
+  });
 }
 
 }  // namespace vantage::cli

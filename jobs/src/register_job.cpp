@@ -1,5 +1,6 @@
 #include "vantage/jobs/register_job.hpp"
 
+#include <algorithm>
 #include <filesystem>
 
 #include "vantage/engine/error.hpp"
@@ -25,17 +26,44 @@ AlignJobResult align_files(Engine& engine, const AlignRequest& req, const RunOpt
     ctx.throw_if_cancelled();
     result.source_points = source.size();
     result.target_points = target.size();
-    result.icp = registration::align(target, source, req.T_target_source_init, req.config);
+    registration::IcpConfig config = req.config;
+    if (req.scale_to_data) {
+      result.scale = registration::with_spacing(
+          registration::scale_of_boxes({BoundingBox::of(target), BoundingBox::of(source)}), {&target, &source});
+      config = registration::scaled(config, result.scale);
+    }
+    result.icp = registration::align(target, source, req.T_target_source_init, config);
   });
   result.report = engine.run(g, options);
   result.report.rethrow_if_failed();
   return result;
 }
 
+namespace {
+
+// The request's configuration at the scans' scale, with what the caller set kept.
+registration::BatchConfig scaled_to_scans(const RegisterRequest& req, const std::vector<registration::ScanInput>& scans,
+                                          registration::DataScale& scale) {
+  std::vector<BoundingBox> boxes;
+  std::vector<const PointCloud*> clouds;
+  for (const auto& s : scans) {
+    boxes.push_back(BoundingBox::of(s.points));
+    clouds.push_back(&s.points);
+  }
+  scale = registration::with_spacing(registration::scale_of_boxes(boxes), clouds);
+  auto config = registration::scaled(req.config, scale);
+  if (req.pair_distance_set) config.max_pair_distance = req.config.max_pair_distance;
+  if (req.prior_sigma_set) config.graph.default_translation_sigma = req.config.graph.default_translation_sigma;
+  return config;
+}
+
+}  // namespace
+
 RegisterJobResult register_store(Engine& engine, const RegisterRequest& req, const RunOptions& options) {
   req.config.validate();
   if (!std::filesystem::is_regular_file(req.store_path)) throw bad_input("no such scan store", {.file = req.store_path});
   RegisterJobResult result;
+  registration::BatchConfig config = req.config;
   std::vector<registration::ScanInput> scans;
   std::vector<registration::PreparedCloud> prepared;
   std::vector<registration::ScanPair> pairs;
@@ -54,6 +82,7 @@ RegisterJobResult register_store(Engine& engine, const RegisterRequest& req, con
       ctx.add_done(info.point_count);
       result.ids.push_back(info.id);
     }
+    if (req.scale_to_data) config = scaled_to_scans(req, scans, result.scale);
   });
   const JobId prep = g.add("prepare", ResourceClass::cpu, {read}, [&](JobContext& ctx) {
     std::vector<Pose> T;
@@ -62,27 +91,27 @@ RegisterJobResult register_store(Engine& engine, const RegisterRequest& req, con
       T.push_back(s.T_world_scan);
       boxes.push_back(BoundingBox::of(s.points));
     }
-    pairs = registration::candidate_pairs(T, boxes, req.config);
+    pairs = registration::candidate_pairs(T, boxes, config);
     ctx.throw_if_cancelled();
-    prepared = registration::prepare_scans(scans, req.config.icp);
+    prepared = registration::prepare_scans(scans, config.icp);
   });
   const JobId icp = g.add("pairwise ICP", ResourceClass::cpu, {prep}, [&](JobContext& ctx) {
     ctx.set_total(pairs.size());
     std::vector<Pose> T;
     for (const auto& s : scans) T.push_back(s.T_world_scan);
-    pair_results = registration::register_pairs(prepared, T, pairs, req.config.icp, [&ctx] {
+    pair_results = registration::register_pairs(prepared, T, pairs, config.icp, [&ctx] {
       ctx.add_done(1);
       ctx.throw_if_cancelled();
     });
   });
   const JobId graph = g.add("pose graph", ResourceClass::cpu, {icp}, [&](JobContext& ctx) {
-    result.batch = registration::solve_batch(scans, pair_results, req.config);
-    auto second = registration::register_to_submaps(scans, prepared, result.batch, req.config,
+    result.batch = registration::solve_batch(scans, pair_results, config);
+    auto second = registration::register_to_submaps(scans, prepared, result.batch, config,
                                                     [&ctx] { ctx.throw_if_cancelled(); });
     prepared.clear();  // the levels and trees are no longer needed
     if (second.empty()) return;
     pair_results.insert(pair_results.end(), std::make_move_iterator(second.begin()), std::make_move_iterator(second.end()));
-    result.batch = registration::solve_batch(scans, std::move(pair_results), req.config);
+    result.batch = registration::solve_batch(scans, std::move(pair_results), config);
   });
   g.add("write poses", ResourceClass::io, {graph}, [&](JobContext& ctx) {
     ScanStore store(req.store_path);
@@ -109,7 +138,22 @@ IncrementalJobResult register_new_scans(Engine& engine, const IncrementalRequest
   g.add("incremental", ResourceClass::cpu, {}, [&](JobContext& ctx) {
     ScanStore store(req.store_path);
     const auto infos = store.scans();
-    registration::IncrementalRegistrar reg(req.config);
+    registration::IncrementalConfig config = req.config;
+    if (req.scale_to_data) {
+      std::vector<BoundingBox> boxes;
+      for (const auto& info : infos) boxes.push_back(info.bbox);
+      result.scale = registration::scale_of_boxes(boxes);
+      if (result.scale.factor < 1) {  // the spacing of a few scans spread over the store
+        std::vector<PointCloud> sample;
+        const std::size_t step = std::max<std::size_t>(1, (infos.size() + 7) / 8);
+        for (std::size_t i = 0; i < infos.size(); i += step) sample.push_back(store.read_scan(infos[i].id));
+        std::vector<const PointCloud*> clouds;
+        for (const auto& c : sample) clouds.push_back(&c);
+        result.scale = registration::with_spacing(result.scale, clouds);
+      }
+      config = registration::scaled(config, result.scale);
+    }
+    registration::IncrementalRegistrar reg(config);
     std::vector<const ScanInfo*> unregistered;
     for (const auto& info : infos) {
       if (info.registration.status == RegistrationStatus::registered && info.T_world_scan_registered) {

@@ -14,6 +14,7 @@
 
 #include "vantage/engine/engine.hpp"
 #include "vantage/registration/batch.hpp"
+#include "vantage/registration/data_scale.hpp"
 #include "vantage/registration/icp.hpp"
 #include "vantage/registration/incremental.hpp"
 
@@ -23,10 +24,13 @@ struct AlignRequest {
   std::string source_path, target_path;  ///< PLY / PCD / XYZ
   Pose T_target_source_init = Pose::Identity();
   registration::IcpConfig config;
+  /// Shrink config's distances to the clouds' scale first (registration/data_scale.hpp).
+  bool scale_to_data = false;
 };
 
 struct AlignJobResult {
   registration::IcpResult icp;
+  registration::DataScale scale;  ///< measured when scale_to_data, else factor 1
   std::size_t source_points = 0, target_points = 0;  ///< as read
   RunReport report;
 };
@@ -37,10 +41,15 @@ AlignJobResult align_files(Engine& engine, const AlignRequest& request, const Ru
 struct RegisterRequest {
   std::string store_path;
   registration::BatchConfig config;
+  /// Shrink config's distances to the scans' scale first (registration/data_scale.hpp),
+  /// except the pair distance and the prior sigma when the caller set them itself.
+  bool scale_to_data = false;
+  bool pair_distance_set = false, prior_sigma_set = false;
 };
 
 struct RegisterJobResult {
   std::vector<std::int64_t> ids;  ///< scan ids, in the order of batch's per-scan vectors
+  registration::DataScale scale;  ///< measured when scale_to_data, else factor 1
   registration::BatchResult batch;
   RunReport report;
 };
@@ -54,12 +63,14 @@ RegisterJobResult register_store(Engine& engine, const RegisterRequest& request,
 struct IncrementalRequest {
   std::string store_path;
   registration::IncrementalConfig config;
+  bool scale_to_data = false;  ///< as RegisterRequest's
 };
 
 struct IncrementalJobResult {
   std::vector<std::int64_t> ids;  ///< the scans registered now, in id order
   std::vector<registration::IncrementalOutcome> outcomes;
   std::size_t already = 0;  ///< registered scans that formed the model first
+  registration::DataScale scale;  ///< measured when scale_to_data, else factor 1
   RunReport report;
 };
 
