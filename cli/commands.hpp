@@ -37,6 +37,8 @@ void register_path_command(CLI::App& app, const GlobalOptions& globals);
 void register_plan_views_command(CLI::App& app, const GlobalOptions& globals);
 void register_tour_command(CLI::App& app, const GlobalOptions& globals);
 void register_sim_command(CLI::App& app, const GlobalOptions& globals);
+/// `sim survey`, under the `sim` command.
+void register_sim_survey_command(CLI::App& sim, const GlobalOptions& globals);
 void register_align_command(CLI::App& app, const GlobalOptions& globals);
 void register_register_command(CLI::App& app, const GlobalOptions& globals);
 void register_model_command(CLI::App& app, const GlobalOptions& globals);

@@ -218,6 +218,8 @@ void register_sim_command(CLI::App& app, const GlobalOptions& globals) {
     std::cerr << "wrote a " << img.width << " x " << img.height << " panorama to " << ia->out << "\n";
     return 0;
   });
+
+  register_sim_survey_command(*sim, globals);
 }
 
 }  // namespace vantage::cli
