@@ -35,6 +35,7 @@ void register_commands(CLI::App& app, GlobalOptions& globals) {
   register_sim_command(app, globals);
   register_align_command(app, globals);
   register_register_command(app, globals);
+  register_batch_command(app, globals);
   register_model_command(app, globals);
   register_mission_command(app, globals);
   register_evaluate_command(app, globals);

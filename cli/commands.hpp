@@ -41,6 +41,7 @@ void register_sim_command(CLI::App& app, const GlobalOptions& globals);
 void register_sim_survey_command(CLI::App& sim, const GlobalOptions& globals);
 void register_align_command(CLI::App& app, const GlobalOptions& globals);
 void register_register_command(CLI::App& app, const GlobalOptions& globals);
+void register_batch_command(CLI::App& app, const GlobalOptions& globals);
 void register_model_command(CLI::App& app, const GlobalOptions& globals);
 void register_mission_command(CLI::App& app, const GlobalOptions& globals);
 void register_evaluate_command(CLI::App& app, const GlobalOptions& globals);

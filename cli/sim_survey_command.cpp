@@ -17,12 +17,14 @@ struct SurveyArgs {
   jobs::SurveyRequest req;
   std::uint64_t scene_seed = 0;
   double resolution_deg = 0.2;
+  double heading_sigma_deg = 5;
   bool json = false;
 };
 
 int run_survey_command(SurveyArgs& a, CLI::App* cmd, const GlobalOptions& globals) {
   if (cmd->count("--scene-seed") > 0) a.req.scene_seed = a.scene_seed;
   a.req.scan.h_resolution = a.req.scan.v_resolution = a.resolution_deg * M_PI / 180;
+  a.req.heading_sigma = a.heading_sigma_deg * M_PI / 180;
   JobRunner runner(globals, "sim survey");
   const auto r = jobs::run_survey(runner.engine(), a.req, runner.options());
   std::size_t fixes = 0;
@@ -67,6 +69,11 @@ void register_sim_survey_command(CLI::App& sim, const GlobalOptions& globals) {
                   "The scanner stands this far from the planned position (Gaussian sigma per axis, metres); also "
                   "the stored sigma where GPS has no fix")
       ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  cmd->add_option("--heading-sigma", a->heading_sigma_deg,
+                  "The stored heading sigma is at least this (degrees): the compass's own 1 deg leaves out its "
+                  "bias near facades")
+      ->check(CLI::Range(0.01, 180.0))
       ->capture_default_str();
   cmd->add_option("--max-scans", q.max_scans, "Refuse a survey of more positions than this (count)")
       ->check(CLI::PositiveNumber)

@@ -38,8 +38,6 @@ std::string format_ids(const std::set<std::int64_t>& ids) {
   return out;
 }
 
-Pose pose_of(const ScanInfo& s) { return s.T_world_scan_registered.value_or(s.meta.T_world_scan); }
-
 }  // namespace
 
 std::vector<Eigen::Vector3d> scan_positions(const std::string& store_path) {
@@ -51,7 +49,7 @@ std::vector<Eigen::Vector3d> scan_positions(const std::string& store_path) {
 
 std::vector<std::int64_t> integrate_store(mapping::VoxelGrid& grid, const std::string& store_path,
                                           const mapping::IntegrateConfig& config, JobContext* ctx,
-                                          std::uint64_t* points) {
+                                          std::uint64_t* points, const ScanPoses* poses) {
   const ScanStore store(store_path, {.read_only = true});
   std::set<std::int64_t> done = parse_ids(grid.meta("integrated_scans"), "the voxel grid");
   std::vector<ScanInfo> pending;
@@ -64,8 +62,8 @@ std::vector<std::int64_t> integrate_store(mapping::VoxelGrid& grid, const std::s
   if (ctx) ctx->set_total(total);
   std::vector<std::int64_t> ids;
   for (const ScanInfo& s : pending) {
-    const Eigen::Isometry3f T = pose_of(s).cast<float>();
-    const Eigen::Vector3d origin = pose_of(s).translation();
+    const Eigen::Isometry3f T = pose_of(s, poses).cast<float>();
+    const Eigen::Vector3d origin = pose_of(s, poses).translation();
     // Each chunk's rays are independent of the others', so the scan streams.
     store.for_each_chunk(s.id, [&](std::uint32_t, const PointCloud& chunk) {
       if (ctx) ctx->throw_if_cancelled();

@@ -130,6 +130,8 @@ std::string section(const char* id, const char* title, const std::string& body) 
 
 namespace report {
 
+const char* stylesheet() { return kCss; }
+
 std::string render(const std::string& summary_json, const SiteMap& map, const fs::path& outdir,
                    const fs::path& link_base, const MissionReportConfig& config, MissionReportResult& result) {
   config.validate();

@@ -52,6 +52,9 @@ std::string duration(std::optional<double> seconds);
 /// A relative path as a URL reference (percent-encodes all but unreserved and '/').
 std::string url(const std::filesystem::path& relative);
 
+/// The reports' one stylesheet (no external fonts: pages render offline).
+const char* stylesheet();
+
 // --- views ----------------------------------------------------------------------------
 /// One entry of summary.views, flattened for the renderers.
 struct View {

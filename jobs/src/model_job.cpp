@@ -18,8 +18,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-Pose pose_of(const ScanInfo& s) { return s.T_world_scan_registered.value_or(s.meta.T_world_scan); }
-
 std::string lower_extension(const std::string& path) {
   std::string e = fs::path(path).extension().string();
   for (char& c : e) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
@@ -38,14 +36,14 @@ void check_output(const std::string& path, const std::string& what) {
 }  // namespace
 
 std::uint64_t integrate_store_tsdf(mapping::TsdfVolume& volume, const std::string& store_path, JobContext* ctx,
-                                   mapping::VoxelDownsampler* merged) {
+                                   mapping::VoxelDownsampler* merged, const ScanPoses* poses) {
   const ScanStore store(store_path, {.read_only = true});
   const std::vector<ScanInfo> scans = store.scans();
   std::uint64_t total = 0, done = 0;
   for (const ScanInfo& s : scans) total += s.point_count;
   if (ctx) ctx->set_total(total);
   for (const ScanInfo& s : scans) {
-    const Pose T = pose_of(s);
+    const Pose T = pose_of(s, poses);
     const Eigen::Matrix3f R = T.linear().cast<float>();
     const Eigen::Vector3f t = T.translation().cast<float>();
     // Chunks stream: a scan never has to be in memory at once. Each chunk's normals,

@@ -4,6 +4,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <random>
@@ -77,6 +78,7 @@ void SurveyRequest::validate() const {
   require(std::isfinite(placement_sigma) && placement_sigma >= 0, "placement_sigma", ">= 0 metres");
   require(std::isfinite(z_sigma) && z_sigma > 0, "z_sigma", "> 0 metres");
   require(std::isfinite(tilt_sigma) && tilt_sigma > 0, "tilt_sigma", "> 0 radians");
+  require(std::isfinite(heading_sigma) && heading_sigma > 0, "heading_sigma", "> 0 radians");
   require(max_scans >= 1, "max_scans", ">= 1");
   scan.validate();
   if (store_path.empty()) throw bad_input("survey: no store to write (-o)");
@@ -140,7 +142,8 @@ SurveyResult run_survey(Engine& engine, const SurveyRequest& req, const RunOptio
       est.x = fix ? fix->x : planned.x();
       est.y = fix ? fix->y : planned.y();
       est.heading = compass.heading;
-      est.covariance.diagonal() << sigma * sigma, sigma * sigma, compass.sigma * compass.sigma;
+      const double heading_sigma = std::max(compass.sigma, req.heading_sigma);
+      est.covariance.diagonal() << sigma * sigma, sigma * sigma, heading_sigma * heading_sigma;
       const auto pose = localization::scan_pose(
           est, {.mount_height = sim.scanner().mount_height(),
                 .ground_z = fix ? fix->z - sim.gps().antenna_height() : 0.0,

@@ -181,6 +181,8 @@ BatchResult solve_batch(const std::vector<ScanInput>& scans, std::vector<PairRes
         prior_disagreement(scans[p.target], scans[p.source], p.icp.T_target_source, config.graph) <= config.prior_gate;
     const bool accepted = p.icp.converged && consistent;
     if (!consistent) ++res.rejected_by_priors;
+    res.pair_edge.push_back(accepted ? static_cast<int>(edges.size()) : -1);
+    res.pair_gated.push_back(!consistent);
     for (std::size_t s : {p.target, p.source}) {
       ++stats[s].tried;
       if (!accepted) {

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "vantage/engine/engine.hpp"
+#include "vantage/jobs/scan_poses.hpp"
 #include "vantage/mapping/integrate.hpp"
 #include "vantage/mapping/voxel_grid.hpp"
 
@@ -34,10 +35,10 @@ IntegrateResult integrate(Engine& engine, const IntegrateRequest& request, const
 
 /// Integrates every scan of `store_path` into `grid` (those not listed in its
 /// "integrated_scans" metadata), updating the list; progress in points through `ctx`.
-/// Returns the scan ids integrated.
+/// Returns the scan ids integrated. Scans go where pose_of(scan, poses) puts them.
 std::vector<std::int64_t> integrate_store(mapping::VoxelGrid& grid, const std::string& store_path,
                                           const mapping::IntegrateConfig& config, JobContext* ctx,
-                                          std::uint64_t* points = nullptr);
+                                          std::uint64_t* points = nullptr, const ScanPoses* poses = nullptr);
 
 /// World-frame positions of the store's scanners (registered pose, else initial).
 std::vector<Eigen::Vector3d> scan_positions(const std::string& store_path);

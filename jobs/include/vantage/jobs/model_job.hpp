@@ -11,6 +11,7 @@
 #include <string>
 
 #include "vantage/engine/engine.hpp"
+#include "vantage/jobs/scan_poses.hpp"
 #include "vantage/mapping/tsdf.hpp"
 
 namespace vantage::jobs {
@@ -40,7 +41,8 @@ ModelResult build_model(Engine& engine, const ModelRequest& request, const RunOp
 
 /// Integrates every scan of `store_path` into `volume` (and `merged`, when given),
 /// streaming chunk by chunk; progress in points through `ctx`. Returns the points read.
+/// Scans go where pose_of(scan, poses) puts them.
 std::uint64_t integrate_store_tsdf(mapping::TsdfVolume& volume, const std::string& store_path, JobContext* ctx,
-                                   mapping::VoxelDownsampler* merged = nullptr);
+                                   mapping::VoxelDownsampler* merged = nullptr, const ScanPoses* poses = nullptr);
 
 }  // namespace vantage::jobs

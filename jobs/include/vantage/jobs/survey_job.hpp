@@ -11,7 +11,8 @@
 // (Gaussian, placement_sigma per axis), turned to a random heading, level on the scene's
 // ground (tilted with it). The stored estimate is what the crew knows there: the
 // simulated GPS fix (its own sigma) when there is one, else the planned position with
-// placement_sigma; the simulated compass's heading and sigma; the ground under it at the
+// placement_sigma; the simulated compass's heading, with a sigma of at least
+// heading_sigma; the ground under it at the
 // fix's height (else z = 0) within z_sigma, and level within tilt_sigma
 // (localization::scan_pose, with the mission's sigmas).
 // The true poses go to a JSON file beside the store, for evaluation only.
@@ -41,6 +42,11 @@ struct SurveyRequest {
   double placement_sigma = 0.3;  ///< metres, per horizontal axis
   double z_sigma = 0.3;          ///< metres
   double tilt_sigma = 1e-3;      ///< radians, roll and pitch (the scanner is levelled)
+  /// Radians: the stored heading sigma is at least this. The compass's own sigma (1 deg)
+  /// leaves out its bias near steel and concrete (up to 10 deg at a facade, hw's
+  /// CompassModel), which a crew knows to allow for: stated lower, the registration's
+  /// prior gate would turn good links away.
+  double heading_sigma = 0.08726646259971647;  // 5 deg
   std::size_t max_scans = 5000;  ///< a grid finer than this is refused (BadInput)
   hw::ScanSettings scan;
   void validate() const;  ///< BadInput naming the field

@@ -78,6 +78,10 @@ struct BatchResult {
   std::vector<PairResult> pairs;             ///< every candidate pair tried
   std::size_t edges = 0;                     ///< pairs accepted into the graph
   std::size_t rejected_by_priors = 0;        ///< converged pairs the prior gate turned away
+  /// Per pair (as `pairs`): its index among the graph's edges (graph.edge_error,
+  /// graph.edge_outlier), or -1 when it is no edge (ICP did not converge, or it was gated).
+  std::vector<int> pair_edge;
+  std::vector<bool> pair_gated;              ///< per pair: converged, turned away by the prior gate
   /// Per scan, its group over the accepted edges: 0 the main group (the one holding a fixed
   /// scan, else the largest, the first of equals), 1, 2, ... the islands, -1 no edge.
   std::vector<int> group;

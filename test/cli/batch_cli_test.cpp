@@ -1,0 +1,132 @@
+// `vantage batch`: a simulated survey and the Stanford bunny reconstructed into one
+// registered model, the report's links worst first, the store only read, and bad input
+// refused with nothing left in the output folder.
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "test_support.hpp"
+
+namespace vantage {
+namespace {
+
+namespace fs = std::filesystem;
+using test::run_vantage;
+using test::TempDir;
+
+const std::string kQuad = std::string(VANTAGE_SOURCE_DIR) + "/examples/quad";
+
+std::string q(const std::string& s) { return "'" + s + "'"; }
+
+std::string read_text(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v.empty() ? 0 : v[v.size() / 2];
+}
+
+TEST(BatchCli, ASurveyIsRegisteredAndMergedWithItsLinksWorstFirst) {
+  TempDir dir;
+  const auto store = dir.file("survey.vantage");
+  ASSERT_EQ(run_vantage("sim survey " + q(kQuad) + " -o " + q(store) + " --spacing 30 --scan-resolution 0.5").exit_code,
+            0);
+  const auto before = fs::file_size(store);
+  const auto out = dir.file("out");
+  const auto r = run_vantage("batch " + q(store) + " -o " + q(out) + " --truth " + q(store + ".truth.json") +
+                             " --map " + q(kQuad + "/site.geojson") + " --mesh-voxel 0.25 --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  for (const char* f : {"model.ply", "cloud.ply", "voxels.vdb", "report.html", "batch.json"})
+    EXPECT_TRUE(fs::is_regular_file(fs::path(out) / f)) << f;
+  const auto j = nlohmann::json::parse(read_text(out + "/batch.json"));
+  const int scans = j["scans"].get<int>();
+  ASSERT_GT(scans, 10);
+  EXPECT_GE(j["registered"].get<int>(), scans * 8 / 10) << j["graph"]["message"];
+  EXPECT_GT(j["model"]["triangles"].get<int>(), 1000);
+  EXPECT_GT(j["voxels"]["occupied"].get<int>(), 100);
+  // Worst first: outliers, weak, good (each by edge error), then gated and failed.
+  const std::vector<std::string> order{"outlier", "weak", "good", "gated", "failed"};
+  int last = 0;
+  for (const auto& l : j["links"]) {
+    const int rank = static_cast<int>(std::find(order.begin(), order.end(), l["flag"]) - order.begin());
+    ASSERT_LT(rank, 5) << l;
+    EXPECT_GE(rank, last);
+    last = rank;
+    EXPECT_TRUE(l.contains("overlap") && l.contains("rmse_m") && l.contains("inliers")) << l;
+  }
+  // Registration brings the crew's poses nearer the truth.
+  const auto truth = nlohmann::json::parse(read_text(store + ".truth.json"));
+  std::vector<double> initial, final;
+  for (const auto& s : truth["scans"]) {
+    const auto& t = s["T_world_scan_true"];
+    const auto& i = s["T_world_scan_initial"];
+    initial.push_back(std::hypot(t[3].get<double>() - i[3].get<double>(), t[7].get<double>() - i[7].get<double>()));
+  }
+  for (const auto& s : j["scan_results"])
+    if (s["status"] == "registered") final.push_back(s["error_m"].get<double>());
+  EXPECT_LT(median(final), median(initial));
+  EXPECT_LT(median(final), 0.05);
+  const std::string html = read_text(out + "/report.html");
+  EXPECT_NE(html.find("Links, worst first"), std::string::npos);
+  EXPECT_NE(html.find("<svg"), std::string::npos);
+  // The store is only read.
+  EXPECT_EQ(fs::file_size(store), before);
+  const auto ls = run_vantage("store ls " + q(store) + " --json");
+  EXPECT_EQ(ls.out.find("\"registered\""), std::string::npos) << ls.out.substr(0, 400);
+}
+
+TEST(BatchCli, TheBunnyIsReconstructedAtItsOwnScale) {
+  std::string b0, b45;
+  VANTAGE_REQUIRE_SHARED(b0, "registration/bunny/bun000.ply");
+  VANTAGE_REQUIRE_SHARED(b45, "registration/bunny/bun045.ply");
+  TempDir dir;
+  const auto store = dir.file("bunny.vantage");
+  ASSERT_EQ(run_vantage("store import " + q(store) + " " + q(b0)).exit_code, 0);
+  // bun.conf's pose of bun045 moved by about 2 degrees and 3 mm.
+  ASSERT_EQ(run_vantage("store import " + q(store) + " " + q(b45) +
+                        " --pose=-0.049,-0.0004,-0.0109,-0.0055,0.2775,0.0039,0.9607")
+                .exit_code,
+            0);
+  const auto r = run_vantage("batch " + q(store) + " -o " + q(dir.file("out")) + " --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["registered"], 2) << r.out;
+  EXPECT_LT(j["scale"]["factor"].get<double>(), 0.05);
+  EXPECT_GT(j["triangles"].get<int>(), 1000);
+}
+
+TEST(BatchCli, BadInputExitsTwoAndLeavesNothingInTheOutputFolder) {
+  TempDir dir;
+  auto r = run_vantage("batch " + q(dir.file("none.vantage")) + " -o " + q(dir.file("out")));
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("none.vantage"), std::string::npos) << r.err;
+
+  const auto store = dir.file("s.vantage");
+  ASSERT_EQ(run_vantage("sim survey " + q(kQuad) + " -o " + q(store) + " --spacing 60 --scan-resolution 1").exit_code,
+            0);
+  const auto truth = dir.file("truth.json");
+  test::write_text(truth, "{\"scans\": [{\"id\": 1, \"T_world_scan_true\": [1, 2]}]}");
+  const auto out = dir.file("out2");
+  r = run_vantage("batch " + q(store) + " -o " + q(out) + " --truth " + q(truth));
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("truth.json"), std::string::npos) << r.err;
+  EXPECT_TRUE(!fs::exists(out) || fs::is_empty(out));
+
+  test::write_text(dir.file("file"), "x");
+  r = run_vantage("batch " + q(store) + " -o " + q(dir.file("file")));
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("not a folder"), std::string::npos) << r.err;
+}
+
+}  // namespace
+}  // namespace vantage
