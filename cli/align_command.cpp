@@ -5,7 +5,7 @@
 #include <iostream>
 
 #include "commands.hpp"
-#include "data_scale_output.hpp"
+#include "registration_options.hpp"
 #include "run_support.hpp"
 #include "vantage/engine/error.hpp"
 #include "vantage/jobs/register_job.hpp"

@@ -6,7 +6,7 @@
 #include <iostream>
 
 #include "commands.hpp"
-#include "data_scale_output.hpp"
+#include "registration_options.hpp"
 #include "run_support.hpp"
 #include "vantage/engine/error.hpp"
 #include "vantage/jobs/register_job.hpp"
@@ -128,45 +128,18 @@ void register_register_command(CLI::App& app, const GlobalOptions& globals) {
   CLI::App* cmd = app.add_subcommand(
       "register", "Register every scan of a store (pairwise ICP + pose graph) and write the registered poses");
   cmd->add_option("STORE", a->req.store_path, "Scan store file")->required();
-  auto* pair_distance = cmd->add_option("--max-pair-distance", c.max_pair_distance,
-                                        "Largest distance between two scanners for their scans to be paired "
-                                        "(metres; scaled down with the rest for scans less than 20 m across)")
-                            ->check(CLI::PositiveNumber)
-                            ->capture_default_str();
-  cmd->add_option("--neighbors", c.max_neighbors, "Partners tried per scan, nearest first (count)")
-      ->check(CLI::PositiveNumber)
-      ->capture_default_str();
-  cmd->add_option("--submap-neighbors", c.submap_neighbors,
-                  "A scan no pair registered is tried once more against the union of this many nearest "
-                  "registered scans (count; 0: no second try)")
-      ->check(CLI::NonNegativeNumber)
-      ->capture_default_str();
-  cmd->add_option("--min-overlap", c.icp.min_inlier_fraction,
-                  "Matched fraction of a pair's source points below which it is too little overlap (0-1)")
-      ->check(CLI::Range(0.0, 1.0))
-      ->capture_default_str();
+  const SetByUser set = add_batch_registration_options(cmd, c, a->loss);
   cmd->add_flag("--incremental", a->incremental,
                 "Register only the scans not registered yet, in id order, each against the model of those "
                 "registered before it (as a mission does after every scan); no pose graph");
-  cmd->add_option("--loss", a->loss,
-                  "Robust loss on pose-graph edges: cauchy (after a huber start), huber or none")
-      ->capture_default_str();
-  cmd->add_option("--loss-scale", c.graph.loss_scale, "Where the robust loss bends (standard deviations)")
-      ->check(CLI::PositiveNumber)
-      ->capture_default_str();
-  auto* prior_sigma = cmd->add_option("--prior-sigma", c.graph.default_translation_sigma,
-                                      "Position sigma of initial poses stored without a covariance (metres; "
-                                      "scaled down like the pair distance)")
-                          ->check(CLI::PositiveNumber)
-                          ->capture_default_str();
   cmd->add_flag("--json", a->json,
                 "Print one JSON object: mode, scans [{id, status, rmse (m), inlier_fraction, iterations, note, "
                 "T_world_scan (16, row-major)}], registered, failed, time_s, scale {extent, spacing (m), factor}; batch adds pairs (with "
                 "their message), edges, graph; "
                 "incremental adds already");
-  add_command(cmd, [a, &globals, pair_distance, prior_sigma] {
-    a->req.pair_distance_set = pair_distance->count() > 0;
-    a->req.prior_sigma_set = prior_sigma->count() > 0;
+  add_command(cmd, [a, &globals, set] {
+    a->req.pair_distance_set = set.pair_distance->count() > 0;
+    a->req.prior_sigma_set = set.prior_sigma->count() > 0;
     return run_register(*a, globals);
   });
 }

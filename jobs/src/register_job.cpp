@@ -105,13 +105,9 @@ RegisterJobResult register_store(Engine& engine, const RegisterRequest& req, con
     });
   });
   const JobId graph = g.add("pose graph", ResourceClass::cpu, {icp}, [&](JobContext& ctx) {
-    result.batch = registration::solve_batch(scans, pair_results, config);
-    auto second = registration::register_to_submaps(scans, prepared, result.batch, config,
+    result.batch = registration::solve_with_submaps(scans, prepared, std::move(pair_results), config,
                                                     [&ctx] { ctx.throw_if_cancelled(); });
     prepared.clear();  // the levels and trees are no longer needed
-    if (second.empty()) return;
-    pair_results.insert(pair_results.end(), std::make_move_iterator(second.begin()), std::make_move_iterator(second.end()));
-    result.batch = registration::solve_batch(scans, std::move(pair_results), config);
   });
   g.add("write poses", ResourceClass::io, {graph}, [&](JobContext& ctx) {
     ScanStore store(req.store_path);

@@ -249,6 +249,16 @@ BatchResult solve_batch(const std::vector<ScanInput>& scans, std::vector<PairRes
   return res;
 }
 
+BatchResult solve_with_submaps(const std::vector<ScanInput>& scans, const std::vector<PreparedCloud>& prepared,
+                               std::vector<PairResult> pairs, const BatchConfig& config,
+                               const std::function<void()>& done) {
+  BatchResult res = solve_batch(scans, pairs, config);
+  std::vector<PairResult> second = register_to_submaps(scans, prepared, res, config, done);
+  if (second.empty()) return res;
+  pairs.insert(pairs.end(), std::make_move_iterator(second.begin()), std::make_move_iterator(second.end()));
+  return solve_batch(scans, std::move(pairs), config);
+}
+
 BatchResult register_batch(const std::vector<ScanInput>& scans, const BatchConfig& config) {
   const auto start = std::chrono::steady_clock::now();
   config.validate();
@@ -260,13 +270,7 @@ BatchResult register_batch(const std::vector<ScanInput>& scans, const BatchConfi
   }
   const auto pairs = candidate_pairs(T, boxes, config);
   const auto prepared = prepare_scans(scans, config.icp);
-  std::vector<PairResult> results = register_pairs(prepared, T, pairs, config.icp);
-  BatchResult res = solve_batch(scans, results, config);
-  std::vector<PairResult> second = register_to_submaps(scans, prepared, res, config);
-  if (!second.empty()) {
-    results.insert(results.end(), std::make_move_iterator(second.begin()), std::make_move_iterator(second.end()));
-    res = solve_batch(scans, std::move(results), config);
-  }
+  BatchResult res = solve_with_submaps(scans, prepared, register_pairs(prepared, T, pairs, config.icp), config);
   res.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return res;
 }

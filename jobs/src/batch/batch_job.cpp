@@ -172,15 +172,9 @@ BatchJobResult run_batch(Engine& engine, const BatchRequest& req, const RunOptio
   });
   const JobId graph = g.add("pose graph", ResourceClass::cpu, {icp}, [&](JobContext& ctx) {
     timed("pose graph", [&] {
-      result.batch = registration::solve_batch(scans, pair_results, config);
-      auto second = registration::register_to_submaps(scans, prepared, result.batch, config,
+      result.batch = registration::solve_with_submaps(scans, prepared, std::move(pair_results), config,
                                                       [&ctx] { ctx.throw_if_cancelled(); });
       prepared.clear();  // the levels and trees are no longer needed
-      if (!second.empty()) {
-        pair_results.insert(pair_results.end(), std::make_move_iterator(second.begin()),
-                            std::make_move_iterator(second.end()));
-        result.batch = registration::solve_batch(scans, std::move(pair_results), config);
-      }
       result.links = batch::classify_links(result.batch);
       for (std::size_t i = 0; i < scans.size(); ++i) {
         const Pose& T = result.batch.T_world_scan[i];

@@ -117,8 +117,14 @@ std::vector<PairResult> register_to_submaps(const std::vector<ScanInput>& scans,
 /// quality. `scans` provides ids, poses, covariances and `fixed` (points are not used).
 BatchResult solve_batch(const std::vector<ScanInput>& scans, std::vector<PairResult> pairs, const BatchConfig& config);
 
-/// All stages: candidate_pairs, prepare_scans, register_pairs, solve_batch, and when a
-/// scan failed, register_to_submaps and solve_batch again.
+/// The pose-graph step of every batch: solve_batch, then register_to_submaps for the
+/// scans it leaves failed or on an island and, when there were any, solve_batch again
+/// with those tries added. `done` as register_to_submaps'.
+BatchResult solve_with_submaps(const std::vector<ScanInput>& scans, const std::vector<PreparedCloud>& prepared,
+                               std::vector<PairResult> pairs, const BatchConfig& config,
+                               const std::function<void()>& done = {});
+
+/// All stages: candidate_pairs, prepare_scans, register_pairs, solve_with_submaps.
 BatchResult register_batch(const std::vector<ScanInput>& scans, const BatchConfig& config = {});
 
 }  // namespace vantage::registration
