@@ -36,7 +36,7 @@ std::vector<Field> fields(MissionConfig& c) {
       {"stage1", "planner_range_m", &s1.planner_range_m, 1, 1000, "m", "views are planned for what lies this near"},
       {"stage1", "seed_planner_range_m", &s1.seed_planner_range_m, 1, 1000, "m", "the seed's method (--method seed, the baseline) plans for what lies this near"},
       {"stage1", "seed_samples", &s1.seed_samples, 1, 1e6, "", "the seed's method (--method seed, the baseline) draws this many candidates (the seed's 1000)"},
-      {"stage1", "smallest_cover", &s1.smallest_cover, 0, 0, "", "after the greedy cover, the fewest views found that image the same boundary (not for the seed's method; off: see bench/README.md, session 9)"},
+      {"stage1", "smallest_cover", &s1.smallest_cover, 0, 0, "", "after the greedy cover, the fewest views found that image the same boundary (not for the seed's method)"},
       {"stage2", "nbv_range_m", &s2.nbv_range_m, 1, 1000, "m", "the tally counts targets this near a candidate"},
       {"stage2", "candidate_spacing_m", &s2.candidate_spacing_m, 0.1, 100, "m", "between candidate positions"},
       {"stage2", "travel_weight", &s2.travel_weight, 0, 100, "", "score penalty per site diagonal driven, as a share of the best gain"},

@@ -24,12 +24,12 @@ struct MissionConfig {
     /// And draws its own count of candidates, the seed's 1000, whatever --samples says.
     int seed_samples = 1000;
     /// After the greedy cover, the fewest views found that image the same boundary
-    /// (planning::smallest_cover); the seed's method keeps its greedy cover. Off by default
-    /// until the real crops' seeds 1-3 have run with it: on the quad it saves views (with
-    /// --samples 3000, 18.4 % fewer than the seed's method instead of 12.1 %); on
-    /// Higashimurayama seed 1 its tour let the pose estimate drift 5.9 m into a house, which
-    /// only the wider relocalization (wide_match_to_map) recovers (bench/README.md, session 9).
-    bool smallest_cover = false;
+    /// (planning::smallest_cover); the seed's method keeps its greedy cover. On by default
+    /// since the real crops' seeds 1-3 and the old town's seeds 1-5 ran with it: on the quad
+    /// 17.0 % fewer views than the seed's method to its end instead of 12.1 %, 99.67 % of
+    /// the ceiling instead of 99.59 %; on the crops as good as the greedy cover
+    /// (bench/README.md, sessions 9 and 10).
+    bool smallest_cover = true;
   } stage1;
 
   /// Stage 2 (seed section 5): next-best views from the voxel model.
