@@ -63,6 +63,10 @@ TEST(BatchCli, ASurveyIsRegisteredAndMergedWithItsLinksWorstFirst) {
     EXPECT_GE(rank, last);
     last = rank;
     EXPECT_TRUE(l.contains("overlap") && l.contains("rmse_m") && l.contains("inliers")) << l;
+    if (l["icp_status"] == "converged") {
+      EXPECT_EQ(l["information"].size(), 36u);
+      EXPECT_EQ(l["T_target_source"].size(), 16u);
+    }
   }
   // Registration brings the crew's poses nearer the truth.
   const auto truth = nlohmann::json::parse(read_text(store + ".truth.json"));

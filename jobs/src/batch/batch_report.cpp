@@ -31,6 +31,14 @@ json link_json(const BatchJobResult& r, const BatchLink& l) {
          {"iterations", p.icp.iterations},
          {"message", p.icp.message}};
   if (p.submap_scans > 0) j["submap_scans"] = p.submap_scans;
+  if (p.icp.converged) {
+    const auto T = pose_to_row_major(p.icp.T_target_source);
+    j["T_target_source"] = std::vector<double>(T.begin(), T.end());
+    std::vector<double> info;  // row-major 6x6, the tangent order of registration/icp.hpp
+    for (int r = 0; r < 6; ++r)
+      for (int c = 0; c < 6; ++c) info.push_back(p.icp.information(r, c));
+    j["information"] = info;
+  }
   if (l.flag != "failed" && l.flag != "gated") {
     j["edge_error"] = l.edge_error;
     j["sigma_m"] = number_or_null(l.sigma_m);
