@@ -57,6 +57,10 @@ pkg_check_modules(SQLITE3 REQUIRED IMPORTED_TARGET sqlite3)
 pkg_check_modules(ZSTD REQUIRED IMPORTED_TARGET libzstd)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
+# MPI for `mpirun -np N vantage batch` (issue 16, jobs/src/batch); without it the batch runs
+# in one process and everything else builds the same.
+find_package(MPI COMPONENTS CXX QUIET)
+set(VANTAGE_WITH_MPI ${MPI_CXX_FOUND})
 
 # Module libraries, in the dependency order of DESIGN.md.
 add_subdirectory(engine)

@@ -21,9 +21,11 @@ struct BatchArgs {
 };
 
 int run_batch_command(BatchArgs& a, const GlobalOptions& globals) {
+  const jobs::BatchRanks ranks = jobs::batch_ranks();  // MPI starts here under mpirun
   a.req.config.graph.loss = registration::parse_robust_kernel(a.loss, "--loss");
   JobRunner runner(globals, "batch");
   const auto r = jobs::run_batch(runner.engine(), a.req, runner.options());
+  if (ranks.rank != 0) return 0;  // rank 0 reports and writes
   say_scale(r.scale, "scans");
   std::size_t registered = 0;
   for (const auto& q : r.batch.quality) registered += q.status == RegistrationStatus::registered;
@@ -37,16 +39,17 @@ int run_batch_command(BatchArgs& a, const GlobalOptions& globals) {
                                 {"registered", registered},   {"pairs", r.batch.pairs.size()},
                                 {"edges", r.batch.edges},     {"flags", flags},
                                 {"triangles", r.mesh_triangles}, {"cloud_points", r.cloud_points},
-                                {"scale", scale_json(r.scale)}, {"time_s", r.phase_s},
+                                {"scale", scale_json(r.scale)}, {"time_s", r.phase_s}, {"ranks", r.ranks},
                                 {"outputs", r.outputs}}
                      .dump()
               << "\n";
     return 0;
   }
   std::printf("%zu of %zu scans registered; %zu of %zu links as edges (%d weak, %d outliers, %d gated); "
-              "mesh %zu triangles, cloud %zu points; %.1f s\n",
+              "mesh %zu triangles, cloud %zu points; %.1f s%s\n",
               registered, r.ids.size(), r.batch.edges, r.batch.pairs.size(), flags["weak"], flags["outlier"],
-              flags["gated"], r.mesh_triangles, r.cloud_points, r.report.wall_time_s);
+              flags["gated"], r.mesh_triangles, r.cloud_points, r.report.wall_time_s,
+              r.ranks > 1 ? (" on " + std::to_string(r.ranks) + " ranks").c_str() : "");
   int shown = 0;
   for (const auto& l : r.links) {
     if (l.flag == "good" || shown == 5) break;

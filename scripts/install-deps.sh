@@ -16,6 +16,7 @@ PACKAGES=(
   libproj-dev libpugixml-dev
   libcli11-dev nlohmann-json3-dev libspdlog-dev
   liboctomap-dev
+  libopenmpi-dev openmpi-bin
   libgtest-dev libgmock-dev libbenchmark-dev
   "$@"
 )

@@ -9,7 +9,10 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <sstream>
+
+#include <unistd.h>
 
 #include "test_support.hpp"
 
@@ -107,6 +110,44 @@ TEST(BatchCli, TheBunnyIsReconstructedAtItsOwnScale) {
   EXPECT_EQ(j["registered"], 2) << r.out;
   EXPECT_LT(j["scale"]["factor"].get<double>(), 0.05);
   EXPECT_GT(j["triangles"].get<int>(), 1000);
+}
+
+std::string read_bytes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+// mpirun -np 2 and 3 on loopback (--oversubscribe; --allow-run-as-root where the tests run
+// as root) give the single process's poses, links and mesh, bitwise: ICP per pair does not
+// depend on the rank that runs it, and rank 0 solves the graph from the links in pair order.
+TEST(BatchCli, MpirunGivesTheSameResultOnAnyNumberOfRanks) {
+  if (std::system("command -v mpirun >/dev/null 2>&1") != 0) GTEST_SKIP() << "no mpirun";
+  TempDir dir;
+  const auto store = dir.file("survey.vantage");
+  ASSERT_EQ(run_vantage("sim survey " + q(kQuad) + " -o " + q(store) + " --spacing 30 --scan-resolution 1").exit_code,
+            0);
+  const std::string flags = " --mesh-voxel 0.3 --json";
+  const auto one = run_vantage("batch " + q(store) + " -o " + q(dir.file("n1")) + flags);
+  ASSERT_EQ(one.exit_code, 0) << one.err;
+  const auto single = nlohmann::json::parse(read_text(dir.file("n1") + "/batch.json"));
+  ASSERT_GT(single["edges"].get<int>(), 5);
+  for (int n : {2, 3}) {
+    const std::string out = dir.file("n" + std::to_string(n));
+    const std::string cmd = std::string("mpirun ") + (::geteuid() == 0 ? "--allow-run-as-root " : "") +
+                            "--oversubscribe -np " + std::to_string(n) + " '" + VANTAGE_CLI_PATH + "' batch " +
+                            q(store) + " -o " + q(out) + flags + " >" + q(out + ".stdout") + " 2>" +
+                            q(out + ".stderr") + " </dev/null";
+    ASSERT_EQ(std::system(cmd.c_str()), 0) << read_text(out + ".stderr");
+    const auto printed = nlohmann::json::parse(read_text(out + ".stdout"));  // rank 0's alone
+    if (printed["ranks"].get<int>() == 1) GTEST_SKIP() << "vantage was built without MPI";
+    EXPECT_EQ(printed["ranks"].get<int>(), n);
+    const auto j = nlohmann::json::parse(read_text(out + "/batch.json"));
+    ASSERT_EQ(j["scan_results"].size(), single["scan_results"].size());
+    for (std::size_t i = 0; i < j["scan_results"].size(); ++i)
+      EXPECT_EQ(j["scan_results"][i]["T_world_scan"], single["scan_results"][i]["T_world_scan"]) << "scan " << i;
+    EXPECT_EQ(j["links"], single["links"]);
+    EXPECT_TRUE(read_bytes(out + "/model.ply") == read_bytes(dir.file("n1") + "/model.ply")) << n << " ranks";
+  }
 }
 
 TEST(BatchCli, BadInputExitsTwoAndLeavesNothingInTheOutputFolder) {

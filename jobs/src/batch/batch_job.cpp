@@ -10,10 +10,12 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <numeric>
 #include <optional>
 #include <sstream>
 
 #include "batch_parts.hpp"
+#include "batch_ranks.hpp"
 #include "vantage/engine/error.hpp"
 #include "vantage/jobs/integrate_job.hpp"
 #include "vantage/jobs/model_job.hpp"
@@ -74,6 +76,11 @@ void BatchRequest::validate() const {
   if (out_dir.empty()) throw bad_input("batch: no output folder (-o)");
 }
 
+BatchRanks batch_ranks() {
+  const auto& r = batch::Ranks::world();
+  return {r.rank(), r.size()};
+}
+
 BatchJobResult run_batch(Engine& engine, const BatchRequest& req, const RunOptions& options) {
   req.validate();
   if (!fs::is_regular_file(req.store_path)) throw bad_input("no such scan store", {.file = req.store_path});
@@ -88,12 +95,30 @@ BatchJobResult run_batch(Engine& engine, const BatchRequest& req, const RunOptio
   std::vector<registration::PreparedCloud> prepared;
   std::vector<registration::ScanPair> pairs;
   std::vector<registration::PairResult> pair_results;
+  const batch::Ranks& ranks = batch::Ranks::world();
+  std::vector<std::size_t> mine;  // this rank's pairs
+  std::string rank_error;         // a distributed step's failure, held until the ranks agree
+  result.rank = ranks.rank();
+  result.ranks = ranks.size();
   std::optional<SiteMap> map;
   ScanPoses truth, final_poses;
   mapping::Mesh mesh;
   PointCloud cloud;
   auto grid = std::make_shared<mapping::VoxelGrid>(1.0);
   const fs::path tmp = fs::path(req.out_dir) / (".batch-tmp-" + std::to_string(::getpid()));
+  // Each scan read by a store handle of its own (SQLite: one connection per thread),
+  // prepared, and its raw points dropped.
+  auto prepare = [&](const std::vector<std::size_t>& which, JobContext& ctx) {
+    ctx.set_total(which.size());
+    tbb::parallel_for(std::size_t{0}, which.size(), [&](std::size_t c) {
+      if (ctx.cancelled()) return;
+      const std::size_t i = which[c];
+      const ScanStore store(req.store_path, {.read_only = true});
+      prepared[i] = registration::PreparedCloud(store.read_scan(infos[i].id), config.icp);
+      ctx.add_done(1);
+    });
+    ctx.throw_if_cancelled();
+  };
   auto timed = [&result](const char* phase, auto&& body) {
     const auto t0 = std::chrono::steady_clock::now();
     body();
@@ -136,42 +161,84 @@ BatchJobResult run_batch(Engine& engine, const BatchRequest& req, const RunOptio
       }
     });
   });
-  const JobId prep = g.add("preprocess", ResourceClass::cpu, {index}, [&](JobContext& ctx) {
-    timed("preprocess", [&] {
-      ctx.set_total(infos.size());
-      prepared.resize(infos.size());
-      // Each scan read by a store handle of its own (SQLite: one connection per thread),
-      // prepared, and its raw points dropped.
-      tbb::parallel_for(std::size_t{0}, infos.size(), [&](std::size_t i) {
-        if (ctx.cancelled()) return;
-        const ScanStore store(req.store_path, {.read_only = true});
-        prepared[i] = registration::PreparedCloud(store.read_scan(infos[i].id), config.icp);
-        ctx.add_done(1);
-      });
-      ctx.throw_if_cancelled();
-      for (const auto& info : infos) result.points += info.point_count;
-    });
-  });
+  // Under mpirun each rank prepares and registers its share of the pairs; their results
+  // are gathered in pair order on every rank and rank 0 does the rest (batch_ranks.hpp).
+  // A distributed step's failure is held until the ranks agree, so none waits forever.
   const JobId pair = g.add("pairs", ResourceClass::cpu, {index}, [&](JobContext&) {
     timed("pairs", [&] {
       std::vector<Pose> T;
       for (const auto& s : scans) T.push_back(s.T_world_scan);
       pairs = registration::candidate_pairs(T, boxes, config);
+      std::vector<std::uint64_t> points;
+      for (const auto& info : infos) points.push_back(info.point_count);
+      mine = batch::assign_pairs(pairs, points, ranks.size())[static_cast<std::size_t>(ranks.rank())];
     });
   });
-  const JobId icp = g.add("pairwise ICP", ResourceClass::cpu, {prep, pair}, [&](JobContext& ctx) {
+  const JobId prep = g.add("preprocess", ResourceClass::cpu, {pair}, [&](JobContext& ctx) {
+    timed("preprocess", [&] {
+      std::vector<std::size_t> needed;
+      if (!ranks.distributed()) {
+        needed.resize(infos.size());
+        std::iota(needed.begin(), needed.end(), std::size_t{0});
+      } else {
+        std::vector<bool> in(infos.size(), false);
+        for (std::size_t k : mine) in[pairs[k].first] = in[pairs[k].second] = true;
+        for (std::size_t i = 0; i < in.size(); ++i)
+          if (in[i]) needed.push_back(i);
+      }
+      prepared.resize(infos.size());
+      try {
+        prepare(needed, ctx);
+      } catch (const std::exception& e) {
+        if (!ranks.distributed()) throw;
+        rank_error = e.what();
+      }
+      for (const auto& info : infos) result.points += info.point_count;
+    });
+  });
+  const JobId icp = g.add("pairwise ICP", ResourceClass::cpu, {prep}, [&](JobContext& ctx) {
     timed("pairwise ICP", [&] {
-      ctx.set_total(pairs.size());
+      ctx.set_total(mine.size());
       std::vector<Pose> T;
       for (const auto& s : scans) T.push_back(s.T_world_scan);
-      pair_results = registration::register_pairs(prepared, T, pairs, config.icp, [&ctx] {
-        ctx.add_done(1);
-        ctx.throw_if_cancelled();
-      });
+      std::vector<registration::ScanPair> subset;
+      for (std::size_t k : mine) subset.push_back(pairs[k]);
+      pair_results.assign(pairs.size(), {});
+      try {
+        if (rank_error.empty()) {
+          auto done = registration::register_pairs(prepared, T, subset, config.icp, [&ctx] {
+            ctx.add_done(1);
+            ctx.throw_if_cancelled();
+          });
+          for (std::size_t c = 0; c < mine.size(); ++c) pair_results[mine[c]] = std::move(done[c]);
+        }
+      } catch (const std::exception& e) {
+        if (!ranks.distributed()) throw;
+        rank_error = e.what();
+      }
+      if (!ranks.distributed()) return;
+      ranks.agree("preprocess and pairwise ICP", rank_error);
+      for (const std::string& bytes : ranks.all_gather(batch::encode_pairs(mine, pair_results)))
+        batch::decode_pairs(bytes, pair_results);
     });
   });
   const JobId graph = g.add("pose graph", ResourceClass::cpu, {icp}, [&](JobContext& ctx) {
+    if (!ranks.root()) return;
     timed("pose graph", [&] {
+      if (ranks.distributed()) {
+        // The submap pass needs the levels of scans this rank did not prepare: prepared
+        // here only when a first solve leaves a scan unregistered or on an island.
+        const auto first = registration::solve_batch(scans, pair_results, config);
+        const bool lone = std::any_of(first.quality.begin(), first.quality.end(),
+                                      [](const RegistrationQuality& q) { return q.status != RegistrationStatus::registered; }) ||
+                          std::any_of(first.group.begin(), first.group.end(), [](int g) { return g != 0; });
+        if (lone) {
+          std::vector<std::size_t> missing;
+          for (std::size_t i = 0; i < prepared.size(); ++i)
+            if (prepared[i].levels() == 0) missing.push_back(i);
+          prepare(missing, ctx);
+        }
+      }
       result.batch = registration::solve_with_submaps(scans, prepared, std::move(pair_results), config,
                                                       [&ctx] { ctx.throw_if_cancelled(); });
       prepared.clear();  // the levels and trees are no longer needed
@@ -194,6 +261,7 @@ BatchJobResult run_batch(Engine& engine, const BatchRequest& req, const RunOptio
     });
   });
   const JobId merge = g.add("merge", ResourceClass::cpu, {graph}, [&](JobContext& ctx) {
+    if (!ranks.root()) return;
     timed("merge", [&] {
       mapping::TsdfConfig tsdf;
       tsdf.voxel_size = mesh_voxel;
@@ -217,6 +285,7 @@ BatchJobResult run_batch(Engine& engine, const BatchRequest& req, const RunOptio
     });
   });
   g.add("report", ResourceClass::io, {merge}, [&](JobContext&) {
+    if (!ranks.root()) return;
     const auto t0 = std::chrono::steady_clock::now();
     fs::create_directories(tmp);
     result.outputs = {{"model", "model.ply"}, {"cloud", "cloud.ply"}, {"voxels", "voxels.vdb"},
@@ -238,7 +307,7 @@ BatchJobResult run_batch(Engine& engine, const BatchRequest& req, const RunOptio
     fs::remove(tmp);
   });
   try {
-    fs::create_directories(req.out_dir);
+    if (ranks.root()) fs::create_directories(req.out_dir);
   } catch (const fs::filesystem_error& e) {
     throw bad_input(std::string("cannot create the output folder: ") + e.code().message(), {.file = req.out_dir});
   }

@@ -152,6 +152,7 @@ std::string batch_json(const BatchRequest& req, const BatchJobResult& r, const s
               {"registered", registered},
               {"failed", r.ids.size() - registered},
               {"points", r.points},
+              {"ranks", r.ranks},
               {"pairs", r.batch.pairs.size()},
               {"edges", r.batch.edges},
               {"flags", flags},

@@ -1,6 +1,7 @@
 #pragma once
 // vantage batch STORE -o OUTDIR (issue 16): a store of scans, from a robot, by hand or
 // over several days, turned into one registered model, as a graph of engine jobs:
+// Under mpirun the ICP steps are spread over the ranks (run_batch below).
 //  1. "index" [io]: the store's scans, their boxes, initial poses and covariances; the
 //     data's scale (registration/data_scale.hpp) unless the caller set the distances.
 //  2. "preprocess" [cpu, parallel over scans, each read by its own read-only store
@@ -66,6 +67,7 @@ struct BatchScanResult {
 };
 
 struct BatchJobResult {
+  int rank = 0, ranks = 1;        ///< this process among `mpirun -np N`'s; only rank 0 has the rest
   std::vector<std::int64_t> ids;  ///< scan ids, in the order of batch's per-scan vectors
   registration::DataScale scale;
   registration::BatchResult batch;
@@ -79,6 +81,17 @@ struct BatchJobResult {
   RunReport report;
 };
 
+/// This process among those `mpirun -np N vantage batch` started (rank 0 of 1 without MPI
+/// or mpirun). The first call starts MPI: make it from the main thread, before run_batch.
+struct BatchRanks {
+  int rank = 0, size = 1;
+};
+BatchRanks batch_ranks();
+
+/// Under mpirun (N > 1): every rank reads the store itself and prepares and registers its
+/// share of the pairs (balanced by their points); the links are gathered in pair order and
+/// rank 0 solves the graph, merges and writes, so the poses and outputs are the same on
+/// any N. A rank that fails ends the job on every rank with an error naming it and the step.
 /// BadInput (exit 2) for a missing or empty store, a scan without points, bad settings,
 /// an unreadable map or truth file, or scans that give no surface; nothing is left in
 /// OUTDIR then.
