@@ -150,6 +150,31 @@ TEST(BatchCli, MpirunGivesTheSameResultOnAnyNumberOfRanks) {
   }
 }
 
+// A rank that fails (here rank 1, given a store its machine does not have: MPMD launch)
+// ends the job on every rank with an error naming the rank and the step, and nothing is
+// written to the output folder.
+TEST(BatchCli, ARankThatFailsEndsTheJobNamingItAndTheStep) {
+  if (std::system("command -v mpirun >/dev/null 2>&1") != 0) GTEST_SKIP() << "no mpirun";
+  TempDir dir;
+  const auto store = dir.file("survey.vantage");
+  ASSERT_EQ(run_vantage("sim survey " + q(kQuad) + " -o " + q(store) + " --spacing 60 --scan-resolution 1").exit_code,
+            0);
+  const std::string out = dir.file("out");
+  const std::string app = std::string(" '") + VANTAGE_CLI_PATH + "' batch ";
+  const std::string cmd = std::string("mpirun ") + (::geteuid() == 0 ? "--allow-run-as-root " : "") +
+                          "--oversubscribe -np 1" + app + q(store) + " -o " + q(out) + " : -np 1" + app +
+                          q(dir.file("elsewhere.vantage")) + " -o " + q(out) + " >" + q(dir.file("stdout")) + " 2>" +
+                          q(dir.file("stderr")) + " </dev/null";
+  const int status = std::system(cmd.c_str());
+  const std::string err = read_text(dir.file("stderr"));
+  if (err.find("rank") == std::string::npos && status == 0) GTEST_SKIP() << "vantage was built without MPI";
+  EXPECT_NE(status, 0);
+  EXPECT_NE(err.find("rank 1 of 2 failed in 'index'"), std::string::npos) << err;
+  EXPECT_NE(err.find("elsewhere.vantage"), std::string::npos) << err;
+  for (const char* f : {"model.ply", "cloud.ply", "voxels.vdb", "report.html", "batch.json"})
+    EXPECT_FALSE(fs::exists(fs::path(out) / f)) << f;
+}
+
 TEST(BatchCli, BadInputExitsTwoAndLeavesNothingInTheOutputFolder) {
   TempDir dir;
   auto r = run_vantage("batch " + q(dir.file("none.vantage")) + " -o " + q(dir.file("out")));

@@ -83,7 +83,6 @@ BatchRanks batch_ranks() {
 
 BatchJobResult run_batch(Engine& engine, const BatchRequest& req, const RunOptions& options) {
   req.validate();
-  if (!fs::is_regular_file(req.store_path)) throw bad_input("no such scan store", {.file = req.store_path});
   if (fs::exists(req.out_dir) && !fs::is_directory(req.out_dir))
     throw bad_input("the output is a file, not a folder", {.file = req.out_dir});
   BatchJobResult result;
@@ -125,40 +124,59 @@ BatchJobResult run_batch(Engine& engine, const BatchRequest& req, const RunOptio
     result.phase_s[phase] = seconds_since(t0);
   };
 
+  // The store's scans table, the map and truth files, and the data's scale: every rank.
+  auto index_store = [&] {
+    if (!fs::is_regular_file(req.store_path)) throw bad_input("no such scan store", {.file = req.store_path});
+    if (ranks.root()) {
+      try {
+        fs::create_directories(req.out_dir);
+      } catch (const fs::filesystem_error& e) {
+        throw bad_input(std::string("cannot create the output folder: ") + e.code().message(), {.file = req.out_dir});
+      }
+    }
+    if (!req.map_path.empty()) map = read_site_map(req.map_path);
+    if (!req.truth_path.empty()) truth = read_truth(req.truth_path);
+    const ScanStore store(req.store_path, {.read_only = true});
+    infos = store.scans();
+    if (infos.empty()) throw bad_input("the store has no scans to reconstruct", {.file = req.store_path});
+    for (const auto& info : infos) {
+      if (info.point_count == 0) throw bad_input("the scan has no points", {.file = req.store_path, .scan = info.id});
+      registration::ScanInput s;
+      s.id = info.id;
+      s.T_world_scan = info.meta.T_world_scan;
+      s.covariance = info.meta.covariance;
+      scans.push_back(std::move(s));
+      boxes.push_back(info.bbox);
+      result.ids.push_back(info.id);
+    }
+    if (req.scale_to_data) {
+      result.scale = registration::scale_of_boxes(boxes);
+      if (result.scale.factor < 1) {  // the spacing of a few scans spread over the store
+        std::vector<PointCloud> sample;
+        const std::size_t step = std::max<std::size_t>(1, (infos.size() + 7) / 8);
+        for (std::size_t i = 0; i < infos.size(); i += step) sample.push_back(store.read_scan(infos[i].id));
+        std::vector<const PointCloud*> clouds;
+        for (const auto& c : sample) clouds.push_back(&c);
+        result.scale = registration::with_spacing(result.scale, clouds);
+      }
+      config = registration::scaled(req.config, result.scale);
+      if (req.pair_distance_set) config.max_pair_distance = req.config.max_pair_distance;
+      if (req.prior_sigma_set) config.graph.default_translation_sigma = req.config.graph.default_translation_sigma;
+      mesh_voxel *= result.scale.factor;
+      grid_voxel *= result.scale.factor;
+    }
+  };
+
   JobGraph g;
   const JobId index = g.add("index", ResourceClass::io, {}, [&](JobContext&) {
     timed("index", [&] {
-      if (!req.map_path.empty()) map = read_site_map(req.map_path);
-      if (!req.truth_path.empty()) truth = read_truth(req.truth_path);
-      const ScanStore store(req.store_path, {.read_only = true});
-      infos = store.scans();
-      if (infos.empty()) throw bad_input("the store has no scans to reconstruct", {.file = req.store_path});
-      for (const auto& info : infos) {
-        if (info.point_count == 0) throw bad_input("the scan has no points", {.file = req.store_path, .scan = info.id});
-        registration::ScanInput s;
-        s.id = info.id;
-        s.T_world_scan = info.meta.T_world_scan;
-        s.covariance = info.meta.covariance;
-        scans.push_back(std::move(s));
-        boxes.push_back(info.bbox);
-        result.ids.push_back(info.id);
+      try {
+        index_store();
+      } catch (const std::exception& e) {
+        if (!ranks.distributed()) throw;
+        rank_error = batch::held(e);
       }
-      if (req.scale_to_data) {
-        result.scale = registration::scale_of_boxes(boxes);
-        if (result.scale.factor < 1) {  // the spacing of a few scans spread over the store
-          std::vector<PointCloud> sample;
-          const std::size_t step = std::max<std::size_t>(1, (infos.size() + 7) / 8);
-          for (std::size_t i = 0; i < infos.size(); i += step) sample.push_back(store.read_scan(infos[i].id));
-          std::vector<const PointCloud*> clouds;
-          for (const auto& c : sample) clouds.push_back(&c);
-          result.scale = registration::with_spacing(result.scale, clouds);
-        }
-        config = registration::scaled(req.config, result.scale);
-        if (req.pair_distance_set) config.max_pair_distance = req.config.max_pair_distance;
-        if (req.prior_sigma_set) config.graph.default_translation_sigma = req.config.graph.default_translation_sigma;
-        mesh_voxel *= result.scale.factor;
-        grid_voxel *= result.scale.factor;
-      }
+      if (ranks.distributed()) ranks.agree("index", rank_error);
     });
   });
   // Under mpirun each rank prepares and registers its share of the pairs; their results
@@ -191,7 +209,7 @@ BatchJobResult run_batch(Engine& engine, const BatchRequest& req, const RunOptio
         prepare(needed, ctx);
       } catch (const std::exception& e) {
         if (!ranks.distributed()) throw;
-        rank_error = e.what();
+        rank_error = batch::held(e);
       }
       for (const auto& info : infos) result.points += info.point_count;
     });
@@ -214,7 +232,7 @@ BatchJobResult run_batch(Engine& engine, const BatchRequest& req, const RunOptio
         }
       } catch (const std::exception& e) {
         if (!ranks.distributed()) throw;
-        rank_error = e.what();
+        rank_error = batch::held(e);
       }
       if (!ranks.distributed()) return;
       ranks.agree("preprocess and pairwise ICP", rank_error);
@@ -306,11 +324,6 @@ BatchJobResult run_batch(Engine& engine, const BatchRequest& req, const RunOptio
       fs::rename(tmp / f, fs::path(req.out_dir) / f);
     fs::remove(tmp);
   });
-  try {
-    if (ranks.root()) fs::create_directories(req.out_dir);
-  } catch (const fs::filesystem_error& e) {
-    throw bad_input(std::string("cannot create the output folder: ") + e.code().message(), {.file = req.out_dir});
-  }
   result.report = engine.run(g, options);
   if (!result.report.ok()) {
     std::error_code ec;

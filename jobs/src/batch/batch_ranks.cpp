@@ -109,12 +109,20 @@ std::vector<std::string> Ranks::all_gather(const std::string& mine) const {
 #endif
 }
 
+std::string held(const std::exception& e) {
+  const auto* v = dynamic_cast<const Error*>(&e);
+  return std::string(v && v->kind() == ErrorKind::BadInput ? "B" : "R") + e.what();
+}
+
 void Ranks::agree(const std::string& step, const std::string& error) const {
   const auto said = all_gather(error);
-  for (std::size_t r = 0; r < said.size(); ++r)
-    if (!said[r].empty())
-      throw runtime_failure("batch: rank " + std::to_string(r) + " of " + std::to_string(said.size()) + " failed in '" +
-                            step + "': " + said[r]);
+  for (std::size_t r = 0; r < said.size(); ++r) {
+    if (said[r].empty()) continue;
+    const std::string what = "batch: rank " + std::to_string(r) + " of " + std::to_string(said.size()) +
+                             " failed in '" + step + "': " + said[r].substr(1);
+    if (said[r][0] == 'B') throw bad_input(what);
+    throw runtime_failure(what);
+  }
 }
 
 std::vector<std::vector<std::size_t>> assign_pairs(const std::vector<registration::ScanPair>& pairs,

@@ -23,15 +23,19 @@ class Ranks {
   bool distributed() const { return size_ > 1; }
   /// Every rank's `mine`, in rank order, on every rank.
   std::vector<std::string> all_gather(const std::string& mine) const;
-  /// The end of a distributed step: `error` is this rank's failure ("" when it did its
-  /// part). When any rank failed, every rank throws the same Error, naming the first
-  /// failed rank, the step and what it said.
+  /// The end of a distributed step: `error` is this rank's failure as held() made it (""
+  /// when it did its part). When any rank failed, every rank throws the same Error, of the
+  /// first failed rank's kind (BadInput or Runtime), naming that rank, the step and what
+  /// it said.
   void agree(const std::string& step, const std::string& error) const;
 
  private:
   Ranks();
   int rank_ = 0, size_ = 1;
 };
+
+/// A failure kept for Ranks::agree: its kind and message.
+std::string held(const std::exception& e);
 
 /// The pairs each rank registers: balanced by cost (the two scans' point counts), the
 /// costliest first to the least loaded rank, ties to the lowest rank. Deterministic.
