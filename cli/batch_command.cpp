@@ -39,7 +39,7 @@ int run_batch_command(BatchArgs& a, const GlobalOptions& globals) {
                                 {"registered", registered},   {"pairs", r.batch.pairs.size()},
                                 {"edges", r.batch.edges},     {"flags", flags},
                                 {"triangles", r.mesh_triangles}, {"cloud_points", r.cloud_points},
-                                {"scale", scale_json(r.scale)}, {"time_s", r.phase_s}, {"ranks", r.ranks},
+                                {"scale", scale_json(r.scale)}, {"time_s", r.phase_s}, {"ranks", r.ranks}, {"reused_links", r.reused_links},
                                 {"outputs", r.outputs}}
                      .dump()
               << "\n";
@@ -50,6 +50,9 @@ int run_batch_command(BatchArgs& a, const GlobalOptions& globals) {
               registered, r.ids.size(), r.batch.edges, r.batch.pairs.size(), flags["weak"], flags["outlier"],
               flags["gated"], r.mesh_triangles, r.cloud_points, r.report.wall_time_s,
               r.ranks > 1 ? (" on " + std::to_string(r.ranks) + " ranks").c_str() : "");
+  if (a.req.incremental)
+    std::printf("  %zu links kept from the last run, %zu computed now\n", r.reused_links,
+                r.batch.pairs.size() - r.reused_links);
   int shown = 0;
   for (const auto& l : r.links) {
     if (l.flag == "good" || shown == 5) break;
@@ -88,12 +91,16 @@ void register_batch_command(CLI::App& app, const GlobalOptions& globals) {
                   "the rest)")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
+  cmd->add_flag("--incremental", q.incremental,
+                "Add to the last run in OUTDIR: only pairs with a scan new since then are registered, the "
+                "graph and the merge are done again; the same result as a full run (a full run when OUTDIR "
+                "holds none)");
   cmd->add_option("--map", q.map_path, "Site map (GeoJSON or OSM) to draw the graph over in report.html");
   cmd->add_option("--truth", q.truth_path, "True poses (`vantage sim survey`'s STORE.truth.json): pose errors in "
                                            "the report");
   cmd->add_flag("--json", a->json,
                 "Print one JSON object: out, scans, registered, pairs, edges, flags, triangles, cloud_points, scale, "
-                "time_s (per step), outputs");
+                "time_s (per step), outputs, ranks, reused_links");
   add_command(cmd, [a, &globals, set] {
     a->req.pair_distance_set = set.pair_distance->count() > 0;
     a->req.prior_sigma_set = set.prior_sigma->count() > 0;

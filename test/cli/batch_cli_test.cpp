@@ -3,10 +3,13 @@
 // refused with nothing left in the output folder.
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
+
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -148,6 +151,59 @@ TEST(BatchCli, MpirunGivesTheSameResultOnAnyNumberOfRanks) {
     EXPECT_EQ(j["links"], single["links"]);
     EXPECT_TRUE(read_bytes(out + "/model.ply") == read_bytes(dir.file("n1") + "/model.ply")) << n << " ranks";
   }
+}
+
+// --incremental after new scans joined the store: only the pairs with a new scan are
+// registered, and the poses and links are those of a full run on the grown store.
+TEST(BatchCli, IncrementalGivesAFullRunsResultRegisteringOnlyTheNewPairs) {
+  TempDir dir;
+  const auto survey = dir.file("survey.vantage");
+  ASSERT_EQ(run_vantage("sim survey " + q(kQuad) + " -o " + q(survey) + " --spacing 30 --scan-resolution 1").exit_code,
+            0);
+  const auto truth = nlohmann::json::parse(read_text(survey + ".truth.json"));
+  const std::size_t n = truth["scans"].size();
+  ASSERT_GT(n, 12u);
+  // The store as the robot grows it: every scan with its stored initial pose, the last four later.
+  const auto store = dir.file("grown.vantage");
+  auto import = [&](std::size_t k) {
+    const auto& s = truth["scans"][k];
+    const std::string ply = dir.file("scan" + std::to_string(k) + ".ply");
+    ASSERT_EQ(run_vantage("store export " + q(survey) + " " + std::to_string(s["id"].get<int>()) + " " + q(ply)).exit_code,
+              0);
+    const auto& m = s["T_world_scan_initial"];
+    Eigen::Matrix3d R;
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 3; ++c) R(r, c) = m[4 * r + c].get<double>();
+    const Eigen::Quaterniond qr(R);
+    char pose[256];
+    std::snprintf(pose, sizeof pose, "--pose=%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g", m[3].get<double>(),
+                  m[7].get<double>(), m[11].get<double>(), qr.x(), qr.y(), qr.z(), qr.w());
+    ASSERT_EQ(run_vantage("store import " + q(store) + " " + q(ply) + " " + pose).exit_code, 0);
+  };
+  for (std::size_t k = 0; k + 4 < n; ++k) import(k);
+  const std::string flags = " --mesh-voxel 0.3 --json";
+  auto r = run_vantage("batch " + q(store) + " -o " + q(dir.file("inc")) + " --incremental" + flags);
+  ASSERT_EQ(r.exit_code, 0) << r.err;  // no earlier run there: a full one
+  EXPECT_EQ(nlohmann::json::parse(r.out)["reused_links"], 0);
+  for (std::size_t k = n - 4; k < n; ++k) import(k);
+  r = run_vantage("batch " + q(store) + " -o " + q(dir.file("inc")) + " --incremental" + flags);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const int reused = nlohmann::json::parse(r.out)["reused_links"].get<int>();
+  r = run_vantage("batch " + q(store) + " -o " + q(dir.file("full")) + flags);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto inc = nlohmann::json::parse(read_text(dir.file("inc") + "/batch.json"));
+  const auto full = nlohmann::json::parse(read_text(dir.file("full") + "/batch.json"));
+  EXPECT_GT(reused, 0);
+  EXPECT_LT(reused, static_cast<int>(full["pairs"].get<int>()));
+  ASSERT_EQ(inc["scan_results"].size(), n);
+  for (std::size_t i = 0; i < n; ++i)
+    EXPECT_EQ(inc["scan_results"][i]["T_world_scan"], full["scan_results"][i]["T_world_scan"]) << "scan " << i;
+  EXPECT_EQ(inc["links"], full["links"]);
+  // Other settings than the last run's: refused, naming its batch.json.
+  r = run_vantage("batch " + q(store) + " -o " + q(dir.file("inc")) + " --incremental --neighbors 3" + flags);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("batch.json"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("other settings"), std::string::npos) << r.err;
 }
 
 // A rank that fails (here rank 1, given a store its machine does not have: MPMD launch)

@@ -97,6 +97,8 @@ BatchJobResult run_batch(Engine& engine, const BatchRequest& req, const RunOptio
   const batch::Ranks& ranks = batch::Ranks::world();
   std::vector<std::size_t> mine;  // this rank's pairs
   std::string rank_error;         // a distributed step's failure, held until the ranks agree
+  nlohmann::json config_json;     // the effective settings (batch.json's "config")
+  std::optional<batch::Earlier> earlier;  // the last run in OUTDIR, with --incremental
   result.rank = ranks.rank();
   result.ranks = ranks.size();
   std::optional<SiteMap> map;
@@ -165,6 +167,15 @@ BatchJobResult run_batch(Engine& engine, const BatchRequest& req, const RunOptio
       mesh_voxel *= result.scale.factor;
       grid_voxel *= result.scale.factor;
     }
+    config_json = batch::config_key(config, mesh_voxel, grid_voxel, req.cloud_voxel);
+    if (req.incremental) {
+      const std::string last = (fs::path(req.out_dir) / "batch.json").string();
+      earlier = batch::read_earlier(last);
+      if (earlier && earlier->config != config_json)
+        throw bad_input("the last run here used other settings (batch.json's \"config\"); run without "
+                        "--incremental, or into another folder",
+                        {.file = last});
+    }
   };
 
   JobGraph g;
@@ -187,15 +198,39 @@ BatchJobResult run_batch(Engine& engine, const BatchRequest& req, const RunOptio
       std::vector<Pose> T;
       for (const auto& s : scans) T.push_back(s.T_world_scan);
       pairs = registration::candidate_pairs(T, boxes, config);
+      pair_results.assign(pairs.size(), {});
+      // With --incremental a pair of two scans the last run had, at the same initial
+      // poses, keeps its link: ICP is deterministic, so a full run would compute it again.
+      std::vector<std::size_t> todo;
+      for (std::size_t k = 0; k < pairs.size(); ++k) {
+        const auto [i, j] = pairs[k];
+        if (earlier) {
+          const auto link = earlier->links.find({infos[i].id, infos[j].id});
+          const auto a = earlier->initial.find(infos[i].id), b = earlier->initial.find(infos[j].id);
+          if (link != earlier->links.end() && a != earlier->initial.end() && b != earlier->initial.end() &&
+              a->second == pose_to_row_major(infos[i].meta.T_world_scan) &&
+              b->second == pose_to_row_major(infos[j].meta.T_world_scan)) {
+            pair_results[k] = link->second;
+            pair_results[k].target = i;
+            pair_results[k].source = j;
+            ++result.reused_links;
+            continue;
+          }
+        }
+        todo.push_back(k);
+      }
+      std::vector<registration::ScanPair> todo_pairs;
+      for (std::size_t k : todo) todo_pairs.push_back(pairs[k]);
       std::vector<std::uint64_t> points;
       for (const auto& info : infos) points.push_back(info.point_count);
-      mine = batch::assign_pairs(pairs, points, ranks.size())[static_cast<std::size_t>(ranks.rank())];
+      const auto shares = batch::assign_pairs(todo_pairs, points, ranks.size());
+      for (std::size_t c : shares[static_cast<std::size_t>(ranks.rank())]) mine.push_back(todo[c]);
     });
   });
   const JobId prep = g.add("preprocess", ResourceClass::cpu, {pair}, [&](JobContext& ctx) {
     timed("preprocess", [&] {
       std::vector<std::size_t> needed;
-      if (!ranks.distributed()) {
+      if (!ranks.distributed() && !earlier) {
         needed.resize(infos.size());
         std::iota(needed.begin(), needed.end(), std::size_t{0});
       } else {
@@ -221,7 +256,6 @@ BatchJobResult run_batch(Engine& engine, const BatchRequest& req, const RunOptio
       for (const auto& s : scans) T.push_back(s.T_world_scan);
       std::vector<registration::ScanPair> subset;
       for (std::size_t k : mine) subset.push_back(pairs[k]);
-      pair_results.assign(pairs.size(), {});
       try {
         if (rank_error.empty()) {
           auto done = registration::register_pairs(prepared, T, subset, config.icp, [&ctx] {
@@ -243,9 +277,10 @@ BatchJobResult run_batch(Engine& engine, const BatchRequest& req, const RunOptio
   const JobId graph = g.add("pose graph", ResourceClass::cpu, {icp}, [&](JobContext& ctx) {
     if (!ranks.root()) return;
     timed("pose graph", [&] {
-      if (ranks.distributed()) {
-        // The submap pass needs the levels of scans this rank did not prepare: prepared
-        // here only when a first solve leaves a scan unregistered or on an island.
+      if (std::any_of(prepared.begin(), prepared.end(), [](const auto& p) { return p.levels() == 0; })) {
+        // The submap pass needs the levels of scans this rank did not prepare (under
+        // mpirun, or with --incremental): prepared here only when a first solve leaves a
+        // scan unregistered or on an island.
         const auto first = registration::solve_batch(scans, pair_results, config);
         const bool lone = std::any_of(first.quality.begin(), first.quality.end(),
                                       [](const RegistrationQuality& q) { return q.status != RegistrationStatus::registered; }) ||
@@ -318,7 +353,9 @@ BatchJobResult run_batch(Engine& engine, const BatchRequest& req, const RunOptio
     result.phase_s["report"] = seconds_since(t0);
     write_file_atomically((tmp / "report.html").string(),
                           batch::batch_html(req, result, map ? &*map : nullptr, positions));
-    write_file_atomically((tmp / "batch.json").string(), batch::batch_json(req, result, names));
+    std::vector<Pose> initial;
+    for (const auto& s : scans) initial.push_back(s.T_world_scan);
+    write_file_atomically((tmp / "batch.json").string(), batch::batch_json(req, result, names, initial, config_json));
     // Into place: the files one by one, each by a rename (atomic), the JSON last.
     for (const char* f : {"model.ply", "cloud.ply", "voxels.vdb", "report.html", "batch.json"})
       fs::rename(tmp / f, fs::path(req.out_dir) / f);

@@ -1,7 +1,13 @@
 #pragma once
 // Private pieces of the batch pipeline (batch_job.hpp): what became of each link and
 // scan, and the two reports.
+#include <nlohmann/json.hpp>
+
+#include <array>
+#include <map>
+#include <optional>
 #include <string>
+#include <utility>
 
 #include "vantage/jobs/batch_job.hpp"
 #include "vantage/storage/site_map.hpp"
@@ -18,11 +24,25 @@ std::vector<BatchLink> classify_links(const registration::BatchResult& batch);
 /// batch.json's text (the request's settings, the scale, every link and scan, the graph,
 /// the phases' times and the outputs).
 std::string batch_json(const BatchRequest& request, const BatchJobResult& result,
-                       const std::vector<std::string>& scan_names);
+                       const std::vector<std::string>& scan_names, const std::vector<Pose>& initial,
+                       const nlohmann::json& config);
 
 /// report.html's text: the figures, the graph over the map (`map` may be empty), the
 /// links worst first and the scans.
 std::string batch_html(const BatchRequest& request, const BatchJobResult& result, const SiteMap* map,
                        const std::vector<Point2>& positions);
+
+/// What a run's poses and outputs depend on besides the store: the effective settings.
+nlohmann::json config_key(const registration::BatchConfig& config, double mesh_voxel, double grid_voxel,
+                          double cloud_voxel);
+
+/// The last run's results in OUTDIR (its batch.json), for --incremental.
+struct Earlier {
+  nlohmann::json config;                                                   ///< its config_key
+  std::map<std::pair<std::int64_t, std::int64_t>, registration::PairResult> links;  ///< by (target, source) id
+  std::map<std::int64_t, std::array<double, 16>> initial;                  ///< each scan's initial pose then
+};
+/// Nullopt when there is no batch.json; BadInput naming it when it cannot be read back.
+std::optional<Earlier> read_earlier(const std::string& path);
 
 }  // namespace vantage::jobs::batch

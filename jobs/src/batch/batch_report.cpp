@@ -119,7 +119,8 @@ std::string card(const std::string& v, const std::string& k) {
 
 }  // namespace
 
-std::string batch_json(const BatchRequest& req, const BatchJobResult& r, const std::vector<std::string>& names) {
+std::string batch_json(const BatchRequest& req, const BatchJobResult& r, const std::vector<std::string>& names,
+                       const std::vector<Pose>& initial, const json& config) {
   std::size_t registered = 0;
   for (const auto& q : r.batch.quality) registered += q.status == RegistrationStatus::registered;
   std::map<std::string, int> flags;
@@ -140,6 +141,10 @@ std::string batch_json(const BatchRequest& req, const BatchJobResult& r, const s
            {"pose_change_m", s.change_m},
            {"pose_change_deg", s.change_deg},
            {"T_world_scan", std::vector<double>(m.begin(), m.end())}};
+    if (i < initial.size()) {
+      const auto m0 = pose_to_row_major(initial[i]);
+      j["T_world_scan_initial"] = std::vector<double>(m0.begin(), m0.end());
+    }
     if (s.has_truth) {
       j["error_m"] = s.error_m;
       j["error_deg"] = s.error_deg;
@@ -153,6 +158,8 @@ std::string batch_json(const BatchRequest& req, const BatchJobResult& r, const s
               {"failed", r.ids.size() - registered},
               {"points", r.points},
               {"ranks", r.ranks},
+              {"reused_links", r.reused_links},
+              {"config", config},
               {"pairs", r.batch.pairs.size()},
               {"edges", r.batch.edges},
               {"flags", flags},

@@ -44,6 +44,11 @@ struct BatchRequest {
   double grid_voxel = 1.0;   ///< metres, voxels.vdb's voxel (at street scale)
   std::string map_path;      ///< optional: the site map the report draws the graph over
   std::string truth_path;    ///< optional: true poses (sim survey's JSON) for the pose errors
+  /// Add to the last run in OUT_DIR (its batch.json): the links of pairs whose two scans it
+  /// had, at the same initial poses, are kept; only pairs with a new scan are registered;
+  /// the graph and the merge are done again. The same result as a full run (ICP is
+  /// deterministic). Without a batch.json there, a full run. BadInput when the settings differ.
+  bool incremental = false;
   void validate() const;     ///< BadInput naming the field
 };
 
@@ -72,6 +77,7 @@ struct BatchJobResult {
   registration::DataScale scale;
   registration::BatchResult batch;
   std::vector<BatchLink> links;          ///< worst first
+  std::size_t reused_links = 0;          ///< links kept from the last run (--incremental)
   std::vector<BatchScanResult> scans;    ///< as ids
   std::uint64_t points = 0;              ///< read from the store (twice: prepare and merge)
   std::size_t mesh_vertices = 0, mesh_triangles = 0, cloud_points = 0;
