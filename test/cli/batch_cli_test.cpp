@@ -95,6 +95,27 @@ TEST(BatchCli, ASurveyIsRegisteredAndMergedWithItsLinksWorstFirst) {
   EXPECT_EQ(ls.out.find("\"registered\""), std::string::npos) << ls.out.substr(0, 400);
 }
 
+// The registration report opens in a browser: headless Chromium renders it to a picture
+// (skipped where Chromium is not installed; the project does not install it).
+TEST(BatchCli, TheReportRendersInAHeadlessBrowser) {
+  if (std::system("command -v chromium >/dev/null 2>&1") != 0) GTEST_SKIP() << "no chromium";
+  TempDir dir;
+  const auto store = dir.file("s.vantage");
+  ASSERT_EQ(run_vantage("sim survey " + q(kQuad) + " -o " + q(store) + " --spacing 40 --scan-resolution 1").exit_code,
+            0);
+  ASSERT_EQ(run_vantage("batch " + q(store) + " -o " + q(dir.file("out")) + " --mesh-voxel 0.5 --map " +
+                        q(kQuad + "/site.geojson"))
+                .exit_code,
+            0);
+  const std::string png = dir.file("report.png");
+  const std::string cmd = "timeout 120 chromium --headless=new --no-sandbox --disable-gpu --window-size=1100,1400 "
+                          "--screenshot=" + q(png) + " " + q("file://" + dir.file("out") + "/report.html") +
+                          " >/dev/null 2>&1";
+  ASSERT_EQ(std::system(cmd.c_str()), 0);
+  ASSERT_TRUE(fs::exists(png));
+  EXPECT_GT(fs::file_size(png), 20000u);  // a page with its cards, graph and tables, not a blank one
+}
+
 TEST(BatchCli, TheBunnyIsReconstructedAtItsOwnScale) {
   std::string b0, b45;
   VANTAGE_REQUIRE_SHARED(b0, "registration/bunny/bun000.ply");
