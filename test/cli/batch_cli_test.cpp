@@ -269,6 +269,18 @@ TEST(BatchCli, BadInputExitsTwoAndLeavesNothingInTheOutputFolder) {
   EXPECT_NE(r.err.find("truth.json"), std::string::npos) << r.err;
   EXPECT_TRUE(!fs::exists(out) || fs::is_empty(out));
 
+  // A damaged batch.json of the last run: --incremental refuses it, naming it.
+  const auto last = dir.file("last");
+  fs::create_directories(last);
+  for (const std::string bad : {std::string("{\"config\": 1"), std::string("{\"config\": {}, \"scan_results\": [], \"links\": [{\"iterations\": 1e300}]}"),
+                                std::string(5000, '[')}) {
+    test::write_text(last + "/batch.json", bad);
+    r = run_vantage("batch " + q(store) + " -o " + q(last) + " --incremental --mesh-voxel 0.5");
+    EXPECT_EQ(r.exit_code, 2) << bad.substr(0, 60);
+    EXPECT_NE(r.err.find("batch.json"), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(last + "/model.ply"));
+  }
+
   test::write_text(dir.file("file"), "x");
   r = run_vantage("batch " + q(store) + " -o " + q(dir.file("file")));
   EXPECT_EQ(r.exit_code, 2);

@@ -2,11 +2,13 @@
 // read back from its batch.json, so that only the pairs with a new scan are registered.
 #include <nlohmann/json.hpp>
 
+#include <cstdint>
 #include <fstream>
 #include <sstream>
 
 #include "batch_parts.hpp"
 #include "vantage/engine/error.hpp"
+#include "vantage/storage/json_limits.hpp"
 
 namespace vantage::jobs::batch {
 
@@ -32,6 +34,16 @@ std::array<double, N> numbers(const json& j, const char* key, const std::string&
 }
 
 }  // namespace
+
+std::int64_t whole(const json& j, std::int64_t lo, std::int64_t hi, const char* what, const std::string& path) {
+  const bool ok = j.is_number_integer() && !(j.is_number_unsigned() && j.get<std::uint64_t>() > INT64_MAX) &&
+                  j.get<std::int64_t>() >= lo && j.get<std::int64_t>() <= hi;
+  if (!ok)
+    throw bad_input(std::string(what) + " must be a whole number from " + std::to_string(lo) + " to " +
+                        std::to_string(hi) + ", not " + j.dump(),
+                    {.file = path});
+  return j.get<std::int64_t>();
+}
 
 json config_key(const registration::BatchConfig& c, double mesh_voxel, double grid_voxel, double cloud_voxel) {
   json levels = json::array();
@@ -65,11 +77,13 @@ std::optional<Earlier> read_earlier(const std::string& path) {
   std::stringstream ss;
   ss << in.rdbuf();
   Earlier e;
+  const std::string text = ss.str();
+  check_json_depth(text, path);
   try {
-    const json j = json::parse(ss.str());
+    const json j = json::parse(text);
     e.config = j.at("config");
     for (const auto& s : j.at("scan_results"))
-      e.initial[s.at("id").get<std::int64_t>()] = numbers<16>(s, "T_world_scan_initial", path);
+      e.initial[whole(s.at("id"), 1, INT64_MAX, "a scan's id", path)] = numbers<16>(s, "T_world_scan_initial", path);
     for (const auto& l : j.at("links")) {
       if (l.contains("submap_scans")) continue;  // the submap pass runs again
       registration::PairResult p;
@@ -78,8 +92,8 @@ std::optional<Earlier> read_earlier(const std::string& path) {
       r.converged = r.status == registration::IcpStatus::converged;
       r.inlier_fraction = l.at("overlap").get<double>();
       r.rmse = l.at("rmse_m").get<double>();
-      r.inliers = l.at("inliers").get<std::size_t>();
-      r.iterations = l.at("iterations").get<int>();
+      r.inliers = static_cast<std::size_t>(whole(l.at("inliers"), 0, INT64_MAX, "a link's inliers", path));
+      r.iterations = static_cast<int>(whole(l.at("iterations"), 0, INT32_MAX, "a link's iterations", path));
       r.message = l.at("message").get<std::string>();
       if (r.converged) {
         r.T_target_source = pose_from_row_major(numbers<16>(l, "T_target_source", path));
@@ -87,7 +101,8 @@ std::optional<Earlier> read_earlier(const std::string& path) {
         for (int a = 0; a < 6; ++a)
           for (int b = 0; b < 6; ++b) r.information(a, b) = info[static_cast<std::size_t>(6 * a + b)];
       }
-      e.links[{l.at("target").get<std::int64_t>(), l.at("source").get<std::int64_t>()}] = std::move(p);
+      e.links[{whole(l.at("target"), 1, INT64_MAX, "a link's target", path),
+               whole(l.at("source"), 1, INT64_MAX, "a link's source", path)}] = std::move(p);
     }
   } catch (const json::exception& x) {
     throw bad_input(std::string("the last run's batch.json cannot be read back (") + x.what() +

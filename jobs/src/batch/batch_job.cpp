@@ -22,6 +22,7 @@
 #include "vantage/mapping/mesh.hpp"
 #include "vantage/mapping/voxel_grid.hpp"
 #include "vantage/storage/atomic_file.hpp"
+#include "vantage/storage/json_limits.hpp"
 #include "vantage/storage/point_io.hpp"
 #include "vantage/storage/scan_store.hpp"
 #include "vantage/storage/site_map_io.hpp"
@@ -43,14 +44,16 @@ ScanPoses read_truth(const std::string& path) {
   std::stringstream ss;
   ss << in.rdbuf();
   ScanPoses out;
+  const std::string text = ss.str();
+  check_json_depth(text, path);
   try {
-    const auto j = nlohmann::json::parse(ss.str());
+    const auto j = nlohmann::json::parse(text);
     for (const auto& s : j.at("scans")) {
       std::array<double, 16> m{};
       const auto& t = s.at("T_world_scan_true");
       if (!t.is_array() || t.size() != 16) throw bad_input("T_world_scan_true must hold 16 numbers", {.file = path});
       for (std::size_t k = 0; k < 16; ++k) m[k] = t.at(k).get<double>();
-      out[s.at("id").get<std::int64_t>()] = pose_from_row_major(m);
+      out[batch::whole(s.at("id"), 1, INT64_MAX, "a scan's id", path)] = pose_from_row_major(m);
     }
   } catch (const nlohmann::json::exception& e) {
     throw bad_input(std::string("not a truth file of `vantage sim survey`: ") + e.what(), {.file = path});

@@ -32,6 +32,11 @@ std::string batch_json(const BatchRequest& request, const BatchJobResult& result
 std::string batch_html(const BatchRequest& request, const BatchJobResult& result, const SiteMap* map,
                        const std::vector<Point2>& positions);
 
+/// j as a whole number in [lo, hi]; BadInput naming `what` and the file otherwise (a
+/// float or out-of-range value cast to an integer would be undefined behaviour).
+std::int64_t whole(const nlohmann::json& j, std::int64_t lo, std::int64_t hi, const char* what,
+                   const std::string& path);
+
 /// What a run's poses and outputs depend on besides the store: the effective settings.
 nlohmann::json config_key(const registration::BatchConfig& config, double mesh_voxel, double grid_voxel,
                           double cloud_voxel);
