@@ -136,17 +136,7 @@ IncrementalJobResult register_new_scans(Engine& engine, const IncrementalRequest
     const auto infos = store.scans();
     registration::IncrementalConfig config = req.config;
     if (req.scale_to_data) {
-      std::vector<BoundingBox> boxes;
-      for (const auto& info : infos) boxes.push_back(info.bbox);
-      result.scale = registration::scale_of_boxes(boxes);
-      if (result.scale.factor < 1) {  // the spacing of a few scans spread over the store
-        std::vector<PointCloud> sample;
-        const std::size_t step = std::max<std::size_t>(1, (infos.size() + 7) / 8);
-        for (std::size_t i = 0; i < infos.size(); i += step) sample.push_back(store.read_scan(infos[i].id));
-        std::vector<const PointCloud*> clouds;
-        for (const auto& c : sample) clouds.push_back(&c);
-        result.scale = registration::with_spacing(result.scale, clouds);
-      }
+      result.scale = registration::scale_of_store(store, infos);
       config = registration::scaled(config, result.scale);
     }
     registration::IncrementalRegistrar reg(config);

@@ -59,6 +59,19 @@ DataScale with_spacing(DataScale scale, const std::vector<const PointCloud*>& cl
   return scale;
 }
 
+DataScale scale_of_store(const ScanStore& store, const std::vector<ScanInfo>& infos) {
+  std::vector<BoundingBox> boxes;
+  for (const auto& info : infos) boxes.push_back(info.bbox);
+  const DataScale s = scale_of_boxes(boxes);
+  if (s.factor >= 1) return s;
+  std::vector<PointCloud> sample;
+  const std::size_t step = std::max<std::size_t>(1, (infos.size() + 7) / 8);
+  for (std::size_t i = 0; i < infos.size(); i += step) sample.push_back(store.read_scan(infos[i].id));
+  std::vector<const PointCloud*> clouds;
+  for (const auto& c : sample) clouds.push_back(&c);
+  return with_spacing(s, clouds);
+}
+
 IcpConfig scaled(IcpConfig c, const DataScale& scale) {
   const double f = scale.factor;
   if (f == 1) return c;

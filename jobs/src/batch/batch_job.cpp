@@ -155,15 +155,7 @@ BatchJobResult run_batch(Engine& engine, const BatchRequest& req, const RunOptio
       result.ids.push_back(info.id);
     }
     if (req.scale_to_data) {
-      result.scale = registration::scale_of_boxes(boxes);
-      if (result.scale.factor < 1) {  // the spacing of a few scans spread over the store
-        std::vector<PointCloud> sample;
-        const std::size_t step = std::max<std::size_t>(1, (infos.size() + 7) / 8);
-        for (std::size_t i = 0; i < infos.size(); i += step) sample.push_back(store.read_scan(infos[i].id));
-        std::vector<const PointCloud*> clouds;
-        for (const auto& c : sample) clouds.push_back(&c);
-        result.scale = registration::with_spacing(result.scale, clouds);
-      }
+      result.scale = registration::scale_of_store(store, infos);
       config = registration::scaled(req.config, result.scale);
       if (req.pair_distance_set) config.max_pair_distance = req.config.max_pair_distance;
       if (req.prior_sigma_set) config.graph.default_translation_sigma = req.config.graph.default_translation_sigma;

@@ -12,6 +12,7 @@
 #include "vantage/registration/icp.hpp"
 #include "vantage/registration/incremental.hpp"
 #include "vantage/storage/point_cloud.hpp"
+#include "vantage/storage/scan_store.hpp"
 
 namespace vantage::registration {
 
@@ -35,6 +36,10 @@ DataScale scale_of_boxes(const std::vector<BoundingBox>& boxes);
 /// points of each, of at most 8 clouds spread over the list) and its factor set.
 /// Does nothing at street scale.
 DataScale with_spacing(DataScale scale, const std::vector<const PointCloud*>& clouds);
+
+/// The scale of a store's scans (`infos`, as ScanStore::scans() lists them): from their
+/// boxes, and the spacing of at most 8 scans spread over the list when it is not street scale.
+DataScale scale_of_store(const ScanStore& store, const std::vector<ScanInfo>& infos);
 
 /// The configurations with every distance multiplied by scale.factor: the levels' voxels
 /// and correspondence distances, the convergence step, the information's sigma floor,
