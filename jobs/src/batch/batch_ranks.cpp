@@ -127,16 +127,23 @@ void Ranks::agree(const std::string& step, const std::string& error) const {
 
 std::vector<std::vector<std::size_t>> assign_pairs(const std::vector<registration::ScanPair>& pairs,
                                                    const std::vector<std::uint64_t>& points, int ranks) {
+  // Pairs in the order of their scans, cut into `ranks` runs of about equal cost: a run's
+  // pairs share most of their scans, so each rank prepares few scans beyond its own.
   std::vector<std::size_t> order(pairs.size());
   std::iota(order.begin(), order.end(), std::size_t{0});
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return pairs[a] < pairs[b]; });
   auto cost = [&](std::size_t k) { return points[pairs[k].first] + points[pairs[k].second]; };
-  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return cost(a) > cost(b); });
+  std::uint64_t total = 0;
+  for (std::size_t k : order) total += cost(k);
   std::vector<std::vector<std::size_t>> out(static_cast<std::size_t>(ranks));
-  std::vector<std::uint64_t> load(static_cast<std::size_t>(ranks), 0);
+  std::uint64_t done = 0;
   for (std::size_t k : order) {
-    const auto r = static_cast<std::size_t>(std::min_element(load.begin(), load.end()) - load.begin());
+    // The run whose share of the total this pair's middle falls in.
+    const long double middle = static_cast<long double>(done) + cost(k) / 2.0L;
+    const auto r = std::min<std::size_t>(static_cast<std::size_t>(middle * ranks / std::max<std::uint64_t>(1, total)),
+                                         static_cast<std::size_t>(ranks - 1));
     out[r].push_back(k);
-    load[r] += cost(k);
+    done += cost(k);
   }
   for (auto& v : out) std::sort(v.begin(), v.end());
   return out;

@@ -37,8 +37,10 @@ class Ranks {
 /// A failure kept for Ranks::agree: its kind and message.
 std::string held(const std::exception& e);
 
-/// The pairs each rank registers: balanced by cost (the two scans' point counts), the
-/// costliest first to the least loaded rank, ties to the lowest rank. Deterministic.
+/// The pairs each rank registers: the pairs in the order of their scans, cut into runs of
+/// about equal cost (the two scans' points), one run per rank. A survey's and a tour's scans
+/// are stored in an order that follows space, so a run's pairs share most of their scans
+/// and each rank prepares few beyond its own. Deterministic.
 std::vector<std::vector<std::size_t>> assign_pairs(const std::vector<registration::ScanPair>& pairs,
                                                    const std::vector<std::uint64_t>& points, int ranks);
 
