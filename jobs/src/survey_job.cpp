@@ -65,6 +65,52 @@ std::vector<Point2> planned_positions(const SurveyRequest& req, const SiteMap& m
   return out;
 }
 
+// The scan at planned position i: the scanner put down with its placement error and a
+// random heading, the crew's estimate of its pose, and the scan stored in its own
+// transaction when it has points (id 0 when it has none).
+SurveyScan scan_at(hw::Simulator& sim, const SurveyRequest& req, const Point2& planned, std::size_t i,
+                   ScanStore& store) {
+  // Placement and heading: a stream of their own per position, from the seed.
+  std::mt19937_64 rng(req.seed * 0x9E3779B97F4A7C15ull + i);
+  std::normal_distribution<double> placement(0, req.placement_sigma);
+  std::uniform_real_distribution<double> turn(-M_PI, M_PI);
+  const double dx = placement(rng), dy = placement(rng), heading = turn(rng);
+  sim.teleport(planned.x() + dx, planned.y() + dy, heading);
+  const auto fix = sim.gps().read();
+  const auto compass = sim.compass().read();
+  hw::ScanResult r = sim.scanner().scan(req.scan);
+  SurveyScan s;
+  s.planned = planned;
+  s.T_world_scan_true = sim.scan_truth().back().T_world_scan;
+  s.gps_fix = fix.has_value();
+  localization::PoseEstimate est;
+  const double sigma = fix ? fix->sigma : req.placement_sigma;
+  est.x = fix ? fix->x : planned.x();
+  est.y = fix ? fix->y : planned.y();
+  est.heading = compass.heading;
+  const double heading_sigma = std::max(compass.sigma, req.heading_sigma);
+  est.covariance.diagonal() << sigma * sigma, sigma * sigma, heading_sigma * heading_sigma;
+  const auto pose = localization::scan_pose(
+      est, {.mount_height = sim.scanner().mount_height(),
+            .ground_z = fix ? fix->z - sim.gps().antenna_height() : 0.0,
+            .z_sigma = req.z_sigma, .roll_sigma = req.tilt_sigma, .pitch_sigma = req.tilt_sigma});
+  s.T_world_scan_initial = pose.T_world_scan;
+  s.points = r.cloud.size();
+  if (r.cloud.empty()) return s;
+  ScanMetadata meta;
+  char name[32];
+  std::snprintf(name, sizeof name, "survey-%05zu", i + 1);
+  meta.name = name;
+  meta.sensor = "simulated 360-degree laser scanner (survey)";
+  meta.acquired_at = r.start_time;
+  meta.T_world_scan = pose.T_world_scan;
+  meta.covariance = pose.covariance;
+  ScanStore::Transaction tx(store);
+  s.id = store.add_scan(meta, r.cloud);
+  tx.commit();
+  return s;
+}
+
 nlohmann::json pose_json(const Pose& T) {
   const auto m = pose_to_row_major(T);
   return std::vector<double>(m.begin(), m.end());
@@ -123,47 +169,10 @@ SurveyResult run_survey(Engine& engine, const SurveyRequest& req, const RunOptio
     hw::Simulator sim(scene, cfg, positions.front().x(), positions.front().y(), 0);
     for (std::size_t i = 0; i < positions.size(); ++i) {
       ctx.throw_if_cancelled();
-      // Placement and heading: a stream of their own per position, from the seed.
-      std::mt19937_64 rng(req.seed * 0x9E3779B97F4A7C15ull + i);
-      std::normal_distribution<double> placement(0, req.placement_sigma);
-      std::uniform_real_distribution<double> turn(-M_PI, M_PI);
-      const Point2 planned = positions[i];
-      const double dx = placement(rng), dy = placement(rng), heading = turn(rng);
-      sim.teleport(planned.x() + dx, planned.y() + dy, heading);
-      const auto fix = sim.gps().read();
-      const auto compass = sim.compass().read();
-      hw::ScanResult r = sim.scanner().scan(req.scan);
-      SurveyScan s;
-      s.planned = planned;
-      s.T_world_scan_true = sim.scan_truth().back().T_world_scan;
-      s.gps_fix = fix.has_value();
-      localization::PoseEstimate est;
-      const double sigma = fix ? fix->sigma : req.placement_sigma;
-      est.x = fix ? fix->x : planned.x();
-      est.y = fix ? fix->y : planned.y();
-      est.heading = compass.heading;
-      const double heading_sigma = std::max(compass.sigma, req.heading_sigma);
-      est.covariance.diagonal() << sigma * sigma, sigma * sigma, heading_sigma * heading_sigma;
-      const auto pose = localization::scan_pose(
-          est, {.mount_height = sim.scanner().mount_height(),
-                .ground_z = fix ? fix->z - sim.gps().antenna_height() : 0.0,
-                .z_sigma = req.z_sigma, .roll_sigma = req.tilt_sigma, .pitch_sigma = req.tilt_sigma});
-      s.T_world_scan_initial = pose.T_world_scan;
-      s.points = r.cloud.size();
-      if (!r.cloud.empty()) {  // nothing in range: no scan to store
-        ScanMetadata meta;
-        char name[32];
-        std::snprintf(name, sizeof name, "survey-%05zu", i + 1);
-        meta.name = name;
-        meta.sensor = "simulated 360-degree laser scanner (survey)";
-        meta.acquired_at = r.start_time;
-        meta.T_world_scan = pose.T_world_scan;
-        meta.covariance = pose.covariance;
-        ScanStore::Transaction tx(store);
-        s.id = store.add_scan(meta, r.cloud);
-        tx.commit();
-        result.points += s.points;
-        result.scans.push_back(s);
+      SurveyScan scan = scan_at(sim, req, positions[i], i, store);
+      if (scan.id != 0) {  // nothing in range: no scan to store
+        result.points += scan.points;
+        result.scans.push_back(scan);
       }
       ctx.add_done(1);
     }

@@ -35,18 +35,24 @@ PointCloud submap_cloud(const std::vector<PreparedCloud>& prepared, const std::v
 
 }  // namespace
 
+std::vector<std::size_t> submap_candidates(const BatchResult& solved, const BatchConfig& config) {
+  std::vector<std::size_t> out;
+  if (!solved.ok || config.submap_neighbors < 1) return out;
+  const bool grouped = solved.group.size() == solved.quality.size();
+  for (std::size_t i = 0; i < solved.quality.size(); ++i)
+    if (solved.quality[i].status != RegistrationStatus::registered || (grouped && solved.group[i] > 0)) out.push_back(i);
+  return out;
+}
+
 std::vector<PairResult> register_to_submaps(const std::vector<ScanInput>& scans, const std::vector<PreparedCloud>& prepared,
                                             const BatchResult& solved, const BatchConfig& config,
                                             const std::function<void()>& done) {
   config.validate();
   if (prepared.size() != scans.size() || solved.quality.size() != scans.size() || solved.T_world_scan.size() != scans.size())
     throw bad_input("register_to_submaps: one prepared cloud, pose and quality per scan is needed");
-  std::vector<std::size_t> failed;  // or on an island
-  if (!solved.ok || config.submap_neighbors < 1) return {};
+  const std::vector<std::size_t> failed = submap_candidates(solved, config);  // or on an island
   const bool grouped = solved.group.size() == scans.size();
   const auto island = [&](std::size_t i) { return grouped && solved.group[i] > 0; };
-  for (std::size_t i = 0; i < scans.size(); ++i)
-    if (solved.quality[i].status != RegistrationStatus::registered || island(i)) failed.push_back(i);
   std::vector<PairResult> out(failed.size());
   std::vector<char> tried(failed.size(), 0);
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, failed.size(), 1), [&](const auto& r) {

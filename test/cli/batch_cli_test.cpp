@@ -141,6 +141,10 @@ std::string read_bytes(const std::string& path) {
   return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
 }
 
+// `mpirun` on loopback: --oversubscribe for more ranks than cores, --allow-run-as-root where
+// the tests run as root.
+std::string mpirun() { return std::string("mpirun ") + (::geteuid() == 0 ? "--allow-run-as-root " : "") + "--oversubscribe "; }
+
 // mpirun -np 2 and 3 on loopback (--oversubscribe; --allow-run-as-root where the tests run
 // as root) give the single process's poses, links and mesh, bitwise: ICP per pair does not
 // depend on the rank that runs it, and rank 0 solves the graph from the links in pair order.
@@ -157,8 +161,7 @@ TEST(BatchCli, MpirunGivesTheSameResultOnAnyNumberOfRanks) {
   ASSERT_GT(single["edges"].get<int>(), 5);
   for (int n : {2, 3}) {
     const std::string out = dir.file("n" + std::to_string(n));
-    const std::string cmd = std::string("mpirun ") + (::geteuid() == 0 ? "--allow-run-as-root " : "") +
-                            "--oversubscribe -np " + std::to_string(n) + " '" + VANTAGE_CLI_PATH + "' batch " +
+    const std::string cmd = mpirun() + "-np " + std::to_string(n) + " '" + VANTAGE_CLI_PATH + "' batch " +
                             q(store) + " -o " + q(out) + flags + " >" + q(out + ".stdout") + " 2>" +
                             q(out + ".stderr") + " </dev/null";
     ASSERT_EQ(std::system(cmd.c_str()), 0) << read_text(out + ".stderr");
@@ -238,8 +241,7 @@ TEST(BatchCli, ARankThatFailsEndsTheJobNamingItAndTheStep) {
             0);
   const std::string out = dir.file("out");
   const std::string app = std::string(" '") + VANTAGE_CLI_PATH + "' batch ";
-  const std::string cmd = std::string("mpirun ") + (::geteuid() == 0 ? "--allow-run-as-root " : "") +
-                          "--oversubscribe -np 1" + app + q(store) + " -o " + q(out) + " : -np 1" + app +
+  const std::string cmd = mpirun() + "-np 1" + app + q(store) + " -o " + q(out) + " : -np 1" + app +
                           q(dir.file("elsewhere.vantage")) + " -o " + q(out) + " >" + q(dir.file("stdout")) + " 2>" +
                           q(dir.file("stderr")) + " </dev/null";
   const int status = std::system(cmd.c_str());
@@ -272,7 +274,7 @@ TEST(BatchCli, BadInputExitsTwoAndLeavesNothingInTheOutputFolder) {
   // A damaged batch.json of the last run: --incremental refuses it, naming it.
   const auto last = dir.file("last");
   fs::create_directories(last);
-  for (const std::string bad : {std::string("{\"config\": 1"), std::string("{\"config\": {}, \"scan_results\": [], \"links\": [{\"iterations\": 1e300}]}"),
+  for (const std::string& bad : {std::string("{\"config\": 1"), std::string("{\"config\": {}, \"scan_results\": [], \"links\": [{\"iterations\": 1e300}]}"),
                                 std::string(5000, '[')}) {
     test::write_text(last + "/batch.json", bad);
     r = run_vantage("batch " + q(store) + " -o " + q(last) + " --incremental --mesh-voxel 0.5");

@@ -84,285 +84,316 @@ BatchRanks batch_ranks() {
   return {r.rank(), r.size()};
 }
 
-BatchJobResult run_batch(Engine& engine, const BatchRequest& req, const RunOptions& options) {
-  req.validate();
-  if (fs::exists(req.out_dir) && !fs::is_directory(req.out_dir))
-    throw bad_input("the output is a file, not a folder", {.file = req.out_dir});
+namespace {
+
+// One run of the pipeline: its state, and one method per step of batch_job.hpp.
+class BatchRun {
+ public:
+  explicit BatchRun(const BatchRequest& req)
+      : req_(req), config_(req.config), mesh_voxel_(req.mesh_voxel), grid_voxel_(req.grid_voxel),
+        tmp_(fs::path(req.out_dir) / (".batch-tmp-" + std::to_string(::getpid()))) {
+    result.rank = ranks_.rank();
+    result.ranks = ranks_.size();
+  }
+
   BatchJobResult result;
-  registration::BatchConfig config = req.config;
-  double mesh_voxel = req.mesh_voxel, grid_voxel = req.grid_voxel;
-  std::vector<ScanInfo> infos;
-  std::vector<registration::ScanInput> scans;  // ids, poses, covariances: no points
-  std::vector<BoundingBox> boxes;
-  std::vector<registration::PreparedCloud> prepared;
-  std::vector<registration::ScanPair> pairs;
-  std::vector<registration::PairResult> pair_results;
-  const batch::Ranks& ranks = batch::Ranks::world();
-  std::vector<std::size_t> mine;  // this rank's pairs
-  std::string rank_error;         // a distributed step's failure, held until the ranks agree
-  nlohmann::json config_json;     // the effective settings (batch.json's "config")
-  std::optional<batch::Earlier> earlier;  // the last run in OUTDIR, with --incremental
-  result.rank = ranks.rank();
-  result.ranks = ranks.size();
-  std::optional<SiteMap> map;
-  ScanPoses truth, final_poses;
-  mapping::Mesh mesh;
-  PointCloud cloud;
-  auto grid = std::make_shared<mapping::VoxelGrid>(1.0);
-  const fs::path tmp = fs::path(req.out_dir) / (".batch-tmp-" + std::to_string(::getpid()));
-  // Each scan read by a store handle of its own (SQLite: one connection per thread),
-  // prepared, and its raw points dropped.
-  auto prepare = [&](const std::vector<std::size_t>& which, JobContext& ctx) {
-    ctx.set_total(which.size());
-    tbb::parallel_for(std::size_t{0}, which.size(), [&](std::size_t c) {
-      if (ctx.cancelled()) return;
-      const std::size_t i = which[c];
-      const ScanStore store(req.store_path, {.read_only = true});
-      prepared[i] = registration::PreparedCloud(store.read_scan(infos[i].id), config.icp);
-      ctx.add_done(1);
-    });
-    ctx.throw_if_cancelled();
-  };
-  auto timed = [&result](const char* phase, auto&& body) {
+  const fs::path& tmp() const { return tmp_; }
+  const batch::Ranks& ranks() const { return ranks_; }
+
+  /// Runs `body` as step `phase`, timed.
+  template <class F>
+  void timed(const char* phase, F&& body) {
     const auto t0 = std::chrono::steady_clock::now();
     body();
     result.phase_s[phase] = seconds_since(t0);
-  };
+  }
+  /// The same for a step every rank takes part in: under mpirun a failure is held
+  /// (rank_error_) until the ranks agree, so that no rank waits forever for one that
+  /// threw; the steps after a held failure are skipped.
+  template <class F>
+  void collective(const char* phase, F&& body) {
+    try {
+      if (rank_error_.empty()) timed(phase, body);
+    } catch (const std::exception& e) {
+      if (!ranks_.distributed()) throw;
+      rank_error_ = batch::held(e);
+    }
+  }
+  void agree(const char* what) {
+    if (ranks_.distributed()) ranks_.agree(what, rank_error_);
+  }
 
   // The store's scans table, the map and truth files, and the data's scale: every rank.
-  auto index_store = [&] {
-    if (!fs::is_regular_file(req.store_path)) throw bad_input("no such scan store", {.file = req.store_path});
-    if (ranks.root()) {
+  void index_store() {
+    if (!fs::is_regular_file(req_.store_path)) throw bad_input("no such scan store", {.file = req_.store_path});
+    if (ranks_.root()) {
       try {
-        fs::create_directories(req.out_dir);
+        fs::create_directories(req_.out_dir);
       } catch (const fs::filesystem_error& e) {
-        throw bad_input(std::string("cannot create the output folder: ") + e.code().message(), {.file = req.out_dir});
+        throw bad_input(std::string("cannot create the output folder: ") + e.code().message(), {.file = req_.out_dir});
       }
     }
-    if (!req.map_path.empty()) map = read_site_map(req.map_path);
-    if (!req.truth_path.empty()) truth = read_truth(req.truth_path);
-    const ScanStore store(req.store_path, {.read_only = true});
-    infos = store.scans();
-    if (infos.empty()) throw bad_input("the store has no scans to reconstruct", {.file = req.store_path});
-    for (const auto& info : infos) {
-      if (info.point_count == 0) throw bad_input("the scan has no points", {.file = req.store_path, .scan = info.id});
+    if (!req_.map_path.empty()) map_ = read_site_map(req_.map_path);
+    if (!req_.truth_path.empty()) truth_ = read_truth(req_.truth_path);
+    const ScanStore store(req_.store_path, {.read_only = true});
+    infos_ = store.scans();
+    if (infos_.empty()) throw bad_input("the store has no scans to reconstruct", {.file = req_.store_path});
+    for (const auto& info : infos_) {
+      if (info.point_count == 0) throw bad_input("the scan has no points", {.file = req_.store_path, .scan = info.id});
       registration::ScanInput s;
       s.id = info.id;
       s.T_world_scan = info.meta.T_world_scan;
       s.covariance = info.meta.covariance;
-      scans.push_back(std::move(s));
-      boxes.push_back(info.bbox);
+      scans_.push_back(std::move(s));
+      initial_.push_back(info.meta.T_world_scan);
+      boxes_.push_back(info.bbox);
       result.ids.push_back(info.id);
+      result.points += info.point_count;
     }
-    if (req.scale_to_data) {
-      result.scale = registration::scale_of_store(store, infos);
-      config = registration::scaled(req.config, result.scale);
-      if (req.pair_distance_set) config.max_pair_distance = req.config.max_pair_distance;
-      if (req.prior_sigma_set) config.graph.default_translation_sigma = req.config.graph.default_translation_sigma;
-      mesh_voxel *= result.scale.factor;
-      grid_voxel *= result.scale.factor;
+    if (req_.scale_to_data) {
+      result.scale = registration::scale_of_store(store, infos_);
+      config_ = registration::scaled(req_.config, result.scale);
+      if (req_.pair_distance_set) config_.max_pair_distance = req_.config.max_pair_distance;
+      if (req_.prior_sigma_set) config_.graph.default_translation_sigma = req_.config.graph.default_translation_sigma;
+      mesh_voxel_ *= result.scale.factor;
+      grid_voxel_ *= result.scale.factor;
     }
-    config_json = batch::config_key(config, mesh_voxel, grid_voxel, req.cloud_voxel);
-    if (req.incremental) {
-      const std::string last = (fs::path(req.out_dir) / "batch.json").string();
-      earlier = batch::read_earlier(last);
-      if (earlier && earlier->config != config_json)
+    config_json_ = batch::config_key(config_, mesh_voxel_, grid_voxel_, req_.cloud_voxel);
+    if (req_.incremental) {
+      const std::string last = (fs::path(req_.out_dir) / "batch.json").string();
+      earlier_ = batch::read_earlier(last);
+      if (earlier_ && earlier_->config != config_json_)
         throw bad_input("the last run here used other settings (batch.json's \"config\"); run without "
                         "--incremental, or into another folder",
                         {.file = last});
     }
-  };
+  }
 
-  JobGraph g;
-  const JobId index = g.add("index", ResourceClass::io, {}, [&](JobContext&) {
-    timed("index", [&] {
-      try {
-        index_store();
-      } catch (const std::exception& e) {
-        if (!ranks.distributed()) throw;
-        rank_error = batch::held(e);
-      }
-      if (ranks.distributed()) ranks.agree("index", rank_error);
+  // The candidate pairs; with --incremental those the last run registered keep its link;
+  // this rank's share of the others (batch_ranks.hpp: assign_pairs).
+  void choose_pairs() {
+    pairs_ = registration::candidate_pairs(initial_, boxes_, config_);
+    pair_results_.assign(pairs_.size(), {});
+    std::vector<std::size_t> to_register;
+    for (std::size_t k = 0; k < pairs_.size(); ++k)
+      if (!reuse_earlier_link(k)) to_register.push_back(k);
+    std::vector<registration::ScanPair> pairs;
+    for (std::size_t k : to_register) pairs.push_back(pairs_[k]);
+    std::vector<std::uint64_t> points;
+    for (const auto& info : infos_) points.push_back(info.point_count);
+    const auto shares = batch::assign_pairs(pairs, points, ranks_.size());
+    for (std::size_t c : shares[static_cast<std::size_t>(ranks_.rank())]) mine_.push_back(to_register[c]);
+  }
+
+  // Each scan this rank's pairs need (every scan in one process without --incremental, as
+  // the submap pass may want any), read, prepared, and its raw points dropped.
+  void preprocess(JobContext& ctx) {
+    std::vector<std::size_t> needed;
+    if (!ranks_.distributed() && !earlier_) {
+      needed.resize(infos_.size());
+      std::iota(needed.begin(), needed.end(), std::size_t{0});
+    } else {
+      std::vector<bool> in(infos_.size(), false);
+      for (std::size_t k : mine_) in[pairs_[k].first] = in[pairs_[k].second] = true;
+      for (std::size_t i = 0; i < in.size(); ++i)
+        if (in[i]) needed.push_back(i);
+    }
+    prepared_.resize(infos_.size());
+    prepare(needed, ctx);
+  }
+
+  void register_my_pairs(JobContext& ctx) {
+    ctx.set_total(mine_.size());
+    std::vector<registration::ScanPair> subset;
+    for (std::size_t k : mine_) subset.push_back(pairs_[k]);
+    auto done = registration::register_pairs(prepared_, initial_, subset, config_.icp, [&ctx] {
+      ctx.add_done(1);
+      ctx.throw_if_cancelled();
     });
-  });
-  // Under mpirun each rank prepares and registers its share of the pairs; their results
-  // are gathered in pair order on every rank and rank 0 does the rest (batch_ranks.hpp).
-  // A distributed step's failure is held until the ranks agree, so none waits forever.
-  const JobId pair = g.add("pairs", ResourceClass::cpu, {index}, [&](JobContext&) {
-    timed("pairs", [&] {
-      std::vector<Pose> T;
-      for (const auto& s : scans) T.push_back(s.T_world_scan);
-      pairs = registration::candidate_pairs(T, boxes, config);
-      pair_results.assign(pairs.size(), {});
-      // With --incremental a pair of two scans the last run had, at the same initial
-      // poses, keeps its link: ICP is deterministic, so a full run would compute it again.
-      std::vector<std::size_t> todo;
-      for (std::size_t k = 0; k < pairs.size(); ++k) {
-        const auto [i, j] = pairs[k];
-        if (earlier) {
-          const auto link = earlier->links.find({infos[i].id, infos[j].id});
-          const auto a = earlier->initial.find(infos[i].id), b = earlier->initial.find(infos[j].id);
-          if (link != earlier->links.end() && a != earlier->initial.end() && b != earlier->initial.end() &&
-              a->second == pose_to_row_major(infos[i].meta.T_world_scan) &&
-              b->second == pose_to_row_major(infos[j].meta.T_world_scan)) {
-            pair_results[k] = link->second;
-            pair_results[k].target = i;
-            pair_results[k].source = j;
-            ++result.reused_links;
-            continue;
-          }
-        }
-        todo.push_back(k);
+    for (std::size_t c = 0; c < mine_.size(); ++c) pair_results_[mine_[c]] = std::move(done[c]);
+  }
+
+  // Under mpirun: every rank's links, on every rank, in pair order.
+  void gather_links() {
+    if (!ranks_.distributed()) return;
+    for (const std::string& bytes : ranks_.all_gather(batch::encode_pairs(mine_, pair_results_)))
+      batch::decode_pairs(bytes, pair_results_);
+  }
+
+  void solve(JobContext& ctx) {
+    if (std::any_of(prepared_.begin(), prepared_.end(), [](const auto& p) { return p.levels() == 0; })) {
+      // The submap pass needs the levels of scans this rank did not prepare (under mpirun,
+      // or with --incremental): prepared here only when a first solve leaves it work.
+      if (!registration::submap_candidates(registration::solve_batch(scans_, pair_results_, config_), config_).empty()) {
+        std::vector<std::size_t> missing;
+        for (std::size_t i = 0; i < prepared_.size(); ++i)
+          if (prepared_[i].levels() == 0) missing.push_back(i);
+        prepare(missing, ctx);
       }
-      std::vector<registration::ScanPair> todo_pairs;
-      for (std::size_t k : todo) todo_pairs.push_back(pairs[k]);
-      std::vector<std::uint64_t> points;
-      for (const auto& info : infos) points.push_back(info.point_count);
-      const auto shares = batch::assign_pairs(todo_pairs, points, ranks.size());
-      for (std::size_t c : shares[static_cast<std::size_t>(ranks.rank())]) mine.push_back(todo[c]);
-    });
-  });
-  const JobId prep = g.add("preprocess", ResourceClass::cpu, {pair}, [&](JobContext& ctx) {
-    timed("preprocess", [&] {
-      std::vector<std::size_t> needed;
-      if (!ranks.distributed() && !earlier) {
-        needed.resize(infos.size());
-        std::iota(needed.begin(), needed.end(), std::size_t{0});
-      } else {
-        std::vector<bool> in(infos.size(), false);
-        for (std::size_t k : mine) in[pairs[k].first] = in[pairs[k].second] = true;
-        for (std::size_t i = 0; i < in.size(); ++i)
-          if (in[i]) needed.push_back(i);
-      }
-      prepared.resize(infos.size());
-      try {
-        prepare(needed, ctx);
-      } catch (const std::exception& e) {
-        if (!ranks.distributed()) throw;
-        rank_error = batch::held(e);
-      }
-      for (const auto& info : infos) result.points += info.point_count;
-    });
-  });
-  const JobId icp = g.add("pairwise ICP", ResourceClass::cpu, {prep}, [&](JobContext& ctx) {
-    timed("pairwise ICP", [&] {
-      ctx.set_total(mine.size());
-      std::vector<Pose> T;
-      for (const auto& s : scans) T.push_back(s.T_world_scan);
-      std::vector<registration::ScanPair> subset;
-      for (std::size_t k : mine) subset.push_back(pairs[k]);
-      try {
-        if (rank_error.empty()) {
-          auto done = registration::register_pairs(prepared, T, subset, config.icp, [&ctx] {
-            ctx.add_done(1);
-            ctx.throw_if_cancelled();
-          });
-          for (std::size_t c = 0; c < mine.size(); ++c) pair_results[mine[c]] = std::move(done[c]);
-        }
-      } catch (const std::exception& e) {
-        if (!ranks.distributed()) throw;
-        rank_error = batch::held(e);
-      }
-      if (!ranks.distributed()) return;
-      ranks.agree("preprocess and pairwise ICP", rank_error);
-      for (const std::string& bytes : ranks.all_gather(batch::encode_pairs(mine, pair_results)))
-        batch::decode_pairs(bytes, pair_results);
-    });
-  });
-  const JobId graph = g.add("pose graph", ResourceClass::cpu, {icp}, [&](JobContext& ctx) {
-    if (!ranks.root()) return;
-    timed("pose graph", [&] {
-      if (std::any_of(prepared.begin(), prepared.end(), [](const auto& p) { return p.levels() == 0; })) {
-        // The submap pass needs the levels of scans this rank did not prepare (under
-        // mpirun, or with --incremental): prepared here only when a first solve leaves a
-        // scan unregistered or on an island.
-        const auto first = registration::solve_batch(scans, pair_results, config);
-        const bool lone = std::any_of(first.quality.begin(), first.quality.end(),
-                                      [](const RegistrationQuality& q) { return q.status != RegistrationStatus::registered; }) ||
-                          std::any_of(first.group.begin(), first.group.end(), [](int g) { return g != 0; });
-        if (lone) {
-          std::vector<std::size_t> missing;
-          for (std::size_t i = 0; i < prepared.size(); ++i)
-            if (prepared[i].levels() == 0) missing.push_back(i);
-          prepare(missing, ctx);
-        }
-      }
-      result.batch = registration::solve_with_submaps(scans, prepared, std::move(pair_results), config,
-                                                      [&ctx] { ctx.throw_if_cancelled(); });
-      prepared.clear();  // the levels and trees are no longer needed
-      result.links = batch::classify_links(result.batch);
-      for (std::size_t i = 0; i < scans.size(); ++i) {
-        const Pose& T = result.batch.T_world_scan[i];
-        final_poses[scans[i].id] = T;
-        BatchScanResult s;
-        s.id = scans[i].id;
-        s.name = infos[i].meta.name;
-        s.change_m = (T.translation() - scans[i].T_world_scan.translation()).norm();
-        s.change_deg = angle_deg(T, scans[i].T_world_scan);
-        if (const auto it = truth.find(s.id); it != truth.end()) {
-          s.has_truth = true;
-          s.error_m = (T.translation() - it->second.translation()).norm();
-          s.error_deg = angle_deg(T, it->second);
-        }
-        result.scans.push_back(s);
-      }
-    });
-  });
-  const JobId merge = g.add("merge", ResourceClass::cpu, {graph}, [&](JobContext& ctx) {
-    if (!ranks.root()) return;
-    timed("merge", [&] {
-      mapping::TsdfConfig tsdf;
-      tsdf.voxel_size = mesh_voxel;
-      tsdf.range_reference *= result.scale.factor;
-      mapping::TsdfVolume volume(tsdf);
-      mapping::VoxelDownsampler merged(req.cloud_voxel > 0 ? req.cloud_voxel : mesh_voxel);
-      integrate_store_tsdf(volume, req.store_path, &ctx, &merged, &final_poses);
-      mesh = volume.extract_mesh({});
-      if (mesh.empty())
-        throw bad_input("the scans give no surface to mesh (" + std::to_string(volume.voxel_count()) +
-                            " voxels observed): try a larger --mesh-voxel",
-                        {.file = req.store_path});
-      cloud = merged.cloud();
-      *grid = mapping::VoxelGrid(grid_voxel);
-      integrate_store(*grid, req.store_path, {}, &ctx, nullptr, &final_poses);
-      result.mesh_vertices = mesh.vertices.size();
-      result.mesh_triangles = mesh.triangles.size();
-      result.cloud_points = cloud.size();
-      result.grid_occupied = grid->count(mapping::VoxelState::occupied);
-      result.grid_empty = grid->count(mapping::VoxelState::empty);
-    });
-  });
-  g.add("report", ResourceClass::io, {merge}, [&](JobContext&) {
-    if (!ranks.root()) return;
-    const auto t0 = std::chrono::steady_clock::now();
-    fs::create_directories(tmp);
+    }
+    result.batch = registration::solve_with_submaps(scans_, prepared_, std::move(pair_results_), config_,
+                                                    [&ctx] { ctx.throw_if_cancelled(); });
+    prepared_.clear();  // the levels and trees are no longer needed
+    result.links = batch::classify_links(result.batch);
+    for (std::size_t i = 0; i < scans_.size(); ++i) result.scans.push_back(scan_result(i));
+  }
+
+  void merge(JobContext& ctx) {
+    mapping::TsdfConfig tsdf;
+    tsdf.voxel_size = mesh_voxel_;
+    tsdf.range_reference *= result.scale.factor;
+    mapping::TsdfVolume volume(tsdf);
+    mapping::VoxelDownsampler merged(req_.cloud_voxel > 0 ? req_.cloud_voxel : mesh_voxel_);
+    integrate_store_tsdf(volume, req_.store_path, &ctx, &merged, &final_poses_);
+    mesh_ = volume.extract_mesh({});
+    if (mesh_.empty())
+      throw bad_input("the scans give no surface to mesh (" + std::to_string(volume.voxel_count()) +
+                          " voxels observed): try a larger --mesh-voxel",
+                      {.file = req_.store_path});
+    cloud_ = merged.cloud();
+    grid_ = mapping::VoxelGrid(grid_voxel_);
+    integrate_store(grid_, req_.store_path, {}, &ctx, nullptr, &final_poses_);
+    result.mesh_vertices = mesh_.vertices.size();
+    result.mesh_triangles = mesh_.triangles.size();
+    result.cloud_points = cloud_.size();
+    result.grid_occupied = grid_.count(mapping::VoxelState::occupied);
+    result.grid_empty = grid_.count(mapping::VoxelState::empty);
+  }
+
+  // Every output to a temporary folder in OUTDIR, then into place one rename each.
+  void write_outputs() {
+    fs::create_directories(tmp_);
     result.outputs = {{"model", "model.ply"}, {"cloud", "cloud.ply"}, {"voxels", "voxels.vdb"},
                       {"report", "report.html"}, {"batch", "batch.json"}};
-    mapping::write_mesh_ply((tmp / "model.ply").string(), mesh);
-    write_points((tmp / "cloud.ply").string(), cloud);
-    grid->save((tmp / "voxels.vdb").string());
+    mapping::write_mesh_ply((tmp_ / "model.ply").string(), mesh_);
+    write_points((tmp_ / "cloud.ply").string(), cloud_);
+    grid_.save((tmp_ / "voxels.vdb").string());
     std::vector<std::string> names;
     std::vector<Point2> positions;
-    for (const auto& info : infos) names.push_back(info.meta.name);
-    for (const auto& s : scans) positions.push_back(final_poses[s.id].translation().head<2>());
-    result.phase_s["report"] = seconds_since(t0);
-    write_file_atomically((tmp / "report.html").string(),
-                          batch::batch_html(req, result, map ? &*map : nullptr, positions));
-    std::vector<Pose> initial;
-    for (const auto& s : scans) initial.push_back(s.T_world_scan);
-    write_file_atomically((tmp / "batch.json").string(), batch::batch_json(req, result, names, initial, config_json));
-    // Into place: the files one by one, each by a rename (atomic), the JSON last.
+    for (const auto& info : infos_) names.push_back(info.meta.name);
+    for (const Pose& T : result.batch.T_world_scan) positions.push_back(T.translation().head<2>());
+    write_file_atomically((tmp_ / "report.html").string(),
+                          batch::batch_html(req_, result, map_ ? &*map_ : nullptr, positions));
+    write_file_atomically((tmp_ / "batch.json").string(),
+                          batch::batch_json(req_, result, names, initial_, config_json_));
+    // The JSON last: a folder with a batch.json holds the rest of its run.
     for (const char* f : {"model.ply", "cloud.ply", "voxels.vdb", "report.html", "batch.json"})
-      fs::rename(tmp / f, fs::path(req.out_dir) / f);
-    fs::remove(tmp);
-  });
-  result.report = engine.run(g, options);
-  if (!result.report.ok()) {
-    std::error_code ec;
-    fs::remove_all(tmp, ec);
+      fs::rename(tmp_ / f, fs::path(req_.out_dir) / f);
+    fs::remove(tmp_);
   }
-  result.report.rethrow_if_failed();
-  return result;
+
+ private:
+  // With --incremental, a pair of two scans the last run had, at the same initial poses,
+  // keeps its link: ICP is deterministic, so a full run would compute the same again.
+  bool reuse_earlier_link(std::size_t k) {
+    if (!earlier_) return false;
+    const auto [i, j] = pairs_[k];
+    const auto link = earlier_->links.find({infos_[i].id, infos_[j].id});
+    const auto a = earlier_->initial.find(infos_[i].id), b = earlier_->initial.find(infos_[j].id);
+    if (link == earlier_->links.end() || a == earlier_->initial.end() || b == earlier_->initial.end() ||
+        a->second != pose_to_row_major(initial_[i]) || b->second != pose_to_row_major(initial_[j]))
+      return false;
+    pair_results_[k] = link->second;
+    pair_results_[k].target = i;
+    pair_results_[k].source = j;
+    ++result.reused_links;
+    return true;
+  }
+
+  // Each scan read by a store handle of its own (SQLite: one connection per thread).
+  void prepare(const std::vector<std::size_t>& which, JobContext& ctx) {
+    ctx.set_total(which.size());
+    tbb::parallel_for(std::size_t{0}, which.size(), [&](std::size_t c) {
+      if (ctx.cancelled()) return;
+      const std::size_t i = which[c];
+      const ScanStore store(req_.store_path, {.read_only = true});
+      prepared_[i] = registration::PreparedCloud(store.read_scan(infos_[i].id), config_.icp);
+      ctx.add_done(1);
+    });
+    ctx.throw_if_cancelled();
+  }
+
+  BatchScanResult scan_result(std::size_t i) {
+    const Pose& T = result.batch.T_world_scan[i];
+    final_poses_[scans_[i].id] = T;
+    BatchScanResult s;
+    s.id = scans_[i].id;
+    s.name = infos_[i].meta.name;
+    s.change_m = (T.translation() - initial_[i].translation()).norm();
+    s.change_deg = angle_deg(T, initial_[i]);
+    if (const auto it = truth_.find(s.id); it != truth_.end()) {
+      s.has_truth = true;
+      s.error_m = (T.translation() - it->second.translation()).norm();
+      s.error_deg = angle_deg(T, it->second);
+    }
+    return s;
+  }
+
+  const BatchRequest& req_;
+  const batch::Ranks& ranks_ = batch::Ranks::world();
+  registration::BatchConfig config_;
+  double mesh_voxel_, grid_voxel_;
+  const fs::path tmp_;
+  std::string rank_error_;         // a distributed step's failure, held until the ranks agree
+  nlohmann::json config_json_;     // the effective settings (batch.json's "config")
+  std::optional<batch::Earlier> earlier_;  // the last run in OUTDIR, with --incremental
+  std::optional<SiteMap> map_;
+  ScanPoses truth_, final_poses_;
+  std::vector<ScanInfo> infos_;
+  std::vector<registration::ScanInput> scans_;  // ids, poses, covariances: no points
+  std::vector<Pose> initial_;                   // the scans' initial poses
+  std::vector<BoundingBox> boxes_;
+  std::vector<registration::PreparedCloud> prepared_;
+  std::vector<registration::ScanPair> pairs_;
+  std::vector<registration::PairResult> pair_results_;
+  std::vector<std::size_t> mine_;  // this rank's pairs
+  mapping::Mesh mesh_;
+  PointCloud cloud_;
+  mapping::VoxelGrid grid_{1.0};
+};
+
+}  // namespace
+
+BatchJobResult run_batch(Engine& engine, const BatchRequest& req, const RunOptions& options) {
+  req.validate();
+  if (fs::exists(req.out_dir) && !fs::is_directory(req.out_dir))
+    throw bad_input("the output is a file, not a folder", {.file = req.out_dir});
+  BatchRun run(req);
+  const bool root = run.ranks().root();
+  // Under mpirun each rank prepares and registers its share of the pairs; the links are
+  // gathered in pair order on every rank and rank 0 does the rest (batch_ranks.hpp).
+  JobGraph g;
+  const JobId index = g.add("index", ResourceClass::io, {}, [&](JobContext&) {
+    run.collective("index", [&] { run.index_store(); });
+    run.agree("index");
+  });
+  const JobId pair = g.add("pairs", ResourceClass::cpu, {index}, [&](JobContext&) {
+    run.collective("pairs", [&] { run.choose_pairs(); });
+  });
+  const JobId prep = g.add("preprocess", ResourceClass::cpu, {pair}, [&](JobContext& ctx) {
+    run.collective("preprocess", [&] { run.preprocess(ctx); });
+  });
+  const JobId icp = g.add("pairwise ICP", ResourceClass::cpu, {prep}, [&](JobContext& ctx) {
+    run.collective("pairwise ICP", [&] { run.register_my_pairs(ctx); });
+    run.agree("preprocess and pairwise ICP");
+    run.gather_links();
+  });
+  const JobId graph = g.add("pose graph", ResourceClass::cpu, {icp}, [&](JobContext& ctx) {
+    if (root) run.timed("pose graph", [&] { run.solve(ctx); });
+  });
+  const JobId merge = g.add("merge", ResourceClass::cpu, {graph}, [&](JobContext& ctx) {
+    if (root) run.timed("merge", [&] { run.merge(ctx); });
+  });
+  g.add("report", ResourceClass::io, {merge}, [&](JobContext&) {
+    if (root) run.timed("report", [&] { run.write_outputs(); });
+  });
+  run.result.report = engine.run(g, options);
+  if (!run.result.report.ok()) {
+    std::error_code ec;
+    fs::remove_all(run.tmp(), ec);
+  }
+  run.result.report.rethrow_if_failed();
+  return std::move(run.result);
 }
 
 }  // namespace vantage::jobs

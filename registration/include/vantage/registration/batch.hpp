@@ -105,6 +105,10 @@ std::vector<PairResult> register_pairs(const std::vector<PreparedCloud>& prepare
                                        const std::vector<ScanPair>& pairs, const IcpConfig& config,
                                        const std::function<void()>& done = {});
 
+/// The scans the submap pass tries after `solved`: those it left unregistered or on an
+/// island; none when the graph was not solved or the pass is off (submap_neighbors 0).
+std::vector<std::size_t> submap_candidates(const BatchResult& solved, const BatchConfig& config);
+
 /// The submap pass (BatchConfig::submap_neighbors) for every scan `solved` left failed or
 /// on an island: one ICP per such scan, in parallel, from its initial pose relative to the
 /// nearest registered scan's graph pose (of the main group, for an island's scan). Returns the tries (PairResult::submap_scans > 0), to be
