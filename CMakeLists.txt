@@ -61,6 +61,12 @@ find_package(nlohmann_json 3 REQUIRED)
 # in one process and everything else builds the same.
 find_package(MPI COMPONENTS CXX QUIET)
 set(VANTAGE_WITH_MPI ${MPI_CXX_FOUND})
+# ROS 1 for the real-robot bridge (issue 18, ros/): built when Debian's ROS packages are
+# found (cmake/VantageRos.cmake); without them everything else builds the same.
+option(VANTAGE_WITH_ROS "Build the ROS 1 bridge (ros/) when Debian's ROS 1 packages are found" ON)
+if(VANTAGE_WITH_ROS)
+  include(cmake/VantageRos.cmake)
+endif()
 
 # Module libraries, in the dependency order of DESIGN.md.
 add_subdirectory(engine)
@@ -70,6 +76,9 @@ add_subdirectory(mapping)
 add_subdirectory(planning)
 add_subdirectory(localization)
 add_subdirectory(hw)
+if(VANTAGE_WITH_ROS)
+  add_subdirectory(ros)
+endif()
 add_subdirectory(jobs)
 add_subdirectory(cli)
 

@@ -1,6 +1,13 @@
 file(GLOB cli_sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*.cpp")
+if(NOT VANTAGE_WITH_ROS)
+  list(REMOVE_ITEM cli_sources "${CMAKE_CURRENT_SOURCE_DIR}/ros_commands.cpp")
+endif()
 add_executable(vantage ${cli_sources})
 target_link_libraries(vantage PRIVATE vantage::jobs CLI11::CLI11 nlohmann_json::nlohmann_json
   vantage_warnings)
 target_compile_definitions(vantage PRIVATE VANTAGE_VERSION="${PROJECT_VERSION}")
+if(VANTAGE_WITH_ROS)
+  target_link_libraries(vantage PRIVATE vantage::ros)
+  target_compile_definitions(vantage PRIVATE VANTAGE_WITH_ROS=1)
+endif()
 install(TARGETS vantage RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -26,6 +26,9 @@ void add_global_options(CLI::App& app, GlobalOptions& globals) {
 
 void register_commands(CLI::App& app, GlobalOptions& globals) {
   register_store_commands(app, globals);
+#ifdef VANTAGE_WITH_ROS
+  register_ros_commands(app, globals);
+#endif
   register_map_command(app, globals);
   register_integrate_command(app, globals);
   register_nbv_command(app, globals);

@@ -17,6 +17,12 @@ PACKAGES=(
   libcli11-dev nlohmann-json3-dev libspdlog-dev
   liboctomap-dev
   libopenmpi-dev openmpi-bin
+  # ROS 1 for the real-robot bridge (ros/, issue 18). Debian builds rosbag's pluginlib for
+  # ROS 2, whose headers need rcpputils, rcutils and ament_index_cpp too.
+  ros-core-dev libroscpp-dev librosbag-dev libtf2-ros-dev libactionlib-dev
+  libsensor-msgs-dev libnav-msgs-dev libgeometry-msgs-dev libstd-srvs-dev libmove-base-msgs-dev
+  libvisualization-msgs-dev libtf2-msgs-dev libpcl-conversions-dev
+  pluginlib-dev librcpputils-dev librcutils-dev libament-index-cpp-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   "$@"
 )
