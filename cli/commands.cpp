@@ -26,9 +26,6 @@ void add_global_options(CLI::App& app, GlobalOptions& globals) {
 
 void register_commands(CLI::App& app, GlobalOptions& globals) {
   register_store_commands(app, globals);
-#ifdef VANTAGE_WITH_ROS
-  register_ros_commands(app, globals);
-#endif
   register_map_command(app, globals);
   register_integrate_command(app, globals);
   register_nbv_command(app, globals);
@@ -43,6 +40,9 @@ void register_commands(CLI::App& app, GlobalOptions& globals) {
   register_mission_command(app, globals);
   register_evaluate_command(app, globals);
   register_localize_command(app, globals);
+#ifdef VANTAGE_WITH_ROS
+  register_ros_commands(app, globals);  // under `store` and `sim`
+#endif
 }
 
 int run_selected(CLI::App& app, const GlobalOptions& globals) {

@@ -55,8 +55,8 @@ void register_localize_command(CLI::App& app, const GlobalOptions& globals);
 void add_map_crop_command(CLI::App& map);
 /// `localize wifi-eval` (cli/localize_wifi_eval.cpp), added to the `localize` group.
 void add_localize_wifi_eval_command(CLI::App& localize, const GlobalOptions& globals);
-/// `store import-bag` and `store export-bag` (cli/ros_commands.cpp), under `store`; only in a
-/// build with the ROS bridge (VANTAGE_WITH_ROS).
+/// `store import-bag`, `store export-bag` and `sim ros` (cli/ros_commands.cpp), under `store`
+/// and `sim`; only in a build with the ROS bridge (VANTAGE_WITH_ROS).
 void register_ros_commands(CLI::App& app, const GlobalOptions& globals);
 
 }  // namespace vantage::cli

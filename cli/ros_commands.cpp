@@ -5,7 +5,12 @@
 #include <iostream>
 
 #include "commands.hpp"
+#include "run_support.hpp"
+#include "vantage/engine/error.hpp"
+#include "vantage/hw/simulator.hpp"
+#include "vantage/hw/site_scene.hpp"
 #include "vantage/ros/bag.hpp"
+#include "vantage/ros/sim_node.hpp"
 
 namespace vantage::cli {
 
@@ -66,9 +71,61 @@ int run_export_bag(ExportBagArgs a) {
   return 0;
 }
 
+struct SimRosArgs {
+  std::string site, at, config;
+  std::uint64_t seed = 1;
+  double speed = 1.0, scan_step = 0.2, real_time = 0;
+};
+
+int run_sim_ros(const SimRosArgs& a, CLI::App* cmd, const GlobalOptions& globals) {
+  ros::SimNodeOptions o;
+  if (!a.config.empty()) o.names = ros::load_ros_config(a.config);
+  o.speed = a.speed;
+  o.real_time_factor = a.real_time;
+  o.scan.h_resolution = o.scan.v_resolution = a.scan_step * M_PI / 180;
+  o.scan.validate();
+  const auto at = parse_numbers(a.at, "--at", 2, 3, "X,Y[,HEADING] (metres, metres, degrees)");
+  JobRunner runner(globals, "sim ros");
+  hw::SiteInput site = hw::load_site(a.site);
+  hw::SimConfig cfg;
+  cfg.seed = cmd->count("--seed") ? a.seed : site.scene.seed;
+  if (cmd->count("--seed")) site.scene.seed = a.seed;
+  std::shared_ptr<hw::Scene> scene;
+  runner.engine().execute([&] { scene = std::make_shared<hw::Scene>(hw::build_scene_mesh(site.map, site.scene)); });
+  if (const MapFeature* f = hw::obstacle_at(site.map, {at[0], at[1]}))
+    throw bad_input("--at " + a.at + " is inside " + to_string(f->kind) + " '" + f->id + "'", {.file = site.map.source_path});
+  hw::Simulator sim(scene, cfg, at[0], at[1], at.size() == 3 ? at[2] * M_PI / 180 : 0.0);
+  o.ready = [&] {
+    std::cerr << "serving the simulated robot on " << o.names.move_base_action << ", " << o.names.scan_service << ", "
+              << o.names.cloud_topic << " and " << o.names.odom_topic << " (Ctrl-C stops)" << std::endl;
+  };
+  runner.engine().execute([&] { ros::serve_simulator(sim, site.map.frame, o, *runner.options().cancel.flag()); });
+  return 0;
+}
+
 }  // namespace
 
-void register_ros_commands(CLI::App& app, const GlobalOptions& /*globals*/) {
+void register_ros_commands(CLI::App& app, const GlobalOptions& globals) {
+  if (CLI::App* sim = app.get_subcommand("sim")) {
+    auto a = std::make_shared<SimRosArgs>();
+    CLI::App* cmd = sim->add_subcommand(
+        "ros", "Serve the simulated robot over ROS 1 (move_base action, scan service, PointCloud2, odometry, tf, "
+               "NavSatFix, Imu, Image, WiFi) on the ROS master of ROS_MASTER_URI, with the simulator's clock as ROS "
+               "time; for `vantage mission --robot ros` and RViz");
+    cmd->add_option("SITE", a->site, "Site: a folder with site.geojson [+ scene.json], or a GeoJSON or OSM file")
+        ->required();
+    cmd->add_option("--at", a->at, "Where the robot starts: X,Y[,HEADING] (metres in the map's frame, degrees)")
+        ->required();
+    cmd->add_option("--seed", a->seed, "Random seed of the scene and the sensor noise (default: scene.json's, else 1)");
+    cmd->add_option("--config", a->config, "ROS names and timeouts (JSON; docs/ros.md)");
+    cmd->add_option("--speed", a->speed, "Driving speed along a goal's path (m/s)")->capture_default_str();
+    cmd->add_option("--real-time", a->real_time,
+                    "Robot seconds per wall second while driving (1: real time); 0: as fast as it computes; the "
+                    "parameter /vantage_sim/real_time_factor overrides it at each goal")
+        ->capture_default_str();
+    cmd->add_option("--scan-step", a->scan_step, "Scanner step in azimuth and elevation (degrees)")->capture_default_str();
+    add_command(cmd, [a, cmd, &globals] { return run_sim_ros(*a, cmd, globals); });
+  }
   CLI::App* store = app.get_subcommand("store");
 
   auto imp = std::make_shared<ImportBagArgs>();

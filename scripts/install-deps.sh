@@ -23,6 +23,7 @@ PACKAGES=(
   libsensor-msgs-dev libnav-msgs-dev libgeometry-msgs-dev libstd-srvs-dev libmove-base-msgs-dev
   libvisualization-msgs-dev libtf2-msgs-dev libpcl-conversions-dev
   pluginlib-dev librcpputils-dev librcutils-dev libament-index-cpp-dev
+  python3-gencpp python3-genmsg  # the WiFi message's header (ros/msg/WifiScan.msg)
   libgtest-dev libgmock-dev libbenchmark-dev
   "$@"
 )

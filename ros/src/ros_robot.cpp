@@ -1,0 +1,404 @@
+// RosRobot (ros_robot.hpp): hw::Robot over ROS 1, on a private callback queue.
+#include "vantage/ros/ros_robot.hpp"
+
+#include <actionlib/client/simple_action_client.h>
+#include <move_base_msgs/MoveBaseAction.h>
+#include <nav_msgs/Path.h>
+#include <ros/callback_queue.h>
+#include <ros/ros.h>
+#include <std_srvs/Trigger.h>
+#include <tf2_ros/buffer.h>
+#include <tf2_ros/transform_listener.h>
+#include <vantage_msgs/WifiScan.h>
+
+#include <atomic>
+#include <cmath>
+#include <cstdio>
+#include <functional>
+
+#include "ros_init.hpp"
+#include "vantage/engine/error.hpp"
+#include "vantage/ros/messages.hpp"
+#include "vantage/storage/site_projection.hpp"
+
+namespace vantage::ros {
+
+namespace {
+
+using MoveBaseClient = actionlib::SimpleActionClient<move_base_msgs::MoveBaseAction>;
+
+double polyline_length(const std::vector<Point2>& p) {
+  double s = 0;
+  for (std::size_t i = 1; i < p.size(); ++i) s += (p[i] - p[i - 1]).norm();
+  return s;
+}
+
+geometry_msgs::PoseStamped pose_stamped(const Point2& p, double heading, const std::string& frame, const ::ros::Time& t) {
+  geometry_msgs::PoseStamped m;
+  m.header.frame_id = frame;
+  m.header.stamp = t;
+  Pose T = Pose::Identity();
+  T.linear() = Eigen::AngleAxisd(heading, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  T.translation() = Eigen::Vector3d(p.x(), p.y(), 0);
+  m.pose = to_pose_msg(T);
+  return m;
+}
+
+/// The sim node's result texts (sim_node.cpp) carry what move_base's do not: the distance
+/// driven, and for a stop in front of an obstacle where the robot stopped, the obstacle's
+/// point and what it is. Other bases' texts give none of it.
+struct ResultText {
+  bool has_distance = false, has_obstacle = false;
+  double distance = 0;
+  Point2 stopped_at{0, 0}, obstacle_at{0, 0};
+  std::string what, reason;
+};
+
+ResultText parse_result_text(const std::string& text) {
+  ResultText r;
+  r.has_distance = std::sscanf(text.c_str(), "%*[a-z] after %lf m", &r.distance) == 1;
+  double sx, sy, ox, oy;
+  const auto at = text.find("; stopped at ");
+  if (at != std::string::npos &&
+      std::sscanf(text.c_str() + at, "; stopped at %lf,%lf; obstacle at %lf,%lf", &sx, &sy, &ox, &oy) == 4) {
+    r.has_obstacle = true;
+    r.stopped_at = {sx, sy};
+    r.obstacle_at = {ox, oy};
+    const auto w = text.find("; what: "), why = text.find("; reason: ");
+    if (w != std::string::npos) r.what = text.substr(w + 8, why == std::string::npos ? std::string::npos : why - w - 8);
+    if (why != std::string::npos) r.reason = text.substr(why + 10);
+  }
+  return r;
+}
+
+}  // namespace
+
+struct RosRobot::Impl final : hw::Scanner, hw::Odometry, hw::OmniCamera {
+  RosConfig cfg;
+  MapProjection projection;
+  ::ros::CallbackQueue queue;
+  std::unique_ptr<::ros::NodeHandle> nh;
+  ::ros::Subscriber odom_sub, fix_sub, imu_sub, image_sub, wifi_sub, cloud_sub, truth_sub;
+  ::ros::Publisher plan_pub;
+  ::ros::ServiceClient scan_client;
+  std::unique_ptr<MoveBaseClient> move_base;
+  std::unique_ptr<tf2_ros::Buffer> tf;
+  std::unique_ptr<tf2_ros::TransformListener> tf_listener;
+  std::atomic<bool> stop_requested{false};
+  double clock_origin = 0;
+
+  std::optional<nav_msgs::Odometry> odom, truth;
+  std::optional<sensor_msgs::NavSatFix> fix;
+  std::optional<sensor_msgs::Imu> imu;
+  sensor_msgs::Image::ConstPtr image;
+  std::optional<vantage_msgs::WifiScan> wifi_msg;
+  sensor_msgs::PointCloud2::ConstPtr cloud;
+  // Odometry::reset() as an offset on the readings (no standard reset service), and the
+  // distance integrated from the odometry's positions since the reset.
+  Eigen::Vector3d offset{0, 0, 0};  ///< x, y, heading of the frame the readings are moved by
+  double distance = 0;
+  std::optional<Eigen::Vector2d> last_xy;
+  std::optional<double> mount;
+
+  Impl(const RosConfig& c, const MapFrame& frame) : cfg(c), projection(geodetic_frame(c, frame)) {
+    cfg.validate();
+    ensure_ros_init("vantage_robot");
+    if (!::ros::master::check())
+      throw hw::DeviceError("ROS", hw::DeviceFault::not_ready,
+                            "no ROS master at " + ::ros::master::getURI() + " (is roscore running? ROS_MASTER_URI)");
+    nh = std::make_unique<::ros::NodeHandle>();
+    nh->setCallbackQueue(&queue);
+    nh->param("/vantage_sim/clock_origin", clock_origin, 0.0);
+    odom_sub = nh->subscribe<nav_msgs::Odometry>(cfg.odom_topic, 100, [this](const nav_msgs::Odometry::ConstPtr& m) {
+      if (last_xy) distance += (Eigen::Vector2d(m->pose.pose.position.x, m->pose.pose.position.y) - *last_xy).norm();
+      last_xy = Eigen::Vector2d(m->pose.pose.position.x, m->pose.pose.position.y);
+      odom = *m;
+    });
+    fix_sub = nh->subscribe<sensor_msgs::NavSatFix>(cfg.fix_topic, 10, [this](const sensor_msgs::NavSatFix::ConstPtr& m) { fix = *m; });
+    imu_sub = nh->subscribe<sensor_msgs::Imu>(cfg.imu_topic, 10, [this](const sensor_msgs::Imu::ConstPtr& m) { imu = *m; });
+    image_sub = nh->subscribe<sensor_msgs::Image>(cfg.image_topic, 2, [this](const sensor_msgs::Image::ConstPtr& m) { image = m; });
+    wifi_sub = nh->subscribe<vantage_msgs::WifiScan>(cfg.wifi_topic, 10, [this](const vantage_msgs::WifiScan::ConstPtr& m) { wifi_msg = *m; });
+    cloud_sub = nh->subscribe<sensor_msgs::PointCloud2>(cfg.cloud_topic, 4, [this](const sensor_msgs::PointCloud2::ConstPtr& m) { cloud = m; });
+    truth_sub = nh->subscribe<nav_msgs::Odometry>(cfg.ground_truth_topic, 10, [this](const nav_msgs::Odometry::ConstPtr& m) { truth = *m; });
+    plan_pub = nh->advertise<nav_msgs::Path>(cfg.plan_topic, 1, /*latch=*/true);
+    scan_client = nh->serviceClient<std_srvs::Trigger>(cfg.scan_service);
+    tf = std::make_unique<tf2_ros::Buffer>();
+    tf_listener = std::make_unique<tf2_ros::TransformListener>(*tf, *nh, /*spin_thread=*/false);
+    move_base = std::make_unique<MoveBaseClient>(*nh, cfg.move_base_action, /*spin_thread=*/false);
+    wait_until([&] { return move_base->isServerConnected(); }, cfg.connect_timeout_s, "drive", hw::DeviceFault::not_ready,
+               "no move_base action server on '" + cfg.move_base_action + "'");
+    if (!scan_client.waitForExistence(::ros::Duration(cfg.connect_timeout_s)))
+      throw hw::DeviceError("scanner", hw::DeviceFault::not_ready, "no scan service " + cfg.scan_service);
+    wait_until([&] { return odom.has_value(); }, cfg.connect_timeout_s, "odometry", hw::DeviceFault::not_ready,
+               "nothing on " + cfg.odom_topic);
+  }
+
+  static MapFrame geodetic_frame(const RosConfig& c, const MapFrame& site) {
+    if (site.crs == MapFrame::Crs::wgs84) return site;
+    MapFrame f;
+    f.crs = MapFrame::Crs::wgs84;
+    f.origin_lon = c.datum_lon;
+    f.origin_lat = c.datum_lat;
+    return f;
+  }
+
+  void spin(double seconds) { queue.callAvailable(::ros::WallDuration(seconds)); }
+
+  /// Spins until `done` or `timeout` wall seconds; DeviceError(device, fault, what) then.
+  void wait_until(const std::function<bool()>& done, double timeout, const char* device, hw::DeviceFault fault,
+                  const std::string& what) {
+    const ::ros::WallTime end = ::ros::WallTime::now() + ::ros::WallDuration(timeout);
+    while (!done()) {
+      if (!::ros::ok()) throw hw::DeviceError(device, hw::DeviceFault::hardware, "ROS shut down");
+      if (::ros::WallTime::now() > end) throw hw::DeviceError(device, fault, what + " within " + std::to_string(timeout) + " s");
+      spin(0.01);
+    }
+  }
+
+  /// Waits until the odometry has caught up with `stamp` (messages on different topics
+  /// arrive in no set order).
+  void sync_odometry(const ::ros::Time& stamp) {
+    wait_until([&] { return odom && odom->header.stamp >= stamp; }, cfg.sensor_timeout_s, "odometry",
+               hw::DeviceFault::timeout, "no odometry as recent as the last answer");
+  }
+
+  double now() const { return odom ? to_seconds(odom->header.stamp) - clock_origin : 0.0; }
+
+  // ---- drive ------------------------------------------------------------------------------
+  hw::FollowResult follow(const std::vector<Point2>& path, const hw::FollowOptions& options) {
+    if (path.size() < 2) throw bad_input("follow: a path needs at least 2 points");
+    options.validate();
+    stop_requested = false;
+    const double total = polyline_length(path), t0 = now();
+    const ::ros::Time stamp = to_ros_time(to_seconds(odom->header.stamp) + 1e-6 * static_cast<double>(++goal_count));
+    std::vector<std::size_t> goals;  // indices of the waypoints sent as goals
+    if (cfg.send_path) {
+      nav_msgs::Path plan;
+      plan.header.frame_id = cfg.map_frame;
+      plan.header.stamp = stamp;  // the goal carries the same stamp: the base matches them
+      for (std::size_t i = 0; i < path.size(); ++i) {
+        const Point2 d = path[std::min(i + 1, path.size() - 1)] - path[i == path.size() - 1 ? i - 1 : i];
+        plan.poses.push_back(pose_stamped(path[i], std::atan2(d.y(), d.x()), cfg.map_frame, stamp));
+      }
+      plan_pub.publish(plan);
+      goals.push_back(path.size() - 1);
+    } else {
+      for (std::size_t i = 1; i < path.size(); ++i) goals.push_back(i);
+    }
+    hw::FollowResult out;
+    double before = 0;  // metres of the legs already done
+    for (std::size_t g : goals) {
+      const Point2 from = cfg.send_path ? path.front() : path[g - 1];
+      const Point2 d = path[g] - path[g - 1];
+      move_base_msgs::MoveBaseGoal goal;
+      goal.target_pose = pose_stamped(path[g], std::atan2(d.y(), d.x()), cfg.map_frame, stamp);
+      bool keep_going = true;
+      double done = before;
+      move_base->sendGoal(goal, MoveBaseClient::SimpleDoneCallback(), MoveBaseClient::SimpleActiveCallback(),
+                          [&](const move_base_msgs::MoveBaseFeedbackConstPtr& f) {
+                            const Point2 at(f->base_position.pose.position.x, f->base_position.pose.position.y);
+                            // Progress: the metres driven so far along this leg (or path).
+                            done = cfg.send_path ? std::min(total, distance - distance_at_start)
+                                                 : before + std::min((path[g] - from).norm(), (at - from).norm());
+                            if (options.on_progress && !options.on_progress(done, total)) keep_going = false;
+                          });
+      if (g == goals.front()) distance_at_start = distance;
+      const ::ros::WallTime started = ::ros::WallTime::now();
+      while (!move_base->getState().isDone()) {
+        if (!::ros::ok()) throw hw::DeviceError("drive", hw::DeviceFault::hardware, "ROS shut down");
+        if (!move_base->isServerConnected())
+          throw hw::DeviceError("drive", hw::DeviceFault::hardware, "the connection to move_base was lost");
+        if (cfg.goal_timeout_s > 0 && (::ros::WallTime::now() - started).toSec() > cfg.goal_timeout_s) {
+          move_base->cancelGoal();
+          throw hw::DeviceError("drive", hw::DeviceFault::timeout,
+                                "move_base did not reach a goal within " + std::to_string(cfg.goal_timeout_s) + " s");
+        }
+        if ((!keep_going || stop_requested) && move_base->getState() == actionlib::SimpleClientGoalState::ACTIVE) {
+          move_base->cancelGoal();
+          keep_going = false;
+          stop_requested = false;
+        }
+        spin(0.005);
+      }
+      const actionlib::SimpleClientGoalState state = move_base->getState();
+      const ResultText text = parse_result_text(state.getText());
+      sync_odometry(stamp);  // the base's last odometry before its answer
+      spin(0.02);
+      out.duration = now() - t0;
+      out.distance = text.has_distance ? before + text.distance : std::min(total, distance - distance_at_start);
+      if (state == actionlib::SimpleClientGoalState::SUCCEEDED) {
+        before = cfg.send_path ? total : before + (path[g] - from).norm();
+        out.distance = text.has_distance ? out.distance : before;
+        out.status = hw::FollowStatus::arrived;
+        continue;
+      }
+      if (state == actionlib::SimpleClientGoalState::ABORTED) {
+        out.status = hw::FollowStatus::blocked;
+        const hw::OdometryReading r = read();
+        const Point2 here(r.x, r.y);
+        out.stopped_at = text.has_obstacle ? text.stopped_at : here;
+        out.obstacle_at = text.has_obstacle ? text.obstacle_at : here + Point2(std::cos(r.heading), std::sin(r.heading));
+        out.obstacle = text.has_obstacle ? text.what : "an obstacle move_base met";
+        out.reason = text.has_obstacle ? text.reason : "move_base aborted the goal: " + state.getText();
+        return out;
+      }
+      if (state == actionlib::SimpleClientGoalState::PREEMPTED || state == actionlib::SimpleClientGoalState::RECALLED) {
+        out.status = hw::FollowStatus::stopped;
+        out.reason = "stopped on request";
+        return out;
+      }
+      throw hw::DeviceError("drive", hw::DeviceFault::hardware,
+                            "move_base answered " + state.toString() + ": " + state.getText());
+    }
+    return out;
+  }
+  std::uint64_t goal_count = 0;
+  double distance_at_start = 0;
+  std::unique_ptr<hw::Gps> gps_if;
+  std::unique_ptr<hw::Compass> compass_if;
+  std::unique_ptr<hw::WifiScanner> wifi_if;
+
+  // ---- scanner ----------------------------------------------------------------------------
+  hw::ScanResult scan(const hw::ScanSettings& settings) override {
+    settings.validate();  // the driver's own settings apply; these are only checked
+    std_srvs::Trigger srv;
+    if (!scan_client.call(srv))
+      throw hw::DeviceError("scanner", hw::DeviceFault::hardware, "the scan service " + cfg.scan_service + " did not answer");
+    if (!srv.response.success) throw hw::DeviceError("scanner", hw::DeviceFault::hardware, srv.response.message);
+    // The answer names its cloud's stamp ("cloud at SECONDS"); another driver's does not,
+    // and then the first cloud after the call is the one.
+    double want = -1;
+    std::sscanf(srv.response.message.c_str(), "cloud at %lf", &want);
+    const auto matches = [&] {
+      return cloud && (want < 0 || std::abs(to_seconds(cloud->header.stamp) - want) < 1e-6);
+    };
+    if (want < 0) cloud.reset();
+    wait_until(matches, cfg.scan_timeout_s, "scanner", hw::DeviceFault::timeout, "no cloud on " + cfg.cloud_topic);
+    CloudPoints pts = from_cloud2(*cloud, cfg.cloud_topic);
+    hw::ScanResult r;
+    r.start_time = to_seconds(cloud->header.stamp) - clock_origin;
+    r.rays = pts.points.size() + pts.dropped_invalid;
+    r.no_return = pts.dropped_invalid;
+    r.timestamp = pts.time.empty() ? std::vector<double>(pts.points.size(), 0.0) : std::move(pts.time);
+    r.cloud = std::move(pts.points);
+    if (!mount) mount_height();
+    sync_odometry(cloud->header.stamp);
+    return r;
+  }
+  double mount_height() const override {
+    if (!mount) {
+      auto* self = const_cast<Impl*>(this);  // the first call waits for tf, then it is kept
+      self->wait_until([&] { return self->tf->canTransform(cfg.base_frame, cfg.scanner_frame, ::ros::Time(0)); },
+                       cfg.sensor_timeout_s, "scanner", hw::DeviceFault::not_ready,
+                       "no tf from " + cfg.base_frame + " to " + cfg.scanner_frame);
+      self->mount = tf->lookupTransform(cfg.base_frame, cfg.scanner_frame, ::ros::Time(0)).transform.translation.z;
+    }
+    return *mount;
+  }
+
+  // ---- odometry ---------------------------------------------------------------------------
+  hw::OdometryReading read() override {
+    if (!odom) throw hw::DeviceError("odometry", hw::DeviceFault::not_ready, "nothing on " + cfg.odom_topic);
+    spin(0);
+    hw::OdometryReading r = to_odometry_reading(*odom);
+    const double c = std::cos(offset.z()), s = std::sin(offset.z());
+    const double x = r.x, y = r.y;
+    r.x = offset.x() + c * x - s * y;
+    r.y = offset.y() + s * x + c * y;
+    r.heading = std::remainder(r.heading + offset.z(), 2 * M_PI);
+    r.distance = distance;
+    r.time -= clock_origin;
+    return r;
+  }
+  void reset(double x, double y, double heading) override {
+    if (!odom) throw hw::DeviceError("odometry", hw::DeviceFault::not_ready, "nothing on " + cfg.odom_topic);
+    const hw::OdometryReading raw = to_odometry_reading(*odom);
+    offset.z() = heading - raw.heading;
+    const double c = std::cos(offset.z()), s = std::sin(offset.z());
+    offset.x() = x - (c * raw.x - s * raw.y);
+    offset.y() = y - (s * raw.x + c * raw.y);
+    distance = 0;
+  }
+
+  // ---- GPS, compass, camera, WiFi -------------------------------------------------------------
+  std::optional<hw::GpsFix> read_fix() {
+    spin(0);
+    if (!fix) return std::nullopt;
+    auto f = to_gps_fix(*fix, projection, cfg.datum_alt, cfg.default_gps_sigma);
+    if (f) f->time -= clock_origin;
+    return f;
+  }
+  std::optional<hw::GpsFix> read_gps() { return read_fix(); }
+  double antenna_height() const { return cfg.antenna_height; }
+
+  hw::CompassReading read_compass() {
+    spin(0);
+    if (!imu) wait_until([&] { return imu.has_value(); }, cfg.sensor_timeout_s, "compass", hw::DeviceFault::timeout,
+                         "nothing on " + cfg.imu_topic);
+    hw::CompassReading r = to_compass_reading(*imu, cfg.default_compass_sigma, cfg.imu_topic);
+    r.time -= clock_origin;
+    return r;
+  }
+  hw::RgbImage capture() override {
+    spin(0);
+    if (!image) wait_until([&] { return image != nullptr; }, cfg.sensor_timeout_s, "camera", hw::DeviceFault::timeout,
+                           "nothing on " + cfg.image_topic);
+    return to_rgb_image(*image, cfg.image_topic);
+  }
+  std::vector<hw::WifiObservation> scan_wifi() {
+    spin(0);
+    if (!wifi_msg) wait_until([&] { return wifi_msg.has_value(); }, cfg.sensor_timeout_s, "wifi",
+                              hw::DeviceFault::timeout, "nothing on " + cfg.wifi_topic);
+    std::vector<hw::WifiObservation> out;
+    for (std::size_t i = 0; i < wifi_msg->bssid.size() && i < wifi_msg->rssi_dbm.size(); ++i)
+      out.push_back({wifi_msg->bssid[i], wifi_msg->rssi_dbm[i]});
+    return out;
+  }
+};
+
+namespace {
+// The interfaces whose method names collide inside Impl (read, scan) get thin adapters.
+struct GpsView final : hw::Gps {
+  RosRobot::Impl& r;
+  explicit GpsView(RosRobot::Impl& i) : r(i) {}
+  std::optional<hw::GpsFix> read() override { return r.read_gps(); }
+  double antenna_height() const override { return r.antenna_height(); }
+};
+struct CompassView final : hw::Compass {
+  RosRobot::Impl& r;
+  explicit CompassView(RosRobot::Impl& i) : r(i) {}
+  hw::CompassReading read() override { return r.read_compass(); }
+};
+struct WifiView final : hw::WifiScanner {
+  RosRobot::Impl& r;
+  explicit WifiView(RosRobot::Impl& i) : r(i) {}
+  std::vector<hw::WifiObservation> scan() override { return r.scan_wifi(); }
+};
+}  // namespace
+
+RosRobot::RosRobot(const RosConfig& config, const MapFrame& frame) : impl_(std::make_unique<Impl>(config, frame)) {
+  impl_->gps_if = std::make_unique<GpsView>(*impl_);
+  impl_->compass_if = std::make_unique<CompassView>(*impl_);
+  impl_->wifi_if = std::make_unique<WifiView>(*impl_);
+}
+RosRobot::~RosRobot() = default;
+
+hw::FollowResult RosRobot::follow(const std::vector<Point2>& path, const hw::FollowOptions& options) {
+  return impl_->follow(path, options);
+}
+void RosRobot::stop() { impl_->stop_requested = true; }
+double RosRobot::time() const { return impl_->now(); }
+hw::Scanner& RosRobot::scanner() { return *impl_; }
+hw::Odometry& RosRobot::odometry() { return *impl_; }
+hw::Gps& RosRobot::gps() { return *impl_->gps_if; }
+hw::Compass& RosRobot::compass() { return *impl_->compass_if; }
+hw::OmniCamera& RosRobot::camera() { return *impl_; }
+hw::WifiScanner& RosRobot::wifi() { return *impl_->wifi_if; }
+
+std::optional<Pose> RosRobot::ground_truth() {
+  impl_->spin(0);
+  if (!impl_->truth) return std::nullopt;
+  return to_pose(impl_->truth->pose.pose);
+}
+
+}  // namespace vantage::ros

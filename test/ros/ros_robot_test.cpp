@@ -1,0 +1,226 @@
+// The robot behind ROS (ros/ros_robot.hpp) against the simulator served over ROS
+// (`vantage sim ros`), on a roscore of the test's own on a free port of 127.0.0.1: what the
+// robot drives, scans and reads over the wire equals what the in-process simulator gives
+// for the same seed, start and commands.
+#include <gtest/gtest.h>
+
+#include <arpa/inet.h>
+#include <fcntl.h>
+#include <netinet/in.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/socket.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <ros/ros.h>
+
+#include <chrono>
+#include <cmath>
+#include <thread>
+
+#include "child_process.hpp"
+#include "test_support.hpp"
+#include "vantage/hw/simulator.hpp"
+#include "vantage/hw/site_scene.hpp"
+#include "vantage/ros/ros_robot.hpp"
+
+extern char** environ;
+
+namespace vantage::ros {
+namespace {
+
+int free_port() {
+  const int s = ::socket(AF_INET, SOCK_STREAM, 0);
+  sockaddr_in a{};
+  a.sin_family = AF_INET;
+  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  ::bind(s, reinterpret_cast<sockaddr*>(&a), sizeof a);
+  socklen_t len = sizeof a;
+  ::getsockname(s, reinterpret_cast<sockaddr*>(&a), &len);
+  ::close(s);
+  return ntohs(a.sin_port);
+}
+
+/// roscore in a process group of its own (it starts rosmaster and rosout), its logs in the
+/// test's folder; stopped with the group.
+class RosCore {
+ public:
+  explicit RosCore(const test::TempDir& dir) {
+    const int port = free_port();
+    const std::string uri = "http://127.0.0.1:" + std::to_string(port);
+    ::setenv("ROS_MASTER_URI", uri.c_str(), 1);
+    ::setenv("ROS_IP", "127.0.0.1", 1);
+    ::setenv("ROS_HOME", dir.path().c_str(), 1);
+    ::setenv("ROS_LOG_DIR", dir.file("log").c_str(), 1);
+    posix_spawnattr_t attr;
+    posix_spawnattr_init(&attr);
+    posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETPGROUP);
+    posix_spawnattr_setpgroup(&attr, 0);
+    const std::string p = std::to_string(port);
+    const char* argv[] = {"roscore", "-p", p.c_str(), nullptr};
+    posix_spawn_file_actions_t files;
+    posix_spawn_file_actions_init(&files);
+    const std::string log = dir.file("roscore.log");
+    posix_spawn_file_actions_addopen(&files, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    posix_spawn_file_actions_adddup2(&files, 1, 2);
+    ok_ = posix_spawnp(&pid_, "roscore", &files, &attr, const_cast<char* const*>(argv), environ) == 0;
+    posix_spawn_file_actions_destroy(&files);
+    posix_spawnattr_destroy(&attr);
+    if (!ok_) return;
+    ::ros::M_string remap;
+    ::ros::init(remap, "vantage_test", ::ros::init_options::NoSigintHandler | ::ros::init_options::AnonymousName);
+    for (int i = 0; i < 300 && !::ros::master::check(); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    ok_ = ::ros::master::check();
+  }
+  ~RosCore() {
+    if (pid_ <= 0) return;
+    ::kill(-pid_, SIGINT);
+    for (int i = 0; i < 50; ++i) {
+      if (::waitpid(pid_, nullptr, WNOHANG) == pid_) return;
+      std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    }
+    ::kill(-pid_, SIGKILL);
+    ::waitpid(pid_, nullptr, 0);
+  }
+  bool ok() const { return ok_; }
+
+ private:
+  pid_t pid_ = -1;
+  bool ok_ = false;
+};
+
+constexpr double kStep = 1.0;  // scanner step, degrees: a coarse scan keeps the test short
+
+hw::ScanSettings coarse() {
+  hw::ScanSettings s;
+  s.h_resolution = s.v_resolution = kStep * M_PI / 180;
+  return s;
+}
+
+struct Reference {
+  hw::SiteInput site;
+  std::shared_ptr<hw::Scene> scene;
+  std::unique_ptr<hw::Simulator> sim;
+  explicit Reference(std::uint64_t seed) {
+    site = hw::load_site(std::string(VANTAGE_SOURCE_DIR) + "/examples/hallway");
+    site.scene.seed = seed;
+    scene = std::make_shared<hw::Scene>(hw::build_scene_mesh(site.map, site.scene));
+    hw::SimConfig cfg;
+    cfg.seed = seed;
+    sim = std::make_unique<hw::Simulator>(scene, cfg, 2.0, 6.0, 0.0);
+  }
+};
+
+std::vector<std::string> sim_node_args() {
+  return test::vantage_args("sim ros " + std::string(VANTAGE_SOURCE_DIR) + "/examples/hallway --at 2,6 --seed 3 " +
+                            "--scan-step " + std::to_string(kStep) + " --threads 2");
+}
+
+TEST(RosRobot, DrivesScansAndReadsOverRosAsTheSimulatorInProcess) {
+  const test::TempDir dir;
+  RosCore core(dir);
+  if (!core.ok()) GTEST_SKIP() << "roscore did not start";
+  test::VantageProcess node(sim_node_args());
+  ASSERT_TRUE(node.wait_for_line("serving the simulated robot", 60)) << node.err();
+  Reference ref(3);
+  RosRobot robot(RosConfig{}, ref.site.map.frame);
+
+  // A scan where the robot stands: the same points, to the bit (float32 on the wire too).
+  const hw::ScanResult a = robot.scanner().scan(coarse()), b = ref.sim->scanner().scan(coarse());
+  ASSERT_EQ(a.cloud.size(), b.cloud.size());
+  EXPECT_EQ(a.cloud.x, b.cloud.x);
+  EXPECT_EQ(a.cloud.y, b.cloud.y);
+  EXPECT_EQ(a.cloud.z, b.cloud.z);
+  EXPECT_EQ(a.cloud.intensity, b.cloud.intensity);
+  ASSERT_EQ(a.timestamp.size(), b.timestamp.size());
+  for (std::size_t i = 0; i < a.timestamp.size(); i += 97) EXPECT_NEAR(a.timestamp[i], b.timestamp[i], 1e-5);
+  EXPECT_NEAR(a.start_time, b.start_time, 1e-6);
+  EXPECT_DOUBLE_EQ(robot.scanner().mount_height(), ref.sim->scanner().mount_height());
+
+  // A drive along a path: the same outcome, distance and odometry.
+  int steps = 0;
+  hw::FollowOptions o;
+  o.on_progress = [&](double, double) { return ++steps > 0; };
+  const std::vector<Point2> path = {{2, 6}, {12, 6}, {12, 8.5}};
+  const hw::FollowResult fa = robot.follow(path, o), fb = ref.sim->follow(path, {});
+  EXPECT_EQ(fa.status, fb.status) << fa.reason << " / " << fb.reason;
+  EXPECT_NEAR(fa.distance, fb.distance, 1e-6);
+  EXPECT_GT(steps, 50);  // feedback every control step
+  const hw::OdometryReading oa = robot.odometry().read(), ob = ref.sim->odometry().read();
+  EXPECT_NEAR(oa.x, ob.x, 1e-9);
+  EXPECT_NEAR(oa.y, ob.y, 1e-9);
+  EXPECT_NEAR(oa.heading, ob.heading, 1e-9);
+  EXPECT_NEAR(oa.time, ob.time, 1e-6);
+  EXPECT_NEAR(robot.time(), ref.sim->time(), 1e-6);
+  const auto truth = robot.ground_truth();
+  ASSERT_TRUE(truth.has_value());
+  EXPECT_LT((truth->translation() - ref.sim->true_pose().translation()).norm(), 1e-9);
+
+  // The panorama where it stopped (the camera has no noise), and GPS and compass near truth.
+  const hw::RgbImage ia = robot.camera().capture(), ib = ref.sim->camera().capture();
+  EXPECT_EQ(ia.width, ib.width);
+  EXPECT_EQ(ia.pixels, ib.pixels);
+  if (const auto fix = robot.gps().read()) {
+    EXPECT_LT(std::hypot(fix->x - truth->translation().x(), fix->y - truth->translation().y()), 6 * fix->sigma + 0.01);
+    EXPECT_GT(fix->sigma, 0);
+  }
+  const hw::CompassReading h = robot.compass().read();
+  EXPECT_LT(std::abs(std::remainder(h.heading - ob.heading, 2 * M_PI)), 0.3);
+
+  // Odometry reset is an offset on the readings.
+  robot.odometry().reset(100, 200, 1.0);
+  const hw::OdometryReading r = robot.odometry().read();
+  EXPECT_NEAR(r.x, 100, 1e-9);
+  EXPECT_NEAR(r.y, 200, 1e-9);
+  EXPECT_NEAR(r.heading, 1.0, 1e-9);
+
+  // Into a pillar (hallway's pillar-0 at 7.5,2.5): blocked where the simulator stops, by
+  // the same thing.
+  const std::vector<Point2> wall = {{12, 8.5}, {7.5, 2.5}};
+  const hw::FollowResult ba = robot.follow(wall, {}), bb = ref.sim->follow(wall, {});
+  ASSERT_EQ(ba.status, hw::FollowStatus::blocked) << ba.reason << " after " << ba.distance << " m; in process: "
+                                                  << bb.reason << " after " << bb.distance << " m";
+  ASSERT_EQ(bb.status, hw::FollowStatus::blocked);
+  EXPECT_LT((ba.stopped_at - bb.stopped_at).norm(), 1e-6);
+  EXPECT_LT((ba.obstacle_at - bb.obstacle_at).norm(), 1e-6);
+  EXPECT_EQ(ba.obstacle, bb.obstacle);
+
+  // Asked to stop by the progress callback: the goal is cancelled, the robot stopped (the
+  // node paced to 5x real time, so that the cancel arrives before the end of the drive).
+  ::ros::param::set("/vantage_sim/real_time_factor", 5.0);
+  int calls = 0;
+  hw::FollowOptions stop_soon;
+  stop_soon.on_progress = [&](double, double) { return ++calls < 5; };
+  const hw::FollowResult sa = robot.follow({{ba.stopped_at}, {40, 8}}, stop_soon);
+  EXPECT_EQ(sa.status, hw::FollowStatus::stopped) << sa.reason;
+  EXPECT_LT(sa.distance, 5.0);
+
+  // The node gone: a scan is a DeviceError, not a hang.
+  node.signal(SIGINT);
+  EXPECT_EQ(node.wait(), 0) << node.err();
+  try {
+    robot.scanner().scan(coarse());
+    ADD_FAILURE() << "a scan without the node";
+  } catch (const hw::DeviceError& e) {
+    EXPECT_EQ(e.device(), "scanner") << e.what();
+  }
+}
+
+TEST(RosRobot, NoMasterOrNoRobotIsADeviceErrorNamingIt) {
+  const test::TempDir dir;
+  RosCore core(dir);
+  if (!core.ok()) GTEST_SKIP() << "roscore did not start";
+  RosConfig c;
+  c.connect_timeout_s = 1;
+  try {
+    RosRobot robot(c, MapFrame{});
+    ADD_FAILURE() << "connected to nothing";
+  } catch (const hw::DeviceError& e) {
+    EXPECT_EQ(e.fault(), hw::DeviceFault::not_ready);
+    EXPECT_NE(std::string(e.what()).find("move_base"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace vantage::ros
