@@ -13,6 +13,9 @@
 #include <tuple>
 
 #include "commands.hpp"
+#ifdef VANTAGE_WITH_ROS
+#include "vantage/ros/ros_robot.hpp"
+#endif
 #include "run_support.hpp"
 #include "vantage/jobs/mission.hpp"
 
@@ -29,6 +32,7 @@ std::string percent_text(double fraction) {
 
 struct MissionArgs {
   jobs::MissionRequest req;
+  std::string robot = "sim";
   bool json = false;
   std::function<void()> apply_settings;
 };
@@ -65,8 +69,29 @@ std::function<void(const jobs::MissionProgress&)> progress_display() {
   };
 }
 
+/// --robot: "sim" (the in-process simulator), "ros" or "ros:FILE" (ros/ros_robot.hpp).
+void choose_robot(MissionArgs& a) {
+  if (a.robot == "sim") return;
+  if (a.robot != "ros" && a.robot.rfind("ros:", 0) != 0)
+    throw bad_input("--robot '" + a.robot + "': expected sim, ros or ros:CONFIG.json");
+#ifdef VANTAGE_WITH_ROS
+  const ros::RosConfig config = a.robot == "ros" ? ros::RosConfig{} : ros::load_ros_config(a.robot.substr(4));
+  a.req.robot = [config](const SiteMap& map, const Point2& start) -> std::unique_ptr<hw::Robot> {
+    char at[80];
+    std::snprintf(at, sizeof at, "%.17g,%.17g", start.x(), start.y());
+    const char* master = ::getenv("ROS_MASTER_URI");
+    std::cerr << "robot: over ROS at " << (master ? master : "http://localhost:11311") << "; the mission starts from "
+              << at << " (put the robot down there)" << std::endl;
+    return std::make_unique<ros::RosRobot>(config, map.frame);
+  };
+#else
+  throw bad_input("--robot " + a.robot + ": this vantage was built without ROS (VANTAGE_WITH_ROS)");
+#endif
+}
+
 int run_mission_command(MissionArgs& a, const GlobalOptions& globals) {
   a.apply_settings();
+  choose_robot(a);
   JobRunner runner(globals, "mission");
   a.req.on_progress = progress_display();
   const jobs::MissionResult r = jobs::run_mission(runner.engine(), a.req, runner.options());
@@ -174,6 +199,10 @@ void register_mission_command(CLI::App& app, const GlobalOptions& globals) {
                   "vantage (both stages), stage1 (stage 1 alone) or seed (the seed's method as written: uniform "
                   "samples' greedy cover, no stage 2); the same robot, noise and registration")
       ->check(CLI::IsMember({"vantage", "stage1", "seed"}))
+      ->capture_default_str();
+  cmd->add_option("--robot", a->robot,
+                  "The robot: sim (the simulator, in process), ros or ros:CONFIG.json (a robot behind ROS 1 on "
+                  "ROS_MASTER_URI, e.g. `vantage sim ros`; docs/ros.md)")
       ->capture_default_str();
   cmd->add_flag("--json", a->json, "Print summary.json on stdout");
   add_command(cmd, [a, &globals] { return run_mission_command(*a, globals); });

@@ -9,6 +9,7 @@
 #include "vantage/engine/error.hpp"
 #include "vantage/hw/simulator.hpp"
 #include "vantage/hw/site_scene.hpp"
+#include "vantage/jobs/mission.hpp"
 #include "vantage/ros/bag.hpp"
 #include "vantage/ros/sim_node.hpp"
 
@@ -86,10 +87,10 @@ int run_sim_ros(const SimRosArgs& a, CLI::App* cmd, const GlobalOptions& globals
   o.scan.validate();
   const auto at = parse_numbers(a.at, "--at", 2, 3, "X,Y[,HEADING] (metres, metres, degrees)");
   JobRunner runner(globals, "sim ros");
-  hw::SiteInput site = hw::load_site(a.site);
-  hw::SimConfig cfg;
-  cfg.seed = cmd->count("--seed") ? a.seed : site.scene.seed;
-  if (cmd->count("--seed")) site.scene.seed = a.seed;
+  const hw::SiteInput site = hw::load_site(a.site);
+  // The robot a mission with this seed drives (jobs/mission.hpp): the scene is the site's
+  // own (scene.json's seed), the seed is the sensor noise's, as in `vantage mission`.
+  const hw::SimConfig cfg = jobs::mission_sim_config(cmd->count("--seed") ? a.seed : 1);
   std::shared_ptr<hw::Scene> scene;
   runner.engine().execute([&] { scene = std::make_shared<hw::Scene>(hw::build_scene_mesh(site.map, site.scene)); });
   if (const MapFeature* f = hw::obstacle_at(site.map, {at[0], at[1]}))
@@ -116,7 +117,8 @@ void register_ros_commands(CLI::App& app, const GlobalOptions& globals) {
         ->required();
     cmd->add_option("--at", a->at, "Where the robot starts: X,Y[,HEADING] (metres in the map's frame, degrees)")
         ->required();
-    cmd->add_option("--seed", a->seed, "Random seed of the scene and the sensor noise (default: scene.json's, else 1)");
+    cmd->add_option("--seed", a->seed, "Random seed of the sensor noise, as `vantage mission --seed` (default 1); the "
+                                       "scene is the site's own");
     cmd->add_option("--config", a->config, "ROS names and timeouts (JSON; docs/ros.md)");
     cmd->add_option("--speed", a->speed, "Driving speed along a goal's path (m/s)")->capture_default_str();
     cmd->add_option("--real-time", a->real_time,

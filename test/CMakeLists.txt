@@ -42,7 +42,7 @@ vantage_module_tests(localization vantage::localization vantage::hw vantage::job
 vantage_module_tests(jobs vantage::jobs nlohmann_json::nlohmann_json)
 vantage_module_tests(cli vantage::storage nlohmann_json::nlohmann_json)
 if(VANTAGE_WITH_ROS)
-  vantage_module_tests(ros vantage::ros nlohmann_json::nlohmann_json)
+  vantage_module_tests(ros vantage::ros vantage::jobs nlohmann_json::nlohmann_json)
   set_target_properties(ros_tests PROPERTIES CXX_STANDARD 17)  # ROS 1's headers (ros/CMakeLists.txt)
 endif()
 

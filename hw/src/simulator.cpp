@@ -2,6 +2,7 @@
 #include "vantage/hw/simulator.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <cstdio>
 
@@ -11,6 +12,12 @@ namespace vantage::hw {
 
 using detail::gaussian;
 using detail::uniform;
+
+/// The robot's clock runs on a nanosecond grid: a time is a whole number of nanoseconds,
+/// so that one sent as a ROS stamp (seconds and nanoseconds) comes back to the bit and a
+/// node over ROS reads the same sensor values as the simulator in process
+/// (ros/sim_node.hpp).
+static double on_ns_grid(double t) { return static_cast<double>(std::llround(t * 1e9)) / 1e9; }
 
 struct Simulator::Impl {
   std::shared_ptr<const Scene> scene;
@@ -101,7 +108,7 @@ class SimScanner final : public Scanner {
                         std::to_string(s_.cfg.faults.scanner_fail_probability) + ")");
     }
     if (uniform(s_.cfg.seed, detail::scan_fail, k | (1ull << 63)) <= s_.cfg.faults.scanner_timeout_probability) {
-      s_.time += settings.duration;  // the robot waited a whole sweep for nothing
+      s_.time = on_ns_grid(s_.time + settings.duration);  // the robot waited a whole sweep for nothing
       throw DeviceError("scanner", DeviceFault::timeout, "scan " + std::to_string(k) +
                         " timed out (injected fault, probability " +
                         std::to_string(s_.cfg.faults.scanner_timeout_probability) + ")");
@@ -110,7 +117,7 @@ class SimScanner final : public Scanner {
                                  detail::hash(s_.cfg.seed, detail::scan_noise, k));
     r.start_time = s_.time;
     s_.scan_truth.push_back({s_.time, s_.scanner_pose()});
-    s_.time += settings.duration;
+    s_.time = on_ns_grid(s_.time + settings.duration);
     return r;
   }
   double mount_height() const override { return s_.cfg.scanner_height; }
@@ -118,6 +125,13 @@ class SimScanner final : public Scanner {
  private:
   Simulator::Impl& s_;
 };
+
+/// The noise of a GPS fix, a compass reading or a WiFi scan is a function of the seed and
+/// of the robot time it is taken at (the bits of that time), not of how many were read
+/// before: two reads at one moment agree, as a real sensor's would, and a node that
+/// publishes readings at its own rate (`vantage sim ros`) gives a reader the same values as
+/// reading the simulator in process does.
+std::uint64_t noise_index(double time) { return std::bit_cast<std::uint64_t>(time + 0.0); }
 
 class SimOdometry final : public Odometry {
  public:
@@ -140,7 +154,8 @@ class SimGps final : public Gps {
  public:
   explicit SimGps(Simulator::Impl& s) : s_(s) {}
   std::optional<GpsFix> read() override {
-    const std::uint64_t k = s_.gps_reads++;
+    ++s_.gps_reads;
+    const std::uint64_t k = noise_index(s_.time);
     if (s_.cfg.faults.gps_off_at(s_.time)) return std::nullopt;
     const Eigen::Vector3d antenna(s_.x, s_.y, s_.scene->ground_height(s_.x, s_.y) + s_.cfg.gps.antenna_height);
     return simulate_gps(*s_.scene, antenna, s_.cfg.gps, s_.cfg.seed, k, s_.time);
@@ -155,7 +170,8 @@ class SimCompass final : public Compass {
  public:
   explicit SimCompass(Simulator::Impl& s) : s_(s) {}
   CompassReading read() override {
-    const std::uint64_t k = s_.compass_reads++;
+    ++s_.compass_reads;
+    const std::uint64_t k = noise_index(s_.time);
     const Eigen::Vector3d p(s_.x, s_.y, s_.scene->ground_height(s_.x, s_.y) + 1.0);
     const double bias = compass_bias(*s_.scene, p, s_.cfg.compass);
     const double noise = s_.cfg.compass.sigma * gaussian(s_.cfg.seed, detail::compass_noise, k);
@@ -183,7 +199,8 @@ class SimWifi final : public WifiScanner {
  public:
   explicit SimWifi(Simulator::Impl& s) : s_(s) {}
   std::vector<WifiObservation> scan() override {
-    const std::uint64_t k = s_.wifi_reads++;
+    ++s_.wifi_reads;
+    const std::uint64_t k = noise_index(s_.time);
     const Eigen::Vector3d p(s_.x, s_.y, s_.scene->ground_height(s_.x, s_.y) + s_.cfg.wifi.antenna_height);
     return simulate_wifi(*s_.scene, p, s_.cfg.wifi, detail::hash(s_.cfg.seed, detail::wifi_noise, k));
   }
@@ -240,7 +257,7 @@ FollowResult Simulator::follow(const std::vector<Point2>& path, const FollowOpti
     const double turn = wrap(std::atan2(d.y(), d.x()) - s.heading);
     s.heading = wrap(s.heading + turn);
     s.odometry_step(0, turn);
-    s.time += std::abs(turn);
+    s.time = on_ns_grid(s.time + std::abs(turn));
     while (true) {
       if (stop_requested_ || (options.on_progress && !options.on_progress(res.distance, total))) {
         res.status = FollowStatus::stopped;
@@ -267,7 +284,7 @@ FollowResult Simulator::follow(const std::vector<Point2>& path, const FollowOpti
       s.x += std::cos(s.heading) * (go - lost);
       s.y += std::sin(s.heading) * (go - lost);
       res.distance += go - lost;
-      s.time += go / options.speed;
+      s.time = on_ns_grid(s.time + go / options.speed);
       s.record();
       if (obj != kNothing && free < want) {
         res.status = FollowStatus::blocked;

@@ -42,10 +42,10 @@ nlohmann::json seed_method(Context& ctx) {
   for (const auto& v : plan.views) views.push_back(v.position);
   if (views.empty()) return {{"views", 0}, {"coverage", 0.0}, {"distance_m", 0.0}, {"time_s", seconds_since(t0)}};
   const planning::Roadmap roadmap =
-      planning::Roadmap::build(ctx.site.map, {.robot_radius = ctx.sim->config().drive_clearance()});
+      planning::Roadmap::build(ctx.site.map, {.robot_radius = ctx.robot_cfg.drive_clearance()});
   const planning::TourResult tour = planning::plan_tour(roadmap, views.front(), views, {});
   hw::FacadeCoverage coverage(*ctx.scene);
-  hw::SimConfig sim_cfg = ctx.sim->config();
+  hw::SimConfig sim_cfg = ctx.robot_cfg;
   sim_cfg.faults = {};
   std::size_t scanned = 0;
   std::vector<double> after, distance;

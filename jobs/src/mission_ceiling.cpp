@@ -68,7 +68,7 @@ bool unpack_bits(const std::string& text, std::size_t n, std::vector<std::uint8_
 
 hw::CeilingConfig ceiling_config(const Context& ctx) {
   hw::CeilingConfig cfg;
-  const hw::SimConfig sim = ctx.sim ? ctx.sim->config() : hw::SimConfig{};
+  const hw::SimConfig sim = ctx.robot ? ctx.robot_cfg : hw::SimConfig{};
   cfg.scanner_height = sim.scanner_height;
   cfg.body_radius = sim.robot_radius;
   return cfg;
@@ -125,7 +125,7 @@ std::filesystem::path ceiling_cache_dir(const std::string& requested) {
 
 SiteCeiling site_ceiling(Context& ctx) {
   const auto t0 = std::chrono::steady_clock::now();
-  const double clearance = (ctx.sim ? ctx.sim->config() : hw::SimConfig{}).drive_clearance();
+  const double clearance = (ctx.robot ? ctx.robot_cfg : hw::SimConfig{}).drive_clearance();
   // The site as mapped, without the obstacles the mission put down: from the start.
   const planning::Roadmap roadmap = planning::Roadmap::build(ctx.site.map, {.robot_radius = clearance});
   std::uint32_t component = roadmap.main_component();

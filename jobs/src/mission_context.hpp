@@ -45,7 +45,11 @@ struct Context {
   hw::SiteInput site;               ///< map as given (the scene's truth is built from it)
   SiteMap map;                      ///< the robot's map: the site's plus obstacles found
   std::shared_ptr<hw::Scene> scene;
+  /// The in-process simulator; null when the mission drives another robot (`external`).
   std::unique_ptr<hw::Simulator> sim;
+  std::unique_ptr<hw::Robot> external;
+  hw::Robot* robot = nullptr;  ///< what the mission drives: sim or external
+  hw::SimConfig robot_cfg;     ///< the robot's geometry (radius, heights, safety), either way
   std::unique_ptr<planning::Roadmap> roadmap;
   std::unique_ptr<planning::PlanningScene> planning_scene;
   std::unique_ptr<ScanStore> store;
@@ -67,6 +71,10 @@ struct Context {
   /// component that the robot's estimated position joins, or before the robot is put
   /// down (or when it joins none) the main one.
   void rebuild_navigation();
+  /// The robot's true position now, when its robot knows it (the simulator does).
+  std::optional<Point2> true_position() const;
+  /// The true pose of the scan just taken (T_world_scan), when the robot knows it.
+  std::optional<Pose> true_scan_pose() const;
   /// Views taken in both stages (scanned or skipped).
   int views_attempted() const;
   /// A budget (views, distance, time) is spent: the reason, else empty.

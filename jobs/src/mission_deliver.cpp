@@ -174,7 +174,7 @@ void deliver(Context& ctx) {
   ctx.state.phase = "done";
   {
     ScanStore::Transaction tx(*ctx.store);
-    ctx.state.sim = ctx.sim->state();
+    if (ctx.sim) ctx.state.sim = ctx.sim->state();
     ctx.state.filter = ctx.localizer->save();
     ctx.store->put_checkpoint(kCheckpointKey, to_json(ctx.state).dump());
     ctx.store->put_checkpoint("mission_model", model.dump());

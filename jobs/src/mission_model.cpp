@@ -141,7 +141,7 @@ struct ModelBuilder::Impl {
     planning::NbvConfig cfg;
     cfg.min_range = ctx.request.scan.min_range;
     cfg.max_range = std::min(ctx.request.scan.max_range, c.nbv_range_m);
-    cfg.scanner_height = ctx.sim->config().scanner_height;
+    cfg.scanner_height = ctx.robot_cfg.scanner_height;
     cfg.max_grazing = c.max_grazing_deg * M_PI / 180;
     if (c.field_of_view) {
       cfg.min_elevation = std::max(ctx.request.scan.v_min, -M_PI / 2);
@@ -205,7 +205,7 @@ struct ModelBuilder::Impl {
   mapping::DenseVolume decision_volume(int& layer, bool with_given_up = true) const {
     const auto& scene = *ctx.planning_scene;
     const double vs = voxels.voxel_size();
-    layer = static_cast<int>(std::floor(ctx.sim->config().scanner_height / vs));
+    layer = static_cast<int>(std::floor(ctx.robot_cfg.scanner_height / vs));
     mapping::Index3 lo(static_cast<int>(std::floor(scene.site_min().x() / vs)),
                        static_cast<int>(std::floor(scene.site_min().y() / vs)), 0);
     mapping::Index3 hi(static_cast<int>(std::floor(scene.site_max().x() / vs)),
@@ -312,7 +312,8 @@ ModelBuilder::ModelBuilder(Context& ctx) : impl_(std::make_unique<Impl>(ctx)) {
   // A resumed mission: the scans processed before the stop, in store order, with the
   // poses they were given then (their truth comes back with the simulator's state).
   // Matched by time: the simulator also records the looks at obstacles (not stored).
-  const auto& truth = ctx.sim->scan_truth();
+  const std::vector<hw::ScanTruth> none;
+  const auto& truth = ctx.sim ? ctx.sim->scan_truth() : none;
   for (const ScanInfo& info : ctx.store->scans()) {
     for (const auto& t : truth)
       if (std::abs(t.time - info.meta.acquired_at) < 1e-6) impl_->truth[info.id] = t.T_world_scan;

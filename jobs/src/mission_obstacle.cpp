@@ -97,12 +97,12 @@ std::vector<Point2> look_at_body_height(Context& ctx) {
   look.max_grazing = 89 * M_PI / 180;
   look.intensity = false;
   look.duration = 2.0;
-  return returns_at_body_height(ctx, ctx.sim->scanner().scan(look), look.max_range);
+  return returns_at_body_height(ctx, ctx.robot->scanner().scan(look), look.max_range);
 }
 
 std::vector<Point2> returns_at_body_height(const Context& ctx, const hw::ScanResult& scan, double reach,
                                            double above) {
-  const hw::SimConfig& cfg = ctx.sim->config();
+  const hw::SimConfig& cfg = ctx.robot_cfg;
   const Pose T = ctx.localizer->scan_pose().T_world_scan;
   const double ground = T.translation().z() - cfg.scanner_height;
   std::vector<Point2> out;
@@ -185,7 +185,7 @@ Point2 touched_point(const Context& ctx, const hw::FollowResult& blocked) {
 }
 
 SensedObstacle sense_obstacle(Context& ctx, const hw::FollowResult& blocked, bool again) {
-  const hw::SimConfig& cfg = ctx.sim->config();
+  const hw::SimConfig& cfg = ctx.robot_cfg;
   const MissionConfig::Obstacles& c = ctx.request.config.obstacles;
   std::vector<Point2> seen;
   std::string note;

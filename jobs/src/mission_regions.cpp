@@ -42,11 +42,12 @@ std::unique_ptr<RegionCheck> RegionCheck::open(Context& ctx) {
 }
 
 nlohmann::json RegionCheck::check(Context& ctx) const {
-  const hw::RgbImage image = ctx.sim->camera().capture();
-  const std::vector<hw::WifiObservation> heard = ctx.sim->wifi().scan();
+  const hw::RgbImage image = ctx.robot->camera().capture();
+  const std::vector<hw::WifiObservation> heard = ctx.robot->wifi().scan();
   const RegionLocalizer::Answer a = impl_->localizer->localize(image, heard);
   const auto& names = impl_->localizer->regions();
-  const int truth = impl_->truth->region_at(ctx.sim->true_pose().translation().head<2>());
+  const auto here = ctx.true_position();
+  const int truth = here ? impl_->truth->region_at(*here) : -1;
   auto name_of = [&](int i) { return i >= 0 ? nlohmann::json(names[static_cast<std::size_t>(i)]) : nlohmann::json(nullptr); };
   return {{"name", a.name},
           {"probability", a.probability},

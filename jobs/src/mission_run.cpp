@@ -113,7 +113,8 @@ bool run_stage1(Context& ctx) {
       skip(ctx, v, why);
     } else {
       device_job(ctx, "scan view " + std::to_string(v.index + 1), [&] {
-        if (scan_and_store(ctx, v)) ctx.model->record_truth(v.scan_id, ctx.sim->scan_truth().back().T_world_scan);
+        if (scan_and_store(ctx, v))
+          if (const auto truth = ctx.true_scan_pose()) ctx.model->record_truth(v.scan_id, *truth);
       });
     }
     s.add_time("stage1", seconds_since(t0));
@@ -209,7 +210,8 @@ bool run_stage2(Context& ctx) {
       skip(ctx, v, why);
     } else {
       device_job(ctx, "scan view " + std::to_string(v.index + 1), [&] {
-        if (scan_and_store(ctx, v)) ctx.model->record_truth(v.scan_id, ctx.sim->scan_truth().back().T_world_scan);
+        if (scan_and_store(ctx, v))
+          if (const auto truth = ctx.true_scan_pose()) ctx.model->record_truth(v.scan_id, *truth);
       });
     }
     s.add_time("stage2", seconds_since(t0));

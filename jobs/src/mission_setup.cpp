@@ -53,6 +53,36 @@ Context::Context(const MissionRequest& r, Engine& e, const RunOptions& o)
     : request(r), engine(e), options(o), paths(r.out_dir) {}
 Context::~Context() = default;
 
+}  // namespace vantage::jobs::mission
+
+namespace vantage::jobs {
+
+hw::SimConfig mission_sim_config(std::uint64_t seed) {
+  hw::SimConfig sim;
+  sim.seed = seed;
+  const LocalizeDbRequest references;  // the region check's panoramas match the references'
+  sim.camera.width = references.image_width;
+  sim.camera.height = references.image_height;
+  sim.camera.time_of_day = mission::kMissionTimeOfDay;
+  return sim;
+}
+
+}  // namespace vantage::jobs
+
+namespace vantage::jobs::mission {
+
+std::optional<Point2> Context::true_position() const {
+  const auto T = robot->ground_truth();
+  return T ? std::optional<Point2>(T->translation().head<2>()) : std::nullopt;
+}
+
+std::optional<Pose> Context::true_scan_pose() const {
+  if (sim) return sim->scan_truth().back().T_world_scan;
+  auto T = robot->ground_truth();  // at rest: where it stood during the scan
+  if (T) T->translation().z() += robot->scanner().mount_height();
+  return T;
+}
+
 double Context::elapsed_s() const {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
 }
@@ -217,16 +247,20 @@ void build_world(Context& ctx) {
     scene.vehicles.push_back(v);
   }
   ctx.scene = std::make_shared<hw::Scene>(hw::build_scene_mesh(ctx.site.map, scene));
-  hw::SimConfig sim;
-  sim.seed = ctx.request.seed;
+  hw::SimConfig sim = mission_sim_config(ctx.request.seed);
   sim.faults = ctx.faults.sim;
-  const LocalizeDbRequest references;  // the region check's panoramas match the references'
-  sim.camera.width = references.image_width;
-  sim.camera.height = references.image_height;
-  sim.camera.time_of_day = kMissionTimeOfDay;
   const Point2 start = put_down_at(*ctx.scene, sim, ctx.state.tour.front());
-  ctx.sim = std::make_unique<hw::Simulator>(ctx.scene, sim, start.x(), start.y(), 0.0);
-  ctx.localizer = std::make_unique<Localizer>(*ctx.sim, localization::PlanarPose{start.x(), start.y(), 0},
+  ctx.robot_cfg = sim;
+  if (ctx.request.robot) {
+    // Another robot (ROS): put down where the simulated one would be, which is where the
+    // mission's estimate starts.
+    ctx.external = ctx.request.robot(ctx.site.map, start);
+    ctx.robot = ctx.external.get();
+  } else {
+    ctx.sim = std::make_unique<hw::Simulator>(ctx.scene, sim, start.x(), start.y(), 0.0);
+    ctx.robot = ctx.sim.get();
+  }
+  ctx.localizer = std::make_unique<Localizer>(*ctx.robot, localization::PlanarPose{start.x(), start.y(), 0},
                                               0.5, 3 * M_PI / 180);
 }
 
@@ -304,7 +338,7 @@ void set_up(Context& ctx) {
     }
     ctx.rebuild_navigation();
     build_world(ctx);
-    ctx.sim->restore(ctx.state.sim);
+    if (ctx.sim) ctx.sim->restore(ctx.state.sim);  // another robot is where it is
     ctx.localizer->load(ctx.state.filter);
   } else {
     ctx.rebuild_navigation();

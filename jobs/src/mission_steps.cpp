@@ -33,7 +33,7 @@ std::string format_m(double v) {
 Point2 nearest_clear(const Context& ctx, const Point2& p, const Point2& target) {
   const planning::Roadmap& rm = *ctx.roadmap;
   const double need = rm.config().robot_radius + 0.05;
-  const double squeeze = std::min(ctx.sim->config().robot_radius + 0.1, rm.clearance(p));
+  const double squeeze = std::min(ctx.robot_cfg.robot_radius + 0.1, rm.clearance(p));
   auto squeezes_through = [&](const Point2& q) {
     const int steps = static_cast<int>(std::ceil((q - p).norm() / 0.1));
     for (int i = 1; i <= steps; ++i)
@@ -104,7 +104,7 @@ void back_off(Context& ctx, const hw::FollowResult& blocked, const hw::FollowOpt
     if (ctx.roadmap->in_free_space(q) && ctx.roadmap->clearance(q) >= need) to = q;
   }
   if (to == blocked.stopped_at) return;  // boxed in: the replanned path steps out itself
-  const hw::FollowResult r = ctx.sim->follow({blocked.stopped_at, to}, follow);
+  const hw::FollowResult r = ctx.robot->follow({blocked.stopped_at, to}, follow);
   ctx.localizer->on_control_step();
   ctx.state.distance_m += r.distance;
   view.distance_m += r.distance;
@@ -174,7 +174,7 @@ bool relocalize(Context& ctx, const ViewRecord& view, const std::string& what, c
         /*reset=*/strong(m, returns.size()));
   }
   ctx.state.count_fault(accepted ? "relocalized" : "relocalization_failed");
-  const Point2 truth = ctx.sim->true_pose().translation().head<2>();
+  const Point2 truth = ctx.true_position().value_or(Point2(std::nan(""), std::nan("")));
   const auto after = ctx.localizer->estimate();
   ctx.state.relocalizations.push_back(
       {{"view", view.index + 1}, {"stage", view.stage}, {"what", what},
@@ -231,7 +231,7 @@ bool relocalized_after_no_path(Context& ctx, const ViewRecord& view, const std::
 }  // namespace
 
 bool drive_to(Context& ctx, const Point2& target, ViewRecord& view, std::string& why) {
-  hw::Robot& robot = *ctx.sim;
+  hw::Robot& robot = *ctx.robot;
   const MissionConfig::Obstacles& c = ctx.request.config.obstacles;
   std::vector<Point2> map_stops;  // where the map itself was taken to have stopped the robot
   for (int attempt = 0; attempt <= c.max_replans; ++attempt) {
@@ -326,7 +326,7 @@ bool drive_to(Context& ctx, const Point2& target, ViewRecord& view, std::string&
 }
 
 void save_checkpoint(Context& ctx) {
-  ctx.state.sim = ctx.sim->state();
+  if (ctx.sim) ctx.state.sim = ctx.sim->state();
   ctx.state.filter = ctx.localizer->save();
   ctx.store->put_checkpoint(kCheckpointKey, to_json(ctx.state).dump());
 }
@@ -340,7 +340,7 @@ bool scan_and_store(Context& ctx, ViewRecord& view) {
     ctx.progress(view.stage, view.index + 1, of,
                  attempt == 1 ? "scanning" : "scanning (attempt " + std::to_string(attempt) + ")");
     try {
-      scan = ctx.sim->scanner().scan(ctx.request.scan);
+      scan = ctx.robot->scanner().scan(ctx.request.scan);
     } catch (const hw::DeviceError& e) {
       last_error = e.what();
       if (attempt < ctx.request.scan_attempts) ctx.state.count_fault("scan_retries");
@@ -350,7 +350,7 @@ bool scan_and_store(Context& ctx, ViewRecord& view) {
   if (scan) fix_on_map(ctx, *scan, view);
   if (ctx.regions) view.region = ctx.regions->check(ctx);
   const auto est = ctx.localizer->estimate();
-  view.position_true = ctx.sim->true_pose().translation().head<2>();
+  view.position_true = ctx.true_position().value_or(Point2(std::nan(""), std::nan("")));
   view.position_estimated = Point2(est.x, est.y);
   if (!scan) {
     view.status = "skipped";

@@ -9,14 +9,17 @@
 #include <std_srvs/Trigger.h>
 #include <tf2_ros/buffer.h>
 #include <tf2_ros/transform_listener.h>
+#include <std_msgs/UInt64.h>
 #include <vantage_msgs/WifiScan.h>
 
 #include <atomic>
+#include <deque>
 #include <cmath>
 #include <cstdio>
 #include <functional>
 
 #include "ros_init.hpp"
+#include "sim_protocol.hpp"
 #include "vantage/engine/error.hpp"
 #include "vantage/ros/messages.hpp"
 #include "vantage/storage/site_projection.hpp"
@@ -48,8 +51,10 @@ geometry_msgs::PoseStamped pose_stamped(const Point2& p, double heading, const s
 /// driven, and for a stop in front of an obstacle where the robot stopped, the obstacle's
 /// point and what it is. Other bases' texts give none of it.
 struct ResultText {
-  bool has_distance = false, has_obstacle = false;
-  double distance = 0;
+  bool has_distance = false, has_obstacle = false, has_end = false;
+  double distance = 0;      ///< metres driven
+  std::int64_t end_ns = 0;  ///< robot time at the end, nanoseconds
+  std::size_t steps = 0;    ///< control steps (feedback messages) of the goal
   Point2 stopped_at{0, 0}, obstacle_at{0, 0};
   std::string what, reason;
 };
@@ -57,6 +62,14 @@ struct ResultText {
 ResultText parse_result_text(const std::string& text) {
   ResultText r;
   r.has_distance = std::sscanf(text.c_str(), "%*[a-z] after %lf m", &r.distance) == 1;
+  long long ns = 0;
+  unsigned long long steps = 0;
+  if (const auto at = text.find(" m in "); at != std::string::npos &&
+      std::sscanf(text.c_str() + at, " m in %llu steps at %lld ns", &steps, &ns) == 2) {
+    r.has_end = true;
+    r.steps = steps;
+    r.end_ns = ns;
+  }
   double sx, sy, ox, oy;
   const auto at = text.find("; stopped at ");
   if (at != std::string::npos &&
@@ -79,24 +92,37 @@ struct RosRobot::Impl final : hw::Scanner, hw::Odometry, hw::OmniCamera {
   ::ros::CallbackQueue queue;
   std::unique_ptr<::ros::NodeHandle> nh;
   ::ros::Subscriber odom_sub, fix_sub, imu_sub, image_sub, wifi_sub, cloud_sub, truth_sub;
-  ::ros::Publisher plan_pub;
+  ::ros::Publisher plan_pub, ack_pub;
   ::ros::ServiceClient scan_client;
   std::unique_ptr<MoveBaseClient> move_base;
   std::unique_ptr<tf2_ros::Buffer> tf;
   std::unique_ptr<tf2_ros::TransformListener> tf_listener;
   std::atomic<bool> stop_requested{false};
-  double clock_origin = 0;
+  std::int64_t clock_origin = 0;  ///< ROS seconds of robot time 0 (the simulator's; 0 for a real robot)
 
-  std::optional<nav_msgs::Odometry> odom, truth;
-  std::optional<sensor_msgs::NavSatFix> fix;
-  std::optional<sensor_msgs::Imu> imu;
+  // The robot's "now": the stamp of the control step whose feedback is being handled, or of
+  // the last answer (a goal's end, a scan's). Readings are the latest at or before it, so
+  // that a reader sees the step it is at even when the base has run ahead (the simulator
+  // drives faster than the feedback is read). With the simulator (it says so with
+  // /vantage_sim/clock_origin) every sensor publishes at every step and a read waits for
+  // the one of this step; a real robot's latest reading is taken as it is.
+  ::ros::Time cursor;
+  bool synchronous = false;
+  struct Odom {
+    nav_msgs::Odometry msg;
+    double distance = 0;  ///< metres along the odometry's positions up to it
+  };
+  std::deque<Odom> odoms;
+  std::deque<sensor_msgs::NavSatFix> fixes;
+  std::deque<sensor_msgs::Imu> imus;
+  std::optional<nav_msgs::Odometry> odom, truth;  ///< the latest
   sensor_msgs::Image::ConstPtr image;
   std::optional<vantage_msgs::WifiScan> wifi_msg;
   sensor_msgs::PointCloud2::ConstPtr cloud;
   // Odometry::reset() as an offset on the readings (no standard reset service), and the
   // distance integrated from the odometry's positions since the reset.
   Eigen::Vector3d offset{0, 0, 0};  ///< x, y, heading of the frame the readings are moved by
-  double distance = 0;
+  double distance_at_reset = 0;
   std::optional<Eigen::Vector2d> last_xy;
   std::optional<double> mount;
 
@@ -108,19 +134,23 @@ struct RosRobot::Impl final : hw::Scanner, hw::Odometry, hw::OmniCamera {
                             "no ROS master at " + ::ros::master::getURI() + " (is roscore running? ROS_MASTER_URI)");
     nh = std::make_unique<::ros::NodeHandle>();
     nh->setCallbackQueue(&queue);
-    nh->param("/vantage_sim/clock_origin", clock_origin, 0.0);
-    odom_sub = nh->subscribe<nav_msgs::Odometry>(cfg.odom_topic, 100, [this](const nav_msgs::Odometry::ConstPtr& m) {
-      if (last_xy) distance += (Eigen::Vector2d(m->pose.pose.position.x, m->pose.pose.position.y) - *last_xy).norm();
+    // Unbounded queues (0): the simulator drives faster than the steps are read, and a step
+    // lost is one the mission's localization misses.
+    odom_sub = nh->subscribe<nav_msgs::Odometry>(cfg.odom_topic, 0, [this](const nav_msgs::Odometry::ConstPtr& m) {
+      if (odom && m->header.stamp == odom->header.stamp) return;  // the same step again
+      if (last_xy) total_distance += (Eigen::Vector2d(m->pose.pose.position.x, m->pose.pose.position.y) - *last_xy).norm();
       last_xy = Eigen::Vector2d(m->pose.pose.position.x, m->pose.pose.position.y);
       odom = *m;
+      keep(odoms, Odom{*m, total_distance});
     });
-    fix_sub = nh->subscribe<sensor_msgs::NavSatFix>(cfg.fix_topic, 10, [this](const sensor_msgs::NavSatFix::ConstPtr& m) { fix = *m; });
-    imu_sub = nh->subscribe<sensor_msgs::Imu>(cfg.imu_topic, 10, [this](const sensor_msgs::Imu::ConstPtr& m) { imu = *m; });
+    fix_sub = nh->subscribe<sensor_msgs::NavSatFix>(cfg.fix_topic, 0, [this](const sensor_msgs::NavSatFix::ConstPtr& m) { keep(fixes, *m); });
+    imu_sub = nh->subscribe<sensor_msgs::Imu>(cfg.imu_topic, 0, [this](const sensor_msgs::Imu::ConstPtr& m) { keep(imus, *m); });
     image_sub = nh->subscribe<sensor_msgs::Image>(cfg.image_topic, 2, [this](const sensor_msgs::Image::ConstPtr& m) { image = m; });
     wifi_sub = nh->subscribe<vantage_msgs::WifiScan>(cfg.wifi_topic, 10, [this](const vantage_msgs::WifiScan::ConstPtr& m) { wifi_msg = *m; });
     cloud_sub = nh->subscribe<sensor_msgs::PointCloud2>(cfg.cloud_topic, 4, [this](const sensor_msgs::PointCloud2::ConstPtr& m) { cloud = m; });
     truth_sub = nh->subscribe<nav_msgs::Odometry>(cfg.ground_truth_topic, 10, [this](const nav_msgs::Odometry::ConstPtr& m) { truth = *m; });
     plan_pub = nh->advertise<nav_msgs::Path>(cfg.plan_topic, 1, /*latch=*/true);
+
     scan_client = nh->serviceClient<std_srvs::Trigger>(cfg.scan_service);
     tf = std::make_unique<tf2_ros::Buffer>();
     tf_listener = std::make_unique<tf2_ros::TransformListener>(*tf, *nh, /*spin_thread=*/false);
@@ -129,8 +159,52 @@ struct RosRobot::Impl final : hw::Scanner, hw::Odometry, hw::OmniCamera {
                "no move_base action server on '" + cfg.move_base_action + "'");
     if (!scan_client.waitForExistence(::ros::Duration(cfg.connect_timeout_s)))
       throw hw::DeviceError("scanner", hw::DeviceFault::not_ready, "no scan service " + cfg.scan_service);
+    // The simulator says so with its clock's origin (it is up once its action server is).
+    int origin = 0;
+    synchronous = nh->getParam("/vantage_sim/clock_origin", origin);
+    clock_origin = origin;
+    if (synchronous) {
+      ack_pub = nh->advertise<std_msgs::UInt64>(kStepAckTopic, 0);
+      wait_until([&] { return ack_pub.getNumSubscribers() > 0; }, cfg.connect_timeout_s, "drive",
+                 hw::DeviceFault::not_ready, "the simulator did not subscribe to " + std::string(kStepAckTopic));
+    }
     wait_until([&] { return odom.has_value(); }, cfg.connect_timeout_s, "odometry", hw::DeviceFault::not_ready,
                "nothing on " + cfg.odom_topic);
+    cursor = odom->header.stamp;
+  }
+
+  template <class T>
+  void keep(std::deque<T>& q, T m) {
+    q.push_back(std::move(m));
+    while (q.size() > 4096 && !in_follow) q.pop_front();
+  }
+  static const ::ros::Time& stamp_of(const Odom& o) { return o.msg.header.stamp; }
+  template <class M>
+  static const ::ros::Time& stamp_of(const M& m) { return m.header.stamp; }
+
+  /// The latest message at or before the cursor; with the simulator, after waiting for the
+  /// one of the cursor's step. nullptr when there is none.
+  template <class T>
+  const T* at_cursor(std::deque<T>& q, const char* device, const std::string& topic) {
+    spin(0);
+    if (synchronous)
+      wait_until([&] { return !q.empty() && stamp_of(q.back()) >= cursor; }, cfg.sensor_timeout_s, device,
+                 hw::DeviceFault::timeout, "nothing on " + topic + " for the robot's time");
+    const T* best = nullptr;
+    for (const T& m : q)
+      if (stamp_of(m) <= cursor) best = &m;
+    return best ? best : (q.empty() || synchronous ? nullptr : &q.front());
+  }
+
+  /// Robot seconds of a stamp: nanoseconds after the clock's origin, so that the
+  /// simulator's time (kept on a nanosecond grid) comes back to the bit.
+  double seconds(const ::ros::Time& t) const {
+    const std::int64_t ns = (static_cast<std::int64_t>(t.sec) - clock_origin) * 1000000000 + t.nsec;
+    return static_cast<double>(ns) / 1e9;
+  }
+  ::ros::Time ros_time_of(std::int64_t ns) const {
+    ns += clock_origin * 1000000000;
+    return ::ros::Time(static_cast<std::uint32_t>(ns / 1000000000), static_cast<std::uint32_t>(ns % 1000000000));
   }
 
   static MapFrame geodetic_frame(const RosConfig& c, const MapFrame& site) {
@@ -160,9 +234,10 @@ struct RosRobot::Impl final : hw::Scanner, hw::Odometry, hw::OmniCamera {
   void sync_odometry(const ::ros::Time& stamp) {
     wait_until([&] { return odom && odom->header.stamp >= stamp; }, cfg.sensor_timeout_s, "odometry",
                hw::DeviceFault::timeout, "no odometry as recent as the last answer");
+    cursor = std::max(cursor, synchronous ? stamp : odom->header.stamp);
   }
 
-  double now() const { return odom ? to_seconds(odom->header.stamp) - clock_origin : 0.0; }
+  double now() const { return seconds(cursor); }
 
   // ---- drive ------------------------------------------------------------------------------
   hw::FollowResult follow(const std::vector<Point2>& path, const hw::FollowOptions& options) {
@@ -193,18 +268,37 @@ struct RosRobot::Impl final : hw::Scanner, hw::Odometry, hw::OmniCamera {
       move_base_msgs::MoveBaseGoal goal;
       goal.target_pose = pose_stamped(path[g], std::atan2(d.y(), d.x()), cfg.map_frame, stamp);
       bool keep_going = true;
-      double done = before;
+      // Progress, one call per control step of the base: its feedback messages, handled
+      // here and never inside a callback (a read spins the queue). The simulator's feedback
+      // is stamped with its step, and its odometry of that step came first: each step
+      // becomes the robot's "now" in turn, so that what on_progress reads is what it reads
+      // in process.
+      std::deque<move_base_msgs::MoveBaseFeedback> feedback;
       move_base->sendGoal(goal, MoveBaseClient::SimpleDoneCallback(), MoveBaseClient::SimpleActiveCallback(),
-                          [&](const move_base_msgs::MoveBaseFeedbackConstPtr& f) {
-                            const Point2 at(f->base_position.pose.position.x, f->base_position.pose.position.y);
-                            // Progress: the metres driven so far along this leg (or path).
-                            done = cfg.send_path ? std::min(total, distance - distance_at_start)
-                                                 : before + std::min((path[g] - from).norm(), (at - from).norm());
-                            if (options.on_progress && !options.on_progress(done, total)) keep_going = false;
-                          });
-      if (g == goals.front()) distance_at_start = distance;
+                          [&](const move_base_msgs::MoveBaseFeedbackConstPtr& f) { feedback.push_back(*f); });
+      in_follow = true;
+      if (g == goals.front()) distance_at_start = odometer();
+      std::size_t steps = 0;
+      const auto take_steps = [&] {
+        while (!feedback.empty()) {
+          const move_base_msgs::MoveBaseFeedback f = feedback.front();
+          feedback.pop_front();
+          ++steps;
+          sync_odometry(synchronous ? f.base_position.header.stamp : odom->header.stamp);
+          const Point2 at(f.base_position.pose.position.x, f.base_position.pose.position.y);
+          const double done = cfg.send_path ? std::min(total, odometer() - distance_at_start)
+                                            : before + std::min((path[g] - from).norm(), (at - from).norm());
+          if (options.on_progress && !options.on_progress(done, total)) keep_going = false;
+          if (synchronous) {  // the simulator takes its next step once this one is read
+            std_msgs::UInt64 ack;
+            ack.data = steps;
+            ack_pub.publish(ack);
+          }
+        }
+      };
       const ::ros::WallTime started = ::ros::WallTime::now();
       while (!move_base->getState().isDone()) {
+        take_steps();
         if (!::ros::ok()) throw hw::DeviceError("drive", hw::DeviceFault::hardware, "ROS shut down");
         if (!move_base->isServerConnected())
           throw hw::DeviceError("drive", hw::DeviceFault::hardware, "the connection to move_base was lost");
@@ -222,10 +316,19 @@ struct RosRobot::Impl final : hw::Scanner, hw::Odometry, hw::OmniCamera {
       }
       const actionlib::SimpleClientGoalState state = move_base->getState();
       const ResultText text = parse_result_text(state.getText());
-      sync_odometry(stamp);  // the base's last odometry before its answer
-      spin(0.02);
+      if (synchronous && text.has_end) {
+        // Every step's feedback, then the odometry of the end (another topic each).
+        wait_until([&] { take_steps(); return steps >= text.steps; }, cfg.sensor_timeout_s, "drive",
+                   hw::DeviceFault::timeout, "the base's feedback of every step");
+        sync_odometry(ros_time_of(text.end_ns));
+      } else {
+        spin(0.02);
+        take_steps();
+        sync_odometry(odom->header.stamp);
+      }
+      in_follow = false;
       out.duration = now() - t0;
-      out.distance = text.has_distance ? before + text.distance : std::min(total, distance - distance_at_start);
+      out.distance = text.has_distance ? before + text.distance : std::min(total, odometer() - distance_at_start);
       if (state == actionlib::SimpleClientGoalState::SUCCEEDED) {
         before = cfg.send_path ? total : before + (path[g] - from).norm();
         out.distance = text.has_distance ? out.distance : before;
@@ -253,7 +356,13 @@ struct RosRobot::Impl final : hw::Scanner, hw::Odometry, hw::OmniCamera {
     return out;
   }
   std::uint64_t goal_count = 0;
-  double distance_at_start = 0;
+  double distance_at_start = 0, total_distance = 0;
+  bool in_follow = false;  ///< the histories are not trimmed while a goal's steps are read
+  /// Metres the odometry's positions have moved up to the cursor.
+  double odometer() {
+    const Odom* o = at_cursor(odoms, "odometry", cfg.odom_topic);
+    return o ? o->distance : 0.0;
+  }
   std::unique_ptr<hw::Gps> gps_if;
   std::unique_ptr<hw::Compass> compass_if;
   std::unique_ptr<hw::WifiScanner> wifi_if;
@@ -267,22 +376,20 @@ struct RosRobot::Impl final : hw::Scanner, hw::Odometry, hw::OmniCamera {
     if (!srv.response.success) throw hw::DeviceError("scanner", hw::DeviceFault::hardware, srv.response.message);
     // The answer names its cloud's stamp ("cloud at SECONDS"); another driver's does not,
     // and then the first cloud after the call is the one.
-    double want = -1;
-    std::sscanf(srv.response.message.c_str(), "cloud at %lf", &want);
-    const auto matches = [&] {
-      return cloud && (want < 0 || std::abs(to_seconds(cloud->header.stamp) - want) < 1e-6);
-    };
+    long long want = -1, after = -1;  // nanoseconds of robot time
+    std::sscanf(srv.response.message.c_str(), "cloud at %lld ns; now %lld ns", &want, &after);
+    const auto matches = [&] { return cloud && (want < 0 || cloud->header.stamp == ros_time_of(want)); };
     if (want < 0) cloud.reset();
     wait_until(matches, cfg.scan_timeout_s, "scanner", hw::DeviceFault::timeout, "no cloud on " + cfg.cloud_topic);
     CloudPoints pts = from_cloud2(*cloud, cfg.cloud_topic);
     hw::ScanResult r;
-    r.start_time = to_seconds(cloud->header.stamp) - clock_origin;
+    r.start_time = seconds(cloud->header.stamp);
     r.rays = pts.points.size() + pts.dropped_invalid;
     r.no_return = pts.dropped_invalid;
     r.timestamp = pts.time.empty() ? std::vector<double>(pts.points.size(), 0.0) : std::move(pts.time);
     r.cloud = std::move(pts.points);
     if (!mount) mount_height();
-    sync_odometry(cloud->header.stamp);
+    sync_odometry(after >= 0 ? ros_time_of(after) : cloud->header.stamp);
     return r;
   }
   double mount_height() const override {
@@ -298,45 +405,47 @@ struct RosRobot::Impl final : hw::Scanner, hw::Odometry, hw::OmniCamera {
 
   // ---- odometry ---------------------------------------------------------------------------
   hw::OdometryReading read() override {
-    if (!odom) throw hw::DeviceError("odometry", hw::DeviceFault::not_ready, "nothing on " + cfg.odom_topic);
-    spin(0);
-    hw::OdometryReading r = to_odometry_reading(*odom);
+    const Odom* o = at_cursor(odoms, "odometry", cfg.odom_topic);
+    if (!o) throw hw::DeviceError("odometry", hw::DeviceFault::not_ready, "nothing on " + cfg.odom_topic);
+    hw::OdometryReading r = to_odometry_reading(o->msg);
     const double c = std::cos(offset.z()), s = std::sin(offset.z());
     const double x = r.x, y = r.y;
     r.x = offset.x() + c * x - s * y;
     r.y = offset.y() + s * x + c * y;
     r.heading = std::remainder(r.heading + offset.z(), 2 * M_PI);
-    r.distance = distance;
-    r.time -= clock_origin;
+    r.distance = o->distance - distance_at_reset;
+    r.time = seconds(o->msg.header.stamp);
     return r;
   }
   void reset(double x, double y, double heading) override {
-    if (!odom) throw hw::DeviceError("odometry", hw::DeviceFault::not_ready, "nothing on " + cfg.odom_topic);
-    const hw::OdometryReading raw = to_odometry_reading(*odom);
+    const Odom* o = at_cursor(odoms, "odometry", cfg.odom_topic);
+    if (!o) throw hw::DeviceError("odometry", hw::DeviceFault::not_ready, "nothing on " + cfg.odom_topic);
+    const hw::OdometryReading raw = to_odometry_reading(o->msg);
     offset.z() = heading - raw.heading;
     const double c = std::cos(offset.z()), s = std::sin(offset.z());
     offset.x() = x - (c * raw.x - s * raw.y);
     offset.y() = y - (s * raw.x + c * raw.y);
-    distance = 0;
+    distance_at_reset = o->distance;
   }
 
   // ---- GPS, compass, camera, WiFi -------------------------------------------------------------
   std::optional<hw::GpsFix> read_fix() {
-    spin(0);
+    const sensor_msgs::NavSatFix* fix = at_cursor(fixes, "gps", cfg.fix_topic);
     if (!fix) return std::nullopt;
     auto f = to_gps_fix(*fix, projection, cfg.datum_alt, cfg.default_gps_sigma);
-    if (f) f->time -= clock_origin;
+    if (f) f->time = seconds(fix->header.stamp);
     return f;
   }
   std::optional<hw::GpsFix> read_gps() { return read_fix(); }
   double antenna_height() const { return cfg.antenna_height; }
 
   hw::CompassReading read_compass() {
-    spin(0);
-    if (!imu) wait_until([&] { return imu.has_value(); }, cfg.sensor_timeout_s, "compass", hw::DeviceFault::timeout,
-                         "nothing on " + cfg.imu_topic);
+    if (imus.empty()) wait_until([&] { return !imus.empty(); }, cfg.sensor_timeout_s, "compass", hw::DeviceFault::timeout,
+                                 "nothing on " + cfg.imu_topic);
+    const sensor_msgs::Imu* imu = at_cursor(imus, "compass", cfg.imu_topic);
+    if (!imu) imu = &imus.back();
     hw::CompassReading r = to_compass_reading(*imu, cfg.default_compass_sigma, cfg.imu_topic);
-    r.time -= clock_origin;
+    r.time = seconds(imu->header.stamp);
     return r;
   }
   hw::RgbImage capture() override {

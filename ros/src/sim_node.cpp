@@ -10,12 +10,14 @@
 #include <std_srvs/Trigger.h>
 #include <tf2_ros/static_transform_broadcaster.h>
 #include <tf2_ros/transform_broadcaster.h>
+#include <std_msgs/UInt64.h>
 #include <vantage_msgs/WifiScan.h>
 
 #include <cmath>
 #include <cstdio>
 
 #include "ros_init.hpp"
+#include "sim_protocol.hpp"
 #include "vantage/engine/error.hpp"
 #include "vantage/ros/messages.hpp"
 #include "vantage/storage/site_projection.hpp"
@@ -47,16 +49,21 @@ class Node {
   Node(hw::Simulator& sim, const MapFrame& frame, const SimNodeOptions& o)
       : sim_(sim), o_(o), names_(o.names), projection_(geodetic(frame, o.names)) {
     nh_.setCallbackQueue(&queue_);
-    nh_.setParam("/vantage_sim/clock_origin", o_.clock_origin);
-    odom_ = nh_.advertise<nav_msgs::Odometry>(names_.odom_topic, 100);
+    nh_.setParam("/vantage_sim/clock_origin", static_cast<int>(origin_));
+    // Every step's feedback reaches the reader (actionlib's default queue drops under load).
+    nh_.setParam("/" + names_.move_base_action + "/actionlib_server_pub_queue_size", 0);
+    // Deep queues: the node drives faster than a reader takes the steps, and a step lost is
+    // a step the reader's localization misses.
+    odom_ = nh_.advertise<nav_msgs::Odometry>(names_.odom_topic, 100000);
     truth_ = nh_.advertise<nav_msgs::Odometry>(names_.ground_truth_topic, 100);
-    fix_ = nh_.advertise<sensor_msgs::NavSatFix>(names_.fix_topic, 10);
-    imu_ = nh_.advertise<sensor_msgs::Imu>(names_.imu_topic, 10);
+    fix_ = nh_.advertise<sensor_msgs::NavSatFix>(names_.fix_topic, 100000);
+    imu_ = nh_.advertise<sensor_msgs::Imu>(names_.imu_topic, 100000);
     image_ = nh_.advertise<sensor_msgs::Image>(names_.image_topic, 2, /*latch=*/true);
     wifi_ = nh_.advertise<vantage_msgs::WifiScan>(names_.wifi_topic, 10, /*latch=*/true);
     cloud_ = nh_.advertise<sensor_msgs::PointCloud2>(names_.cloud_topic, 4);
     clock_ = nh_.advertise<rosgraph_msgs::Clock>("/clock", 10);
     plan_sub_ = nh_.subscribe<nav_msgs::Path>(names_.plan_topic, 4, [this](const nav_msgs::Path::ConstPtr& p) { plan_ = *p; });
+    ack_sub_ = nh_.subscribe<std_msgs::UInt64>(kStepAckTopic, 0, [this](const std_msgs::UInt64::ConstPtr& m) { acked_ = m->data; });
     scan_srv_ = nh_.advertiseService<std_srvs::Trigger::Request, std_srvs::Trigger::Response>(
         names_.scan_service, [this](std_srvs::Trigger::Request&, std_srvs::Trigger::Response& res) {
           scan(res);
@@ -91,7 +98,14 @@ class Node {
   }
 
  private:
-  ::ros::Time stamp() const { return to_ros_time(o_.clock_origin + sim_.time()); }
+  /// Robot time as a ROS stamp: whole seconds of origin plus the simulator's nanoseconds
+  /// (its clock runs on a nanosecond grid), so that a reader gets the time back to the bit.
+  ::ros::Time stamp_of(double t) const {
+    const std::int64_t ns = ns_of(t) + origin_ * 1000000000;
+    return ::ros::Time(static_cast<std::uint32_t>(ns / 1000000000), static_cast<std::uint32_t>(ns % 1000000000));
+  }
+  static std::int64_t ns_of(double t) { return std::llround(t * 1e9); }
+  ::ros::Time stamp() const { return stamp_of(sim_.time()); }
 
   /// Odometry, tf and the clock always; the absolute sensors once a second, or when `all`
   /// (after a goal or a scan) with the panorama and WiFi too.
@@ -121,8 +135,8 @@ class Node {
     truth.child_frame_id = names_.base_frame;
     truth.pose.pose = to_pose_msg(sim_.true_pose());
     truth_.publish(truth);
-    if (all || sim_.time() - last_absolute_ >= 1.0) {
-      last_absolute_ = sim_.time();
+    if (all || t != last_absolute_) {  // every step: a reading is a function of its time
+      last_absolute_ = t;
       publish_gps(t);
       const hw::CompassReading h = sim_.compass().read();
       sensor_msgs::Imu imu;
@@ -181,12 +195,13 @@ class Node {
     try {
       const hw::ScanResult r = sim_.scanner().scan(o_.scan);
       std_msgs::Header h;
-      h.stamp = to_ros_time(o_.clock_origin + r.start_time);
+      h.stamp = stamp_of(r.start_time);
       h.frame_id = names_.scanner_frame;
       cloud_.publish(to_cloud2(r.cloud, h, &r.timestamp));
       publish(true);
-      char msg[64];
-      std::snprintf(msg, sizeof msg, "cloud at %.9f", to_seconds(h.stamp));
+      char msg[96];
+      std::snprintf(msg, sizeof msg, "cloud at %lld ns; now %lld ns", static_cast<long long>(ns_of(r.start_time)),
+                    static_cast<long long>(ns_of(sim_.time())));
       res.success = true;
       res.message = msg;
     } catch (const hw::DeviceError& e) {
@@ -216,7 +231,10 @@ class Node {
     const double sim0 = sim_.time();
     hw::FollowOptions opts;
     opts.speed = o_.speed;
+    std::size_t steps = 0;
+    acked_ = 0;
     opts.on_progress = [&](double, double) {
+      ++steps;
       if (factor > 0) {
         const ::ros::WallTime due = wall0 + ::ros::WallDuration((sim_.time() - sim0) / factor);
         const ::ros::WallTime now = ::ros::WallTime::now();
@@ -229,6 +247,13 @@ class Node {
       fb.base_position.pose = to_pose_msg(sim_.true_pose());
       server_->publishFeedback(fb);
       queue_.callAvailable(::ros::WallDuration(0));
+      // A Vantage reader (it acknowledges each step) gets every step before the next: the
+      // node never runs ahead of the mission it drives for. Others are not waited for.
+      if (ack_sub_.getNumPublishers() > 0) {
+        const ::ros::WallTime give_up = ::ros::WallTime::now() + ::ros::WallDuration(kStepAckTimeout);
+        while (acked_ < steps && ::ros::ok() && !server_->isPreemptRequested() && ::ros::WallTime::now() < give_up)
+          queue_.callAvailable(::ros::WallDuration(0.001));
+      }
       return !server_->isPreemptRequested() && ::ros::ok();
     };
     const hw::FollowResult r = sim_.follow(path, opts);
@@ -237,36 +262,42 @@ class Node {
     move_base_msgs::MoveBaseResult result;
     switch (r.status) {
       case hw::FollowStatus::arrived:
-        std::snprintf(text, sizeof text, "arrived after %.9f m", r.distance);
+        std::snprintf(text, sizeof text, "arrived after %.9f m in %zu steps at %lld ns", r.distance, steps, now_ns());
         server_->setSucceeded(result, text);
         break;
       case hw::FollowStatus::blocked:
-        std::snprintf(text, sizeof text, "blocked after %.9f m; stopped at %.9f,%.9f; obstacle at %.9f,%.9f; what: %s; reason: %s",
-                      r.distance, r.stopped_at.x(), r.stopped_at.y(), r.obstacle_at.x(), r.obstacle_at.y(),
+        std::snprintf(text, sizeof text,
+                      "blocked after %.9f m in %zu steps at %lld ns; stopped at %.9f,%.9f; obstacle at %.9f,%.9f; what: "
+                      "%s; reason: %s",
+                      r.distance, steps, now_ns(), r.stopped_at.x(), r.stopped_at.y(), r.obstacle_at.x(), r.obstacle_at.y(),
                       r.obstacle.c_str(), r.reason.c_str());
         server_->setAborted(result, text);
         break;
       case hw::FollowStatus::stopped:
-        std::snprintf(text, sizeof text, "stopped after %.9f m", r.distance);
+        std::snprintf(text, sizeof text, "stopped after %.9f m in %zu steps at %lld ns", r.distance, steps, now_ns());
         server_->setPreempted(result, text);
         break;
     }
   }
 
+  long long now_ns() const { return static_cast<long long>(ns_of(sim_.time())); }
+
   hw::Simulator& sim_;
   SimNodeOptions o_;
+  std::int64_t origin_ = o_.clock_origin;
   const RosConfig& names_;
   MapProjection projection_;
   ::ros::NodeHandle nh_;
   ::ros::CallbackQueue queue_;
   ::ros::Publisher odom_, truth_, fix_, imu_, image_, wifi_, cloud_, clock_;
-  ::ros::Subscriber plan_sub_;
+  ::ros::Subscriber plan_sub_, ack_sub_;
+  std::uint64_t acked_ = 0;  ///< steps of the current goal the reader has taken
   ::ros::ServiceServer scan_srv_;
   std::unique_ptr<Server> server_;
   tf2_ros::TransformBroadcaster tf_;
   tf2_ros::StaticTransformBroadcaster static_tf_;
   std::optional<nav_msgs::Path> plan_;
-  double last_absolute_ = -1e9;
+  ::ros::Time last_absolute_;
   ::ros::Time last_tf_;
 };
 

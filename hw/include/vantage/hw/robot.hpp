@@ -4,6 +4,7 @@
 // inputs (odometry, GPS, compass, camera, WiFi) and the localization module fuses them.
 // A real-robot driver implements this class beside the simulator (simulator.hpp).
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -47,6 +48,10 @@ class Robot {
   virtual void stop() = 0;
   /// Robot clock, seconds.
   virtual double time() const = 0;
+
+  /// What a simulator knows and a real robot does not: the true pose T_world_robot now,
+  /// for evaluation only (pose errors in the report), never for a decision.
+  virtual std::optional<Pose> ground_truth() { return std::nullopt; }
 
   virtual Scanner& scanner() = 0;
   virtual Odometry& odometry() = 0;

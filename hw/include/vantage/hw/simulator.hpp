@@ -60,8 +60,10 @@ struct ScanTruth {
 };
 
 /// Everything that moves during a simulation: with it a checkpointed mission continues
-/// exactly as an uninterrupted one would (noise comes from hash(seed, counter), so the
-/// counters are the random state). The trajectory log is not part of it.
+/// exactly as an uninterrupted one would (odometry and scan noise come from hash(seed,
+/// counter), so those counters are the random state; GPS, compass and WiFi noise from
+/// hash(seed, time of the reading), their counters only count). The trajectory log is not
+/// part of it.
 struct SimState {
   double x = 0, y = 0, heading = 0, time = 0;
   OdometryReading odometry;
@@ -88,6 +90,7 @@ class Simulator final : public Robot {
 
   // Ground truth, for evaluation and tests only.
   Pose true_pose() const;                      ///< T_world_robot now
+  std::optional<Pose> ground_truth() override { return true_pose(); }
   Pose true_scanner_pose() const;              ///< T_world_scan of a scan taken now
   const std::vector<TruePoseSample>& trajectory() const;
   const std::vector<ScanTruth>& scan_truth() const;

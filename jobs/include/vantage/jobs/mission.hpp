@@ -20,9 +20,12 @@
 // with the same views as an uninterrupted run of the same seed.
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <string>
 
 #include "vantage/engine/engine.hpp"
+#include "vantage/hw/robot.hpp"
+#include "vantage/hw/simulator.hpp"
 #include "vantage/hw/sensors.hpp"
 #include "vantage/jobs/mission_config.hpp"
 
@@ -63,6 +66,10 @@ struct MissionRequest {
   std::string method = "vantage";
   hw::ScanSettings scan = mission_scan_settings();
   std::function<void(const MissionProgress&)> on_progress;
+  /// The robot to drive instead of the in-process simulator (`--robot ros`): made once the
+  /// site is loaded, from its map and the start the mission plans from. The simulator's
+  /// scene is still built (coverage, the ceiling, the baselines), but not driven.
+  std::function<std::unique_ptr<hw::Robot>(const SiteMap& map, const Point2& start)> robot;
 
   /// 0.25 deg steps, 80 m range: the mission's default sweep.
   static hw::ScanSettings mission_scan_settings();
@@ -90,6 +97,10 @@ MissionResult run_mission(Engine& engine, const MissionRequest& request,
 
 /// Reads a mission checkpoint's text as --resume does (the fuzz target's entry);
 /// BadInput naming `store_path` and the damaged key when it is not one to continue.
+/// The simulator a mission with this seed drives (sensor noise, the camera of the region
+/// check): what `vantage sim ros` serves so that a mission over ROS sees the same robot.
+hw::SimConfig mission_sim_config(std::uint64_t seed);
+
 void check_mission_checkpoint(const std::string& text, const std::string& store_path);
 
 }  // namespace vantage::jobs

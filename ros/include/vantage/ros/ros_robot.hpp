@@ -43,7 +43,7 @@ class RosRobot final : public hw::Robot {
 
   /// The robot's true pose from the ground-truth topic, when something publishes one (a
   /// simulator); nullopt otherwise.
-  std::optional<Pose> ground_truth();
+  std::optional<Pose> ground_truth() override;
 
   struct Impl;
 

@@ -15,6 +15,7 @@
 //                     true pose on ground_truth_topic.
 // One thread: the node spins its own callback queue between control steps.
 #include <atomic>
+#include <cstdint>
 #include <functional>
 
 #include "vantage/hw/sensors.hpp"
@@ -28,7 +29,7 @@ struct SimNodeOptions {
   RosConfig names;
   hw::ScanSettings scan{};
   double speed = 1.0;           ///< metres per second along a goal's path
-  double clock_origin = 1e9;    ///< ROS seconds of the simulator's time 0 (stamps must not be 0)
+  std::int64_t clock_origin = 1000000000;  ///< ROS seconds of the simulator's time 0 (stamps must not be 0)
   /// Robot seconds per wall second while driving (1: real time); 0: as fast as it computes.
   /// The parameter /vantage_sim/real_time_factor, read at each goal, overrides it.
   double real_time_factor = 0;

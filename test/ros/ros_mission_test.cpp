@@ -1,0 +1,62 @@
+// The whole mission over ROS on loopback (issue 18): `vantage mission --robot ros` against
+// `vantage sim ros`, on a roscore of the test's own, gives the views, scans and coverage of
+// the same mission with the simulator in process.
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include <cstdio>
+#include <fstream>
+
+#include "child_process.hpp"
+#include "ros_core.hpp"
+#include "test_support.hpp"
+
+namespace vantage::ros {
+namespace {
+
+std::string site() { return std::string(VANTAGE_SOURCE_DIR) + "/test/data/mission_site"; }
+const std::string kCommon = " --voxel 1 --samples 300 --scan-resolution 0.6 --max-views 3 --seed 3 --threads 2";
+
+nlohmann::json summary(const std::string& dir) {
+  std::ifstream in(dir + "/summary.json");
+  return nlohmann::json::parse(in);
+}
+
+TEST(RosMission, AMissionOverRosGivesTheViewsAndCoverageOfTheInProcessOne) {
+  const test::TempDir dir;
+  RosCore core(dir);
+  if (!core.ok()) GTEST_SKIP() << "roscore did not start";
+  const auto in_process = test::run_vantage("mission " + site() + " -o " + dir.file("in") + kCommon);
+  ASSERT_EQ(in_process.exit_code, 0) << in_process.err;
+
+  test::VantageProcess mission(test::vantage_args("mission " + site() + " -o " + dir.file("ros") + kCommon + " --robot ros"));
+  ASSERT_TRUE(mission.wait_for_line("the mission starts from", 120)) << mission.err();
+  double x = 0, y = 0;
+  const std::string& err = mission.err();
+  ASSERT_EQ(std::sscanf(err.c_str() + err.find("the mission starts from"), "the mission starts from %lf,%lf", &x, &y), 2);
+  char at[64];
+  std::snprintf(at, sizeof at, "%.17g,%.17g", x, y);
+  test::VantageProcess node(test::vantage_args("sim ros " + site() + " --at " + at + " --seed 3 --scan-step 0.6 --threads 2"));
+  ASSERT_EQ(mission.wait(), 0) << mission.err() << "\n--- the node:\n" << node.err();
+  node.signal(SIGINT);
+  EXPECT_EQ(node.wait(), 0) << node.err();
+
+  const nlohmann::json a = summary(dir.file("in")), b = summary(dir.file("ros"));
+  ASSERT_EQ(a["views"].size(), b["views"].size());
+  for (std::size_t i = 0; i < a["views"].size(); ++i) {
+    const auto &va = a["views"][i], &vb = b["views"][i];
+    EXPECT_EQ(va["status"], vb["status"]) << "view " << i;
+    EXPECT_EQ(va["points"], vb["points"]) << "view " << i;
+    for (int k = 0; k < 2; ++k) {
+      EXPECT_NEAR(va["target"][k].get<double>(), vb["target"][k].get<double>(), 1e-6) << "view " << i;
+      EXPECT_NEAR(va["position_estimated"][k].get<double>(), vb["position_estimated"][k].get<double>(), 1e-6);
+      EXPECT_NEAR(va["position_true"][k].get<double>(), vb["position_true"][k].get<double>(), 1e-6);
+    }
+  }
+  EXPECT_NEAR(a["coverage"]["surface"].get<double>(), b["coverage"]["surface"].get<double>(), 1e-9);
+  EXPECT_EQ(a["stop_reason"], b["stop_reason"]);
+}
+
+}  // namespace
+}  // namespace vantage::ros
