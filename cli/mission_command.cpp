@@ -14,6 +14,7 @@
 
 #include "commands.hpp"
 #ifdef VANTAGE_WITH_ROS
+#include "vantage/ros/mission_publisher.hpp"
 #include "vantage/ros/ros_robot.hpp"
 #endif
 #include "run_support.hpp"
@@ -33,6 +34,7 @@ std::string percent_text(double fraction) {
 struct MissionArgs {
   jobs::MissionRequest req;
   std::string robot = "sim";
+  bool publish = false;
   bool json = false;
   std::function<void()> apply_settings;
 };
@@ -89,9 +91,36 @@ void choose_robot(MissionArgs& a) {
 #endif
 }
 
+#ifdef VANTAGE_WITH_ROS
+/// --publish: the mission's steps on ROS topics for RViz (ros/mission_publisher.hpp).
+class RosObserver final : public jobs::MissionObserver {
+ public:
+  void planned(const std::vector<Point2>& tour) override { pub_.tour(tour); }
+  void driving(const std::vector<Point2>& path) override { pub_.path(path); }
+  void scanned(std::int64_t id, const Pose& T, const PointCloud& points) override { pub_.scan(id, T, points); }
+  void model(const PointCloud& occupied, const PointCloud& frontier, double voxel) override {
+    pub_.voxels(occupied, frontier, voxel);
+  }
+  void next_best_view(const std::vector<Eigen::Vector3d>& where, const std::vector<double>& scores,
+                      const std::optional<Eigen::Vector3d>& chosen) override {
+    pub_.candidates(where, scores, chosen);
+  }
+
+ private:
+  ros::MissionPublisher pub_;
+};
+#endif
+
 int run_mission_command(MissionArgs& a, const GlobalOptions& globals) {
   a.apply_settings();
   choose_robot(a);
+  if (a.publish) {
+#ifdef VANTAGE_WITH_ROS
+    a.req.observer = std::make_shared<RosObserver>();
+#else
+    throw bad_input("--publish: this vantage was built without ROS (VANTAGE_WITH_ROS)");
+#endif
+  }
   JobRunner runner(globals, "mission");
   a.req.on_progress = progress_display();
   const jobs::MissionResult r = jobs::run_mission(runner.engine(), a.req, runner.options());
@@ -204,6 +233,9 @@ void register_mission_command(CLI::App& app, const GlobalOptions& globals) {
                   "The robot: sim (the simulator, in process), ros or ros:CONFIG.json (a robot behind ROS 1 on "
                   "ROS_MASTER_URI, e.g. `vantage sim ros`; docs/ros.md)")
       ->capture_default_str();
+  cmd->add_flag("--publish", a->publish,
+                "Publish the tour, the paths, each scan, the voxel model and the next-best-view candidates on ROS "
+                "topics for RViz (examples/rviz/vantage.rviz; docs/ros.md)");
   cmd->add_flag("--json", a->json, "Print summary.json on stdout");
   add_command(cmd, [a, &globals] { return run_mission_command(*a, globals); });
 }

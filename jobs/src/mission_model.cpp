@@ -402,6 +402,26 @@ ScanOutcome ModelBuilder::process(std::int64_t id) {
   // Scans that did not register join the model at their fused pose all the same: it is
   // the best pose there is for them, and later scans need the overlap.
   out.coverage_after = m.integrate(cloud, final_pose, true);
+  if (const auto& o = m.ctx.request.observer) {
+    o->scanned(id, final_pose, cloud);
+    // Occupied voxels, and the frontier: seen-empty voxels with an unseen face neighbour.
+    PointCloud occupied, frontier;
+    const auto add = [&](PointCloud& to, const mapping::Index3& c) {
+      const Eigen::Vector3d p = m.voxels.center_of(c);
+      to.x.push_back(static_cast<float>(p.x()));
+      to.y.push_back(static_cast<float>(p.y()));
+      to.z.push_back(static_cast<float>(p.z()));
+    };
+    m.voxels.for_each([&](const mapping::Index3& c, mapping::VoxelState s) {
+      if (s == mapping::VoxelState::occupied) return add(occupied, c);
+      for (int k = 0; k < 6; ++k) {
+        mapping::Index3 n = c;
+        n[k / 2] += k % 2 ? 1 : -1;
+        if (m.voxels.get(n) == mapping::VoxelState::unseen) return add(frontier, c);
+      }
+    });
+    o->model(occupied, frontier, m.voxels.voxel_size());
+  }
   out.surface_after = m.seen_facade();
   if (is_stage2(info)) m.give_up_unresolved(final_pose.translation());
   return out;
@@ -435,6 +455,11 @@ NbvChoice ModelBuilder::next_best_view(const Point2& from, int step) {
   mapping::write_png((std::filesystem::path(m.ctx.paths.out) / name).string(),
                      planning::nbv_figure(seen, layer, &m.ctx.map, m.positions, chosen));
   out.figure = name;
+  if (const auto& o = m.ctx.request.observer) {
+    std::vector<Eigen::Vector3d> where;
+    for (const mapping::Index3& c : candidates) where.push_back((c.cast<double>().array() + 0.5) * vs);
+    o->next_best_view(where, out.nbv.scores, chosen);
+  }
   out.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return out;
 }

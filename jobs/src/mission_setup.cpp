@@ -176,6 +176,7 @@ void plan_stage1(Context& ctx) {
   planning::TourResult tour;
   ctx.engine.execute([&] { tour = planning::plan_tour(*ctx.roadmap, views.front(), views, {}); });
   for (std::size_t i : tour.order) ctx.state.tour.push_back(views[i]);
+  if (ctx.request.observer) ctx.request.observer->planned(ctx.state.tour);
   for (const auto& [i, why] : tour.skipped) {
     ViewRecord v;
     v.index = -1;

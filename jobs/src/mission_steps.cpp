@@ -246,6 +246,7 @@ bool drive_to(Context& ctx, const Point2& target, ViewRecord& view, std::string&
       continue;
     }
     if (path.points.size() < 2 || path.length_m < 1e-6) return true;  // already there
+    if (ctx.request.observer) ctx.request.observer->driving(path.points);
     const int stage = view.stage, number = view.index + 1;
     const int of = stage == 1 ? static_cast<int>(ctx.state.tour.size()) : 0;
     hw::FollowOptions follow;

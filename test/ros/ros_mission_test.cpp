@@ -5,6 +5,11 @@
 
 #include <nlohmann/json.hpp>
 
+#include <nav_msgs/Path.h>
+#include <sensor_msgs/PointCloud2.h>
+#include <visualization_msgs/MarkerArray.h>
+
+#include <atomic>
 #include <cstdio>
 #include <fstream>
 
@@ -56,6 +61,56 @@ TEST(RosMission, AMissionOverRosGivesTheViewsAndCoverageOfTheInProcessOne) {
   }
   EXPECT_NEAR(a["coverage"]["surface"].get<double>(), b["coverage"]["surface"].get<double>(), 1e-9);
   EXPECT_EQ(a["stop_reason"], b["stop_reason"]);
+}
+
+TEST(RosMission, PublishShowsTheTourScansVoxelsAndCandidatesOnRosTopics) {
+  const test::TempDir dir;
+  RosCore core(dir);
+  if (!core.ok()) GTEST_SKIP() << "roscore did not start";
+  ::ros::NodeHandle nh;
+  std::atomic<int> tour{0}, scans{0}, occupied{0}, frontier{0}, nbv{0}, paths{0};
+  std::atomic<std::size_t> occupied_points{0};
+  const auto sub_tour = nh.subscribe<nav_msgs::Path>("/vantage/tour", 10, [&](const nav_msgs::Path::ConstPtr& m) {
+    if (!m->poses.empty()) ++tour;
+  });
+  const auto sub_paths = nh.subscribe<visualization_msgs::MarkerArray>(
+      "/vantage/paths", 10, [&](const visualization_msgs::MarkerArray::ConstPtr&) { ++paths; });
+  const auto sub_scan = nh.subscribe<sensor_msgs::PointCloud2>("/vantage/scan", 100, [&](const sensor_msgs::PointCloud2::ConstPtr& m) {
+    if (m->header.frame_id.rfind("vantage_scan_", 0) == 0 && m->width > 0) ++scans;
+  });
+  const auto sub_occ = nh.subscribe<sensor_msgs::PointCloud2>(
+      "/vantage/voxels/occupied", 100, [&](const sensor_msgs::PointCloud2::ConstPtr& m) {
+        ++occupied;
+        occupied_points = m->width;
+      });
+  const auto sub_fr = nh.subscribe<sensor_msgs::PointCloud2>(
+      "/vantage/voxels/frontier", 100, [&](const sensor_msgs::PointCloud2::ConstPtr&) { ++frontier; });
+  const auto sub_nbv = nh.subscribe<visualization_msgs::MarkerArray>(
+      "/vantage/nbv", 10, [&](const visualization_msgs::MarkerArray::ConstPtr&) { ++nbv; });
+  ::ros::AsyncSpinner spinner(1);
+  spinner.start();
+  // Stage 1 and a few views of stage 2 (a budget of 8), with the simulator in process.
+  test::VantageProcess mission(test::vantage_args("mission " + site() + " -o " + dir.file("pub") +
+                                                  " --voxel 1 --samples 300 --scan-resolution 0.6 --seed 3 --threads 2 "
+                                                  "--max-views 8 --publish"));
+  ASSERT_EQ(mission.wait(), 0) << mission.err();
+  for (int i = 0; i < 50 && scans == 0; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  spinner.stop();
+  const nlohmann::json s = summary(dir.file("pub"));
+  int scanned = 0, stage2 = 0;
+  for (const auto& v : s["views"]) {
+    scanned += v["status"] == "scanned";
+    stage2 += v["stage"] == 2;
+  }
+  EXPECT_EQ(tour, 1);
+  EXPECT_GE(paths, 1);
+  EXPECT_EQ(scans, scanned);      // each scan once, in its own frame
+  EXPECT_EQ(occupied, scanned);   // the model after each scan
+  EXPECT_EQ(frontier, scanned);
+  EXPECT_GT(occupied_points, 100u);
+  if (stage2 > 0) {
+    EXPECT_GE(nbv, 1);  // a candidate set per decision
+  }
 }
 
 }  // namespace

@@ -28,6 +28,7 @@
 #include "vantage/hw/simulator.hpp"
 #include "vantage/hw/sensors.hpp"
 #include "vantage/jobs/mission_config.hpp"
+#include "vantage/jobs/mission_observer.hpp"
 
 namespace vantage::jobs {
 
@@ -70,6 +71,8 @@ struct MissionRequest {
   /// site is loaded, from its map and the start the mission plans from. The simulator's
   /// scene is still built (coverage, the ceiling, the baselines), but not driven.
   std::function<std::unique_ptr<hw::Robot>(const SiteMap& map, const Point2& start)> robot;
+  /// Told of every step for a person to watch (`--publish`); none when null.
+  std::shared_ptr<MissionObserver> observer;
 
   /// 0.25 deg steps, 80 m range: the mission's default sweep.
   static hw::ScanSettings mission_scan_settings();
