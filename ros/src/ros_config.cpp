@@ -28,6 +28,15 @@ void RosConfig::validate() const {
     throw bad_input("ROS config: antenna_height must be >= 0 and the default sigmas > 0");
 }
 
+MapFrame RosConfig::geodetic_frame(const MapFrame& site) const {
+  if (site.crs == MapFrame::Crs::wgs84) return site;
+  MapFrame f;
+  f.crs = MapFrame::Crs::wgs84;
+  f.origin_lon = datum_lon;
+  f.origin_lat = datum_lat;
+  return f;
+}
+
 RosConfig load_ros_config(const std::string& path) {
   std::ifstream in(path);
   if (!in) throw bad_input("cannot read the ROS config", {.file = path});

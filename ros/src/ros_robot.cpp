@@ -126,7 +126,7 @@ struct RosRobot::Impl final : hw::Scanner, hw::Odometry, hw::OmniCamera {
   std::optional<Eigen::Vector2d> last_xy;
   std::optional<double> mount;
 
-  Impl(const RosConfig& c, const MapFrame& frame) : cfg(c), projection(geodetic_frame(c, frame)) {
+  Impl(const RosConfig& c, const MapFrame& frame) : cfg(c), projection(c.geodetic_frame(frame)) {
     cfg.validate();
     ensure_ros_init("vantage_robot");
     if (!::ros::master::check())
@@ -205,15 +205,6 @@ struct RosRobot::Impl final : hw::Scanner, hw::Odometry, hw::OmniCamera {
   ::ros::Time ros_time_of(std::int64_t ns) const {
     ns += clock_origin * 1000000000;
     return ::ros::Time(static_cast<std::uint32_t>(ns / 1000000000), static_cast<std::uint32_t>(ns % 1000000000));
-  }
-
-  static MapFrame geodetic_frame(const RosConfig& c, const MapFrame& site) {
-    if (site.crs == MapFrame::Crs::wgs84) return site;
-    MapFrame f;
-    f.crs = MapFrame::Crs::wgs84;
-    f.origin_lon = c.datum_lon;
-    f.origin_lat = c.datum_lat;
-    return f;
   }
 
   void spin(double seconds) { queue.callAvailable(::ros::WallDuration(seconds)); }

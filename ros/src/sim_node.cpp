@@ -28,15 +28,6 @@ namespace {
 
 using Server = actionlib::SimpleActionServer<move_base_msgs::MoveBaseAction>;
 
-MapFrame geodetic(const MapFrame& site, const RosConfig& c) {
-  if (site.crs == MapFrame::Crs::wgs84) return site;
-  MapFrame f;
-  f.crs = MapFrame::Crs::wgs84;
-  f.origin_lon = c.datum_lon;
-  f.origin_lat = c.datum_lat;
-  return f;
-}
-
 Pose planar(double x, double y, double heading) {
   Pose p = Pose::Identity();
   p.linear() = Eigen::AngleAxisd(heading, Eigen::Vector3d::UnitZ()).toRotationMatrix();
@@ -47,7 +38,7 @@ Pose planar(double x, double y, double heading) {
 class Node {
  public:
   Node(hw::Simulator& sim, const MapFrame& frame, const SimNodeOptions& o)
-      : sim_(sim), o_(o), names_(o.names), projection_(geodetic(frame, o.names)) {
+      : sim_(sim), o_(o), names_(o.names), projection_(o.names.geodetic_frame(frame)) {
     nh_.setCallbackQueue(&queue_);
     nh_.setParam("/vantage_sim/clock_origin", static_cast<int>(origin_));
     // Every step's feedback reaches the reader (actionlib's default queue drops under load).

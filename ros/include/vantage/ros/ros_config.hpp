@@ -6,6 +6,8 @@
 // drivers (REP 105 frames, move_base, a NavSatFix on /fix, an IMU on /imu/data).
 #include <string>
 
+#include "vantage/storage/site_map.hpp"
+
 namespace vantage::ros {
 
 struct RosConfig {
@@ -34,6 +36,9 @@ struct RosConfig {
   double default_gps_sigma = 3.0;       ///< metres, when a fix states no covariance
   double default_compass_sigma = 0.05;  ///< radians, when the IMU states no yaw variance
   void validate() const;  ///< BadInput naming the key
+  /// The geodetic frame NavSatFix fixes are placed in: the site's when it is in lon/lat,
+  /// else a transverse Mercator at the datum.
+  MapFrame geodetic_frame(const MapFrame& site) const;
 };
 
 /// Reads `path` (JSON; keys as the fields above). BadInput naming the file and the key
