@@ -27,6 +27,7 @@ nlohmann::json scan_json(const ScanInfo& s) {
                    {"chunks", s.chunk_count},
                    {"intensity", s.has_intensity},
                    {"normals", s.has_normals},
+                   {"time", s.has_time},
                    {"T_world_scan_initial", pose_json(s.meta.T_world_scan)},
                    {"T_world_scan_registered", nullptr}};
   if (s.T_world_scan_registered) j["T_world_scan_registered"] = pose_json(*s.T_world_scan_registered);

@@ -54,7 +54,8 @@ BagExportResult export_bag(const std::string& store_path, const std::string& bag
       tf2_msgs::TFMessage tfm;
       tfm.transforms.push_back(tf);
       bag.write("/tf", header.stamp, tfm);
-      bag.write(options.cloud_topic, header.stamp, to_cloud2(points, header));
+      const std::vector<double> time(points.time.begin(), points.time.end());
+      bag.write(options.cloud_topic, header.stamp, to_cloud2(points, header, points.has_time() ? &time : nullptr));
       ++result.scans;
       result.points += points.size();
       result.registered_poses += reg ? 1 : 0;

@@ -45,16 +45,22 @@ struct Pending {
   std::size_t messages = 0;
 };
 
-void append_moved(PointCloud& into, const PointCloud& from, const Pose& T_into_from) {
+/// Appends `from` moved by T_into_from. `times` are its points' seconds after its stamp
+/// (empty: none), `offset` its stamp's seconds after the scan's first: the scan keeps each
+/// point's seconds after its start when its first cloud had per-point times.
+void append_moved(PointCloud& into, const CloudPoints& from, const Pose& T_into_from, double offset) {
   const Eigen::Matrix3f R = T_into_from.rotation().cast<float>();
   const Eigen::Vector3f t = T_into_from.translation().cast<float>();
-  const bool intensity = into.has_intensity() || into.empty();
-  for (std::size_t i = 0; i < from.size(); ++i) {
-    const Eigen::Vector3f p = R * from.point(i) + t;
+  const bool first = into.empty();
+  const bool intensity = into.has_intensity() || first;
+  const bool time = into.has_time() || (first && !from.time.empty());
+  for (std::size_t i = 0; i < from.points.size(); ++i) {
+    const Eigen::Vector3f p = R * from.points.point(i) + t;
     into.x.push_back(p.x());
     into.y.push_back(p.y());
     into.z.push_back(p.z());
-    if (intensity && from.has_intensity()) into.intensity.push_back(from.intensity[i]);
+    if (intensity && from.points.has_intensity()) into.intensity.push_back(from.points.intensity[i]);
+    if (time) into.time.push_back(static_cast<float>(offset + (from.time.empty() ? 0.0 : from.time[i])));
   }
   // Keep the intensity column whole: all of the scan's clouds have one, or none is kept.
   if (!into.intensity.empty() && into.intensity.size() != into.size()) into.intensity.clear();
@@ -154,7 +160,7 @@ BagImportResult import_bag(const std::string& bag_path, const std::string& store
         pending.T_world_scan = *T;
         pending.covariance = source->covariance(t);
       }
-      append_moved(pending.points, cloud.points, pending.T_world_scan.inverse() * *T);
+      append_moved(pending.points, cloud, pending.T_world_scan.inverse() * *T, t - pending.stamp);
       ++pending.messages;
     }
     flush();

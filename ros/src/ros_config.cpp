@@ -24,6 +24,8 @@ void RosConfig::validate() const {
     if (!(v > 0) || !std::isfinite(v)) throw bad_input("ROS config: " + name + " must be > 0 seconds");
   if (!(goal_timeout_s >= 0)) throw bad_input("ROS config: goal_timeout_s must be >= 0 (0: none)");
   if (!(std::abs(datum_lat) <= 90 && std::abs(datum_lon) <= 180)) throw bad_input("ROS config: datum_lon/datum_lat out of range");
+  if (!(body.half_width > 0 && body.clearance >= 0 && body.body_height > body.clearance && body.reach > 0))
+    throw bad_input("ROS config: robot_half_width and obstacle_reach must be > 0, body_height > clearance >= 0");
   if (!(antenna_height >= 0 && default_gps_sigma > 0 && default_compass_sigma > 0))
     throw bad_input("ROS config: antenna_height must be >= 0 and the default sigmas > 0");
 }
@@ -60,7 +62,9 @@ RosConfig load_ros_config(const std::string& path) {
       {"sensor_timeout_s", &c.sensor_timeout_s},   {"goal_timeout_s", &c.goal_timeout_s},
       {"datum_lon", &c.datum_lon},                 {"datum_lat", &c.datum_lat},
       {"datum_alt", &c.datum_alt},                 {"antenna_height", &c.antenna_height},
-      {"default_gps_sigma", &c.default_gps_sigma}, {"default_compass_sigma", &c.default_compass_sigma}};
+      {"default_gps_sigma", &c.default_gps_sigma}, {"default_compass_sigma", &c.default_compass_sigma},
+      {"robot_half_width", &c.body.half_width},    {"clearance", &c.body.clearance},
+      {"body_height", &c.body.body_height},        {"obstacle_reach", &c.body.reach}};
   for (const auto& [key, value] : j.items()) {
     const auto bad = [&, k = key](const char* what) { return bad_input("key '" + k + "': " + what, {.file = path}); };
     if (auto s = strings.find(key); s != strings.end()) {

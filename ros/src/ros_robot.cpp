@@ -22,6 +22,7 @@
 #include "sim_protocol.hpp"
 #include "vantage/engine/error.hpp"
 #include "vantage/ros/messages.hpp"
+#include "vantage/ros/obstacle_ahead.hpp"
 #include "vantage/storage/site_projection.hpp"
 
 namespace vantage::ros {
@@ -328,12 +329,25 @@ struct RosRobot::Impl final : hw::Scanner, hw::Odometry, hw::OmniCamera {
       }
       if (state == actionlib::SimpleClientGoalState::ABORTED) {
         out.status = hw::FollowStatus::blocked;
+        if (text.has_obstacle) {
+          out.stopped_at = text.stopped_at;
+          out.obstacle_at = text.obstacle_at;
+          out.obstacle = text.what;
+          out.reason = text.reason;
+          return out;
+        }
+        // move_base says only that it gave up: the obstacle is the nearest return of the
+        // latest scan in the robot's way, else a metre ahead.
         const hw::OdometryReading r = read();
-        const Point2 here(r.x, r.y);
-        out.stopped_at = text.has_obstacle ? text.stopped_at : here;
-        out.obstacle_at = text.has_obstacle ? text.obstacle_at : here + Point2(std::cos(r.heading), std::sin(r.heading));
-        out.obstacle = text.has_obstacle ? text.what : "an obstacle move_base met";
-        out.reason = text.has_obstacle ? text.reason : "move_base aborted the goal: " + state.getText();
+        const Point2 here(r.x, r.y), ahead(std::cos(r.heading), std::sin(r.heading));
+        out.stopped_at = here;
+        out.obstacle_at = here + ahead;
+        out.obstacle = "an obstacle move_base met";
+        out.reason = "move_base aborted the goal: " + state.getText();
+        if (const auto o = obstacle_in_latest_scan()) {
+          out.obstacle_at = here + o->x() * ahead + o->y() * Point2(-ahead.y(), ahead.x());
+          out.reason += "; the latest scan has a return in the way " + std::to_string(o->x()) + " m ahead";
+        }
         return out;
       }
       if (state == actionlib::SimpleClientGoalState::PREEMPTED || state == actionlib::SimpleClientGoalState::RECALLED) {
@@ -353,6 +367,23 @@ struct RosRobot::Impl final : hw::Scanner, hw::Odometry, hw::OmniCamera {
   double odometer() {
     const Odom* o = at_cursor(odoms, "odometry", cfg.odom_topic);
     return o ? o->distance : 0.0;
+  }
+  /// The latest cloud (at most 2 s old) in the base frame by tf, and its nearest return in
+  /// the robot's way (obstacle_ahead.hpp); nullopt without a recent cloud or a transform.
+  std::optional<Point2> obstacle_in_latest_scan() {
+    spin(0);
+    if (!cloud || !odom || (odom->header.stamp - cloud->header.stamp).toSec() > 2.0) return std::nullopt;
+    if (!tf->canTransform(cfg.base_frame, cloud->header.frame_id, ::ros::Time(0))) return std::nullopt;
+    const Pose T = to_pose(tf->lookupTransform(cfg.base_frame, cloud->header.frame_id, ::ros::Time(0)).transform);
+    PointCloud base;
+    const CloudPoints pts = from_cloud2(*cloud, cfg.cloud_topic);
+    for (std::size_t i = 0; i < pts.points.size(); ++i) {
+      const Eigen::Vector3d p = T * pts.points.point(i).cast<double>();
+      base.x.push_back(static_cast<float>(p.x()));
+      base.y.push_back(static_cast<float>(p.y()));
+      base.z.push_back(static_cast<float>(p.z()));
+    }
+    return obstacle_ahead(base, cfg.body);
   }
   std::unique_ptr<hw::Gps> gps_if;
   std::unique_ptr<hw::Compass> compass_if;
@@ -441,14 +472,16 @@ struct RosRobot::Impl final : hw::Scanner, hw::Odometry, hw::OmniCamera {
   }
   hw::RgbImage capture() override {
     spin(0);
-    if (!image) wait_until([&] { return image != nullptr; }, cfg.sensor_timeout_s, "camera", hw::DeviceFault::timeout,
-                           "nothing on " + cfg.image_topic);
+    // The simulator's panorama of this moment (it comes after each goal and scan, on a topic
+    // of its own); another camera's latest.
+    wait_until([&] { return image != nullptr && (!synchronous || image->header.stamp >= cursor); },
+               cfg.sensor_timeout_s, "camera", hw::DeviceFault::timeout, "nothing on " + cfg.image_topic);
     return to_rgb_image(*image, cfg.image_topic);
   }
   std::vector<hw::WifiObservation> scan_wifi() {
     spin(0);
-    if (!wifi_msg) wait_until([&] { return wifi_msg.has_value(); }, cfg.sensor_timeout_s, "wifi",
-                              hw::DeviceFault::timeout, "nothing on " + cfg.wifi_topic);
+    wait_until([&] { return wifi_msg.has_value() && (!synchronous || wifi_msg->header.stamp >= cursor); },
+               cfg.sensor_timeout_s, "wifi", hw::DeviceFault::timeout, "nothing on " + cfg.wifi_topic);
     std::vector<hw::WifiObservation> out;
     for (std::size_t i = 0; i < wifi_msg->bssid.size() && i < wifi_msg->rssi_dbm.size(); ++i)
       out.push_back({wifi_msg->bssid[i], wifi_msg->rssi_dbm[i]});

@@ -16,6 +16,7 @@ std::vector<const std::vector<float>*> columns(const PointCloud& c, std::uint32_
   std::vector<const std::vector<float>*> cols{&c.x, &c.y, &c.z};
   if (fields & kIntensity) cols.push_back(&c.intensity);
   if (fields & kNormals) cols.insert(cols.end(), {&c.nx, &c.ny, &c.nz});
+  if (fields & kTime) cols.push_back(&c.time);
   return cols;
 }
 
@@ -23,6 +24,7 @@ std::vector<std::vector<float>*> columns(PointCloud& c, std::uint32_t fields) {
   std::vector<std::vector<float>*> cols{&c.x, &c.y, &c.z};
   if (fields & kIntensity) cols.push_back(&c.intensity);
   if (fields & kNormals) cols.insert(cols.end(), {&c.nx, &c.ny, &c.nz});
+  if (fields & kTime) cols.push_back(&c.time);
   return cols;
 }
 
@@ -64,11 +66,12 @@ std::uint8_t* at_least(std::vector<std::uint8_t>& v, std::size_t n) {
 }  // namespace
 
 std::uint32_t fields_of(const PointCloud& cloud) {
-  return (cloud.has_intensity() ? kIntensity : 0u) | (cloud.has_normals() ? kNormals : 0u);
+  return (cloud.has_intensity() ? kIntensity : 0u) | (cloud.has_normals() ? kNormals : 0u) |
+         (cloud.has_time() ? kTime : 0u);
 }
 
 std::size_t floats_per_point(std::uint32_t fields) {
-  return 3 + ((fields & kIntensity) ? 1 : 0) + ((fields & kNormals) ? 3 : 0);
+  return 3 + ((fields & kIntensity) ? 1 : 0) + ((fields & kNormals) ? 3 : 0) + ((fields & kTime) ? 1 : 0);
 }
 
 namespace {

@@ -1,7 +1,7 @@
 #pragma once
 // Encoding of one chunk of points for the scan store.
 // Layout before compression: the float32 columns one after another (x, y, z, then
-// intensity, then nx, ny, nz when present), byte-shuffled: the first bytes of every
+// intensity, then nx, ny, nz, then time when present), byte-shuffled: the first bytes of every
 // float, then the second bytes, ... (as Blosc does), which lets zstd find the
 // redundancy in the slowly varying exponents and high mantissa bytes of a scan.
 // The stored blob is a zstd frame (with zstd's content checksum); the store keeps
@@ -15,7 +15,8 @@
 namespace vantage::chunk_codec {
 
 /// Bit flags of the optional fields a chunk carries.
-enum Fields : std::uint32_t { kIntensity = 1u, kNormals = 2u };
+enum Fields : std::uint32_t { kIntensity = 1u, kNormals = 2u, kTime = 4u };
+inline constexpr std::uint32_t kAllFields = kIntensity | kNormals | kTime;
 
 std::uint32_t fields_of(const PointCloud& cloud);
 std::size_t floats_per_point(std::uint32_t fields);

@@ -2,8 +2,9 @@
 
 namespace vantage {
 
-void PointCloud::reserve(std::size_t n, bool intensity_too, bool normals_too) {
+void PointCloud::reserve(std::size_t n, bool intensity_too, bool normals_too, bool time_too) {
   x.reserve(n);
+  if (time_too) time.reserve(n);
   y.reserve(n);
   z.reserve(n);
   if (intensity_too) intensity.reserve(n);
@@ -15,7 +16,7 @@ void PointCloud::reserve(std::size_t n, bool intensity_too, bool normals_too) {
 }
 
 void PointCloud::clear() {
-  for (auto* v : {&x, &y, &z, &intensity, &nx, &ny, &nz}) v->clear();
+  for (auto* v : {&x, &y, &z, &intensity, &nx, &ny, &nz, &time}) v->clear();
 }
 
 void PointCloud::append(const PointCloud& other, std::size_t begin, std::size_t end) {
@@ -27,6 +28,7 @@ void PointCloud::append(const PointCloud& other, std::size_t begin, std::size_t 
   copy(y, other.y);
   copy(z, other.z);
   if (other.has_intensity()) copy(intensity, other.intensity);
+  if (other.has_time()) copy(time, other.time);
   if (other.has_normals()) {
     copy(nx, other.nx);
     copy(ny, other.ny);
@@ -38,6 +40,7 @@ bool PointCloud::consistent() const noexcept {
   const std::size_t n = x.size();
   if (y.size() != n || z.size() != n) return false;
   if (!intensity.empty() && intensity.size() != n) return false;
+  if (!time.empty() && time.size() != n) return false;
   if (nx.size() != ny.size() || nx.size() != nz.size()) return false;
   return nx.empty() || nx.size() == n;
 }

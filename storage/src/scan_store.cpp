@@ -220,9 +220,10 @@ ScanInfo scan_from_row(const sqlite::Stmt& row) {
   s.point_count = static_cast<std::uint64_t>(
       integer_in(row, 18, "point_count", 0, static_cast<std::int64_t>(s.chunk_count) * s.chunk_size));
   const auto fields = static_cast<std::uint32_t>(integer_in(
-      row, 21, "fields", 0, chunk_codec::kIntensity | chunk_codec::kNormals));
+      row, 21, "fields", 0, chunk_codec::kAllFields));
   s.has_intensity = fields & chunk_codec::kIntensity;
   s.has_normals = fields & chunk_codec::kNormals;
+  s.has_time = fields & chunk_codec::kTime;
   if (!row.is_null(22)) {
     s.bbox.min = Eigen::Vector3d(row.real(22), row.real(23), row.real(24));
     s.bbox.max = Eigen::Vector3d(row.real(25), row.real(26), row.real(27));

@@ -37,7 +37,7 @@ std::string decode_chunk(const RawChunk& raw, std::uint32_t expected_index,
 
 std::uint32_t fields_of(const ScanInfo& s) {
   return (s.has_intensity ? chunk_codec::kIntensity : 0u) |
-         (s.has_normals ? chunk_codec::kNormals : 0u);
+         (s.has_normals ? chunk_codec::kNormals : 0u) | (s.has_time ? chunk_codec::kTime : 0u);
 }
 
 // The points the scan's chunk rows hold, each row counted at most chunk_size: what
@@ -115,7 +115,7 @@ PointCloud ScanStore::read_scan(std::int64_t id) const {
   const ScanInfo info = scan(id);
   PointCloud out;
   out.reserve(std::min(info.point_count, chunk_points(*impl_->db, info)), info.has_intensity,
-              info.has_normals);
+              info.has_normals, info.has_time);
   stream_chunks(info, [&](std::uint32_t, const PointCloud& chunk) { out.append(chunk); });
   return out;
 }

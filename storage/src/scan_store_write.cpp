@@ -94,7 +94,7 @@ void ScanWriter::append(const PointCloud& points) {
   const std::uint32_t fields = chunk_codec::fields_of(points);
   if (points.empty()) return;
   if (w.fields && *w.fields != fields) {
-    throw bad_input("points appended with different optional fields (intensity/normals)",
+    throw bad_input("points appended with different optional fields (intensity/normals/time)",
                     w.store.at_scan(w.id));
   }
   w.fields = fields;

@@ -112,7 +112,10 @@ std::vector<Pose> write_drive(const std::string& path, bool odom, bool gps = fal
     std_msgs::Header h;
     h.stamp = to_ros_time(t0 + s);
     h.frame_id = "lidar";
-    bag.write("/points", h.stamp, to_cloud2(cloud_at(static_cast<unsigned>(i)), h));
+    const PointCloud c = cloud_at(static_cast<unsigned>(i));
+    std::vector<double> times;  // 0.1 ms apart, as a spinning lidar's
+    for (std::size_t k = 0; k < c.size(); ++k) times.push_back(1e-4 * static_cast<double>(k));
+    bag.write("/points", h.stamp, to_cloud2(c, h, &times));
   }
   std_msgs::String note;
   note.data = "not a cloud";
@@ -146,10 +149,15 @@ TEST(RosBag, ImportsOneScanPerStopWithItsPoseFromTf) {
     EXPECT_TRUE(scans[k].has_intensity);
     EXPECT_NEAR(scans[k].meta.acquired_at, r.scans[k].stamp, 1e-6);
   }
-  // The first cloud of a scan is stored as it came, in the lidar's frame.
+  // The first cloud of a scan is stored as it came, in the lidar's frame, with its points'
+  // times; a later cloud's times are offset by its stamp.
   const PointCloud first = store.read_scan(scans[0].id);
   const PointCloud expected = cloud_at(0);
   for (std::size_t i = 0; i < expected.size(); ++i) EXPECT_EQ(first.x[i], expected.x[i]);
+  ASSERT_TRUE(scans[0].has_time);
+  ASSERT_EQ(first.time.size(), first.size());
+  EXPECT_NEAR(first.time[1], 1e-4, 1e-7);
+  EXPECT_NEAR(first.time[200 + 1], 0.5 + 1e-4, 1e-6);  // the second cloud, 0.5 s later
 }
 
 TEST(RosBag, OdometryPosesWithTheLidarMountFromTfStatic) {
@@ -206,7 +214,10 @@ TEST(RosBag, ExportThenImportGivesTheSameScansAndPoses) {
       meta.name = "scan " + std::to_string(k);
       meta.acquired_at = k == 1 ? 0 : 1700000000 + 10 * k;  // scan 1 without a time
       meta.T_world_scan = planar(5 * k, 1, 0.3 * k);
-      const std::int64_t id = store.add_scan(meta, cloud_at(static_cast<unsigned>(k)));
+      PointCloud c = cloud_at(static_cast<unsigned>(k));
+      if (k == 0)
+        for (std::size_t i = 0; i < c.size(); ++i) c.time.push_back(0.001f * static_cast<float>(i));
+      const std::int64_t id = store.add_scan(meta, c);
       if (k == 2) store.set_registered_pose(id, planar(10.2, 1.1, 0.61));
     }
   }
@@ -230,6 +241,7 @@ TEST(RosBag, ExportThenImportGivesTheSameScansAndPoses) {
     EXPECT_EQ(pa.x, pb.x);
     EXPECT_EQ(pa.z, pb.z);
     EXPECT_EQ(pa.intensity, pb.intensity);
+    EXPECT_EQ(pa.time, pb.time);
   }
 }
 

@@ -9,6 +9,7 @@
 
 #include "vantage/engine/error.hpp"
 #include "vantage/ros/messages.hpp"
+#include "vantage/ros/obstacle_ahead.hpp"
 
 namespace vantage::ros {
 namespace {
@@ -240,6 +241,35 @@ TEST(RosMessages, ImagesToRgb) {
 TEST(RosMessages, RosTimeRoundTrip) {
   for (double t : {0.0, 1.5, 1700000000.123456789, 12.999999999}) EXPECT_NEAR(to_seconds(to_ros_time(t)), t, 1e-6);
   EXPECT_EQ(to_ros_time(-1).sec, 0u);
+}
+
+}  // namespace
+}  // namespace vantage::ros
+
+namespace vantage::ros {
+namespace {
+
+TEST(RosObstacleAhead, TheNearestReturnInTheRobotsWayAtBodyHeight) {
+  PointCloud p;
+  const auto add = [&](float x, float y, float z) {
+    p.x.push_back(x);
+    p.y.push_back(y);
+    p.z.push_back(z);
+  };
+  add(3.0f, 0.1f, 0.5f);   // in the way
+  add(2.0f, 0.9f, 0.5f);   // beside it
+  add(1.5f, 0.0f, 0.05f);  // the ground
+  add(1.0f, 0.0f, 2.0f);   // overhead
+  add(-1.0f, 0.0f, 0.5f);  // behind
+  add(9.0f, 0.0f, 0.5f);   // too far
+  const auto o = obstacle_ahead(p, {});
+  ASSERT_TRUE(o.has_value());
+  EXPECT_FLOAT_EQ(static_cast<float>(o->x()), 3.0f);
+  EXPECT_FLOAT_EQ(static_cast<float>(o->y()), 0.1f);
+  BodyShape wide;
+  wide.half_width = 1.0;
+  EXPECT_FLOAT_EQ(static_cast<float>(obstacle_ahead(p, wide)->x()), 2.0f);
+  EXPECT_FALSE(obstacle_ahead(PointCloud{}, {}).has_value());
 }
 
 }  // namespace

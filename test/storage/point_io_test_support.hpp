@@ -94,6 +94,7 @@ inline void expect_same(const vantage::PointCloud& a, const vantage::PointCloud&
   EXPECT_EQ(a.nx, b.nx);
   EXPECT_EQ(a.ny, b.ny);
   EXPECT_EQ(a.nz, b.nz);
+  EXPECT_EQ(a.time, b.time);
 }
 
 }  // namespace vantage::test

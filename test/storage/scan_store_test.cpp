@@ -110,6 +110,30 @@ TEST(ScanStore, RoundTripAcrossChunksKeepsEveryFieldAndTheRecord) {
   EXPECT_TRUE(store.check().ok());
 }
 
+TEST(ScanStore, PerPointTimesRoundTripWithAndWithoutTheOtherFields) {
+  TempDir dir;
+  ScanStore store(dir.file("site.vantage"), create(700));
+  for (int fields = 0; fields < 4; ++fields) {
+    PointCloud cloud = random_cloud(2'000, 7 + fields, fields & 1, fields & 2);
+    for (std::size_t i = 0; i < cloud.size(); ++i) cloud.time.push_back(1e-5f * static_cast<float>(i));
+    const std::int64_t id = store.add_scan({}, cloud);
+    const ScanInfo info = store.scan(id);
+    EXPECT_TRUE(info.has_time);
+    EXPECT_EQ(info.has_intensity, (fields & 1) != 0);
+    expect_same(store.read_scan(id), cloud);
+  }
+  EXPECT_TRUE(store.check().ok());
+  // A scan's chunks carry the same fields: time in one append and not the next is refused.
+  PointCloud timed = random_cloud(10, 1, false, false), plain = timed;
+  timed.time.assign(10, 0.5f);
+  ScanWriter w = store.begin_scan({});
+  w.append(timed);
+  EXPECT_THROW(w.append(plain), Error);
+  PointCloud ragged = timed;
+  ragged.time.pop_back();
+  EXPECT_FALSE(ragged.consistent());
+}
+
 TEST(ScanStore, StreamingWriterEqualsOneShotAdd) {
   TempDir dir;
   ScanStore store(dir.file("s.vantage"), create(777));
@@ -250,7 +274,7 @@ TEST(ScanStore, DamagedScanRecordIsNamedNotTrustedForAllocation) {
       {"chunk_count = 4294967296", "chunk_count is 4294967296"},
       {"chunk_size = 0", "chunk_size is 0, not a whole number in 1..16777216"},
       {"chunk_size = 2.5", "chunk_size is 2.5"},
-      {"fields = 99", "fields is 99, not a whole number in 0..3"},
+      {"fields = 99", "fields is 99, not a whole number in 0..7"},
       {"init_qx = 0, init_qy = 0, init_qz = 0, init_qw = 0", "the initial pose is not a finite translation"},
   };
   for (const auto& [damage, expected] : cases) {

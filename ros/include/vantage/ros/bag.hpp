@@ -29,6 +29,8 @@ struct BagImportOptions {
   ///  "time:S"  one scan per S seconds of clouds, each moved into the window's first
   ///            cloud's frame by its own pose (motion compensated at message level).
   std::string scan_by = "stop";
+  // Intensities are kept, and per-point times (the cloud's "time", "t" or "timestamp"
+  // field) as seconds after the scan's start (PointCloud::time), for deskewing.
   double rest_window = 0.5;             ///< seconds either side of a cloud's stamp
   double rest_translation = 0.05;       ///< metres (GPS: at least 3 sigma of the fixes)
   double rest_rotation = 0.0174532925;  ///< radians (1 deg)
@@ -78,7 +80,7 @@ struct BagExportResult {
 };
 
 /// Writes every scan of the store, in id order, as one PointCloud2 on `cloud_topic` in
-/// `scan_frame`, and its pose as world_frame -> scan_frame on /tf at the same stamp (the
+/// `scan_frame` (with a "time" field when the scan has per-point times), and its pose as world_frame -> scan_frame on /tf at the same stamp (the
 /// scan's acquisition time). The bag is written to a temporary file beside `bag_path` and
 /// renamed when complete. BadInput when the store cannot be read or the bag exists.
 BagExportResult export_bag(const std::string& store_path, const std::string& bag_path,

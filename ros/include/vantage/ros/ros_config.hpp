@@ -6,6 +6,7 @@
 // drivers (REP 105 frames, move_base, a NavSatFix on /fix, an IMU on /imu/data).
 #include <string>
 
+#include "vantage/ros/obstacle_ahead.hpp"
 #include "vantage/storage/site_map.hpp"
 
 namespace vantage::ros {
@@ -35,6 +36,9 @@ struct RosConfig {
   double antenna_height = 1.5;          ///< GPS antenna above the ground, metres
   double default_gps_sigma = 3.0;       ///< metres, when a fix states no covariance
   double default_compass_sigma = 0.05;  ///< radians, when the IMU states no yaw variance
+  /// The robot's body, for the obstacle of a goal move_base aborted without saying where:
+  /// robot_half_width, clearance, body_height, obstacle_reach (metres).
+  BodyShape body{};
   void validate() const;  ///< BadInput naming the key
   /// The geodetic frame NavSatFix fixes are placed in: the site's when it is in lon/lat,
   /// else a transverse Mercator at the datum.

@@ -14,16 +14,20 @@ struct PointCloud {
   std::vector<float> x, y, z;
   std::vector<float> intensity;   ///< empty, or one value per point
   std::vector<float> nx, ny, nz;  ///< empty, or a unit normal per point
+  /// Empty, or per point the seconds after the scan's start it was measured at (a
+  /// recorded bag's per-point times, for deskewing).
+  std::vector<float> time;
 
   std::size_t size() const noexcept { return x.size(); }
   bool empty() const noexcept { return x.empty(); }
   bool has_intensity() const noexcept { return !intensity.empty(); }
   bool has_normals() const noexcept { return !nx.empty(); }
+  bool has_time() const noexcept { return !time.empty(); }
 
   Eigen::Vector3f point(std::size_t i) const { return {x[i], y[i], z[i]}; }
   Eigen::Vector3f normal(std::size_t i) const { return {nx[i], ny[i], nz[i]}; }
 
-  void reserve(std::size_t n, bool intensity_too, bool normals_too);
+  void reserve(std::size_t n, bool intensity_too, bool normals_too, bool time_too = false);
   void clear();
   /// Appends points [begin, end) of `other`, which must carry the same optional fields.
   void append(const PointCloud& other, std::size_t begin, std::size_t end);

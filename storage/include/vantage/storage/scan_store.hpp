@@ -82,6 +82,7 @@ struct ScanInfo {
   std::uint32_t chunk_size = 0;
   bool has_intensity = false;
   bool has_normals = false;
+  bool has_time = false;  ///< per-point times (PointCloud::time)
   BoundingBox bbox;  ///< in the scanner frame
 };
 
