@@ -101,9 +101,9 @@ class RosObserver final : public jobs::MissionObserver {
   void model(const PointCloud& occupied, const PointCloud& frontier, double voxel) override {
     pub_.voxels(occupied, frontier, voxel);
   }
-  void next_best_view(const std::vector<Eigen::Vector3d>& where, const std::vector<double>& scores,
-                      const std::optional<Eigen::Vector3d>& chosen) override {
-    pub_.candidates(where, scores, chosen);
+  void next_best_view(const std::vector<Eigen::Vector3d>& where, const std::vector<std::int64_t>& gains,
+                      const std::vector<double>& scores, const std::optional<Eigen::Vector3d>& chosen) override {
+    pub_.candidates(where, gains, scores, chosen);
   }
 
  private:

@@ -458,7 +458,7 @@ NbvChoice ModelBuilder::next_best_view(const Point2& from, int step) {
   if (const auto& o = m.ctx.request.observer) {
     std::vector<Eigen::Vector3d> where;
     for (const mapping::Index3& c : candidates) where.push_back((c.cast<double>().array() + 0.5) * vs);
-    o->next_best_view(where, out.nbv.scores, chosen);
+    o->next_best_view(where, out.nbv.tally.count, out.nbv.scores, chosen);
   }
   out.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return out;

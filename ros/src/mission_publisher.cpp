@@ -141,8 +141,8 @@ void MissionPublisher::voxels(const PointCloud& occupied, const PointCloud& fron
   m.frontier.publish(to_cloud2(frontier, m.header()));
 }
 
-void MissionPublisher::candidates(const std::vector<Eigen::Vector3d>& where, const std::vector<double>& scores,
-                                  const std::optional<Eigen::Vector3d>& chosen) {
+void MissionPublisher::candidates(const std::vector<Eigen::Vector3d>& where, const std::vector<std::int64_t>& gains,
+                                  const std::vector<double>& scores, const std::optional<Eigen::Vector3d>& chosen) {
   Impl& m = *impl_;
   visualization_msgs::MarkerArray a;
   visualization_msgs::Marker clear;
@@ -163,6 +163,26 @@ void MissionPublisher::candidates(const std::vector<Eigen::Vector3d>& where, con
     k.colors.push_back(colour(f, 0.2f, 1 - f, 0.8f));  // blue (nothing to gain) to red (the most)
   }
   a.markers.push_back(k);
+  // The gains (targets resolved) of the ten best candidates by gain, as text above them.
+  std::vector<std::size_t> order;
+  for (std::size_t i = 0; i < where.size() && i < gains.size(); ++i) order.push_back(i);
+  const std::size_t shown = std::min<std::size_t>(10, order.size());
+  std::partial_sort(order.begin(), order.begin() + static_cast<std::ptrdiff_t>(shown), order.end(),
+                    [&](std::size_t a, std::size_t b) { return gains[a] > gains[b]; });
+  for (std::size_t r = 0; r < shown; ++r) {
+    const std::size_t i = order[r];
+    visualization_msgs::Marker t;
+    t.header = k.header;
+    t.ns = "gains";
+    t.id = static_cast<int>(r);
+    t.type = visualization_msgs::Marker::TEXT_VIEW_FACING;
+    t.pose.position = point(where[i].x(), where[i].y(), where[i].z() + 1.5);
+    t.pose.orientation.w = 1;
+    t.scale.z = 1.2;
+    t.color = colour(1, 1, 1);
+    t.text = std::to_string(gains[i]);
+    a.markers.push_back(t);
+  }
   if (chosen) {
     visualization_msgs::Marker c;
     c.header = k.header;

@@ -28,8 +28,11 @@ class MissionObserver {
   /// The voxel model after a scan: the centres of its seen-occupied voxels and of its
   /// frontier (seen-empty voxels beside unseen ones).
   virtual void model(const PointCloud& /*occupied*/, const PointCloud& /*frontier*/, double /*voxel_size*/) {}
-  /// A next-best-view decision: the candidates with their scores, and the one chosen.
-  virtual void next_best_view(const std::vector<Eigen::Vector3d>& /*candidates*/, const std::vector<double>& /*scores*/,
+  /// A next-best-view decision: the candidates with their gains (the targets each resolves,
+  /// the seed's tally) and scores (the gain with the travel and overlap terms), and the one
+  /// chosen.
+  virtual void next_best_view(const std::vector<Eigen::Vector3d>& /*candidates*/,
+                              const std::vector<std::int64_t>& /*gains*/, const std::vector<double>& /*scores*/,
                               const std::optional<Eigen::Vector3d>& /*chosen*/) {}
 };
 

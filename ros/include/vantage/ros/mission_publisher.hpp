@@ -10,7 +10,8 @@
 //   /vantage/voxels/occupied    PointCloud2            seen-occupied voxel centres
 //   /vantage/voxels/frontier    PointCloud2            frontier voxel centres
 //   /vantage/nbv                MarkerArray            next-best-view candidates coloured by score,
-//                                                      the chosen one as an arrow
+//                                                      the largest gains as text, the chosen one
+//                                                      as an arrow
 // Plain types only here: nothing includes ROS.
 #include <cstdint>
 #include <memory>
@@ -35,8 +36,10 @@ class MissionPublisher {
   void path(const std::vector<Point2>& path);
   void scan(std::int64_t id, const Pose& T_world_scan, const PointCloud& points);
   void voxels(const PointCloud& occupied, const PointCloud& frontier, double voxel_size);
-  void candidates(const std::vector<Eigen::Vector3d>& where, const std::vector<double>& scores,
-                  const std::optional<Eigen::Vector3d>& chosen);
+  /// Spheres coloured by score, the ten largest gains as text above their candidates, the
+  /// chosen one as an arrow.
+  void candidates(const std::vector<Eigen::Vector3d>& where, const std::vector<std::int64_t>& gains,
+                  const std::vector<double>& scores, const std::optional<Eigen::Vector3d>& chosen);
 
  private:
   struct Impl;
