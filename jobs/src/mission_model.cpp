@@ -15,6 +15,7 @@
 
 #include "mission_fuse.hpp"
 #include "mission_model.hpp"
+#include "mission_observe.hpp"
 #include "vantage/engine/error.hpp"
 #include "vantage/mapping/integrate.hpp"
 #include "vantage/mapping/png_image.hpp"
@@ -402,26 +403,7 @@ ScanOutcome ModelBuilder::process(std::int64_t id) {
   // Scans that did not register join the model at their fused pose all the same: it is
   // the best pose there is for them, and later scans need the overlap.
   out.coverage_after = m.integrate(cloud, final_pose, true);
-  if (const auto& o = m.ctx.request.observer) {
-    o->scanned(id, final_pose, cloud);
-    // Occupied voxels, and the frontier: seen-empty voxels with an unseen face neighbour.
-    PointCloud occupied, frontier;
-    const auto add = [&](PointCloud& to, const mapping::Index3& c) {
-      const Eigen::Vector3d p = m.voxels.center_of(c);
-      to.x.push_back(static_cast<float>(p.x()));
-      to.y.push_back(static_cast<float>(p.y()));
-      to.z.push_back(static_cast<float>(p.z()));
-    };
-    m.voxels.for_each([&](const mapping::Index3& c, mapping::VoxelState s) {
-      if (s == mapping::VoxelState::occupied) return add(occupied, c);
-      for (int k = 0; k < 6; ++k) {
-        mapping::Index3 n = c;
-        n[k / 2] += k % 2 ? 1 : -1;
-        if (m.voxels.get(n) == mapping::VoxelState::unseen) return add(frontier, c);
-      }
-    });
-    o->model(occupied, frontier, m.voxels.voxel_size());
-  }
+  if (const auto& o = m.ctx.request.observer) observe_scan(*o, id, final_pose, cloud, m.voxels);
   out.surface_after = m.seen_facade();
   if (is_stage2(info)) m.give_up_unresolved(final_pose.translation());
   return out;

@@ -66,6 +66,91 @@ void append_moved(PointCloud& into, const CloudPoints& from, const Pose& T_into_
   if (!into.intensity.empty() && into.intensity.size() != into.size()) into.intensity.clear();
 }
 
+/// Opens the bag and checks that `topic` is in it as PointCloud2 (BadInput naming it).
+void open_bag(rosbag::Bag& bag, const std::string& bag_path, const std::string& topic) {
+  try {
+    bag.open(bag_path, rosbag::bagmode::Read);
+  } catch (const rosbag::BagException& e) {
+    throw bad_input(std::string("not a readable ROS bag: ") + e.what(), {.file = bag_path});
+  }
+  const std::string type = detail::topic_type(bag, topic);
+  if (type.empty())
+    throw bad_input("topic " + topic + " is not in the bag (its topics: " + detail::topic_list(bag) + ")",
+                    {.file = bag_path});
+  if (type != "sensor_msgs/PointCloud2")
+    throw bad_input("topic " + topic + " is " + type + ", not sensor_msgs/PointCloud2", {.file = bag_path});
+}
+
+/// The clouds of the topic as scans in `store` (in the caller's transaction): one per stop
+/// (`window` 0) or per `window` seconds, counted in `result`.
+void gather_scans(const rosbag::Bag& bag, const std::string& bag_path, detail::PoseSource& src,
+                  const BagImportOptions& options, double window, ScanStore& store, BagImportResult& result) {
+  Pending pending;
+  const auto flush = [&] {
+    if (pending.messages > 0 && pending.points.size() >= options.min_points) {
+      ScanMetadata meta;
+      meta.name = options.cloud_topic + " " + std::to_string(pending.stamp);
+      meta.sensor = "ros bag " + std::filesystem::path(bag_path).filename().string() + ", " + options.cloud_topic +
+                    " in frame " + pending.frame + ", pose from " + options.pose_from;
+      meta.acquired_at = pending.stamp;
+      meta.T_world_scan = pending.T_world_scan;
+      meta.covariance = pending.covariance;
+      const std::int64_t id = store.add_scan(meta, pending.points);
+      result.scans.push_back({id, pending.stamp, pending.messages, pending.points.size()});
+    }
+    pending = Pending{};
+  };
+  const auto at_rest = [&](double t, const std::string& frame, const Pose& T) {
+    const double floor = std::max(options.rest_translation, src.motion_floor());
+    for (double s : src.samples(t - options.rest_window, t + options.rest_window)) {
+      const auto P = src.at(s, frame);
+      if (!P) continue;
+      if ((P->translation() - T.translation()).norm() > floor || rotation_between(*P, T) > options.rest_rotation)
+        return false;
+    }
+    return true;
+  };
+  rosbag::View view(bag, rosbag::TopicQuery(options.cloud_topic));
+  std::size_t index = 0;
+  for (const rosbag::MessageInstance& m : view) {
+    const std::string what = "topic " + options.cloud_topic + ", message " + std::to_string(index++);
+    const auto msg = m.instantiate<sensor_msgs::PointCloud2>();
+    if (!msg) throw bad_input(what + ": not a readable sensor_msgs/PointCloud2", {.file = bag_path});
+    ++result.messages;
+    CloudPoints cloud = from_cloud2(*msg, what);
+    result.dropped_invalid += cloud.dropped_invalid;
+    const double t = to_seconds(msg->header.stamp);
+    const auto T = src.at(t, msg->header.frame_id);
+    if (!T) {
+      ++result.skipped_no_pose;
+      continue;
+    }
+    bool same_scan = false;
+    if (window == 0) {
+      if (!at_rest(t, msg->header.frame_id, *T)) {
+        ++result.skipped_moving;
+        flush();
+        continue;
+      }
+      same_scan = pending.messages > 0 &&
+                  (T->translation() - pending.T_world_scan.translation()).norm() <= options.same_place_translation &&
+                  rotation_between(*T, pending.T_world_scan) <= options.same_place_rotation;
+    } else {
+      same_scan = pending.messages > 0 && t - pending.stamp < window;
+    }
+    if (!same_scan) {
+      flush();
+      pending.stamp = t;
+      pending.frame = msg->header.frame_id;
+      pending.T_world_scan = *T;
+      pending.covariance = src.covariance(t);
+    }
+    append_moved(pending.points, cloud, pending.T_world_scan.inverse() * *T, t - pending.stamp);
+    ++pending.messages;
+  }
+  flush();
+}
+
 }  // namespace
 
 BagImportResult import_bag(const std::string& bag_path, const std::string& store_path,
@@ -78,17 +163,7 @@ BagImportResult import_bag(const std::string& bag_path, const std::string& store
   }
   if (!std::filesystem::is_regular_file(bag_path)) throw bad_input("no such bag", {.file = bag_path});
   rosbag::Bag bag;
-  try {
-    bag.open(bag_path, rosbag::bagmode::Read);
-  } catch (const rosbag::BagException& e) {
-    throw bad_input(std::string("not a readable ROS bag: ") + e.what(), {.file = bag_path});
-  }
-  const std::string type = detail::topic_type(bag, options.cloud_topic);
-  if (type.empty())
-    throw bad_input("topic " + options.cloud_topic + " is not in the bag (its topics: " + detail::topic_list(bag) + ")",
-                    {.file = bag_path});
-  if (type != "sensor_msgs/PointCloud2")
-    throw bad_input("topic " + options.cloud_topic + " is " + type + ", not sensor_msgs/PointCloud2", {.file = bag_path});
+  open_bag(bag, bag_path, options.cloud_topic);
   auto source = detail::make_pose_source(bag, bag_path, options.pose_from);
 
   StoreOptions store_options = options.store;
@@ -100,70 +175,7 @@ BagImportResult import_bag(const std::string& bag_path, const std::string& store
   try {
     ScanStore store(store_path, store_options);
     ScanStore::Transaction tx(store);
-    Pending pending;
-    const auto flush = [&] {
-      if (pending.messages > 0 && pending.points.size() >= options.min_points) {
-        ScanMetadata meta;
-        meta.name = options.cloud_topic + " " + std::to_string(pending.stamp);
-        meta.sensor = "ros bag " + std::filesystem::path(bag_path).filename().string() + ", " + options.cloud_topic +
-                      " in frame " + pending.frame + ", pose from " + options.pose_from;
-        meta.acquired_at = pending.stamp;
-        meta.T_world_scan = pending.T_world_scan;
-        meta.covariance = pending.covariance;
-        const std::int64_t id = store.add_scan(meta, pending.points);
-        result.scans.push_back({id, pending.stamp, pending.messages, pending.points.size()});
-      }
-      pending = Pending{};
-    };
-    const auto at_rest = [&](double t, const std::string& frame, const Pose& T) {
-      const double floor = std::max(options.rest_translation, source->motion_floor());
-      for (double s : source->samples(t - options.rest_window, t + options.rest_window)) {
-        const auto P = source->at(s, frame);
-        if (!P) continue;
-        if ((P->translation() - T.translation()).norm() > floor || rotation_between(*P, T) > options.rest_rotation)
-          return false;
-      }
-      return true;
-    };
-    rosbag::View view(bag, rosbag::TopicQuery(options.cloud_topic));
-    std::size_t index = 0;
-    for (const rosbag::MessageInstance& m : view) {
-      const std::string what = "topic " + options.cloud_topic + ", message " + std::to_string(index++);
-      const auto msg = m.instantiate<sensor_msgs::PointCloud2>();
-      if (!msg) throw bad_input(what + ": not a readable sensor_msgs/PointCloud2", {.file = bag_path});
-      ++result.messages;
-      CloudPoints cloud = from_cloud2(*msg, what);
-      result.dropped_invalid += cloud.dropped_invalid;
-      const double t = to_seconds(msg->header.stamp);
-      const auto T = source->at(t, msg->header.frame_id);
-      if (!T) {
-        ++result.skipped_no_pose;
-        continue;
-      }
-      bool same_scan = false;
-      if (window == 0) {
-        if (!at_rest(t, msg->header.frame_id, *T)) {
-          ++result.skipped_moving;
-          flush();
-          continue;
-        }
-        same_scan = pending.messages > 0 &&
-                    (T->translation() - pending.T_world_scan.translation()).norm() <= options.same_place_translation &&
-                    rotation_between(*T, pending.T_world_scan) <= options.same_place_rotation;
-      } else {
-        same_scan = pending.messages > 0 && t - pending.stamp < window;
-      }
-      if (!same_scan) {
-        flush();
-        pending.stamp = t;
-        pending.frame = msg->header.frame_id;
-        pending.T_world_scan = *T;
-        pending.covariance = source->covariance(t);
-      }
-      append_moved(pending.points, cloud, pending.T_world_scan.inverse() * *T, t - pending.stamp);
-      ++pending.messages;
-    }
-    flush();
+    gather_scans(bag, bag_path, *source, options, window, store, result);
     if (result.scans.empty())
       throw bad_input("no scan in the bag: " + std::to_string(result.messages) + " clouds on " + options.cloud_topic +
                           ", " + std::to_string(result.skipped_moving) + " taken while moving, " +

@@ -48,43 +48,6 @@ geometry_msgs::PoseStamped pose_stamped(const Point2& p, double heading, const s
   return m;
 }
 
-/// The sim node's result texts (sim_node.cpp) carry what move_base's do not: the distance
-/// driven, and for a stop in front of an obstacle where the robot stopped, the obstacle's
-/// point and what it is. Other bases' texts give none of it.
-struct ResultText {
-  bool has_distance = false, has_obstacle = false, has_end = false;
-  double distance = 0;      ///< metres driven
-  std::int64_t end_ns = 0;  ///< robot time at the end, nanoseconds
-  std::size_t steps = 0;    ///< control steps (feedback messages) of the goal
-  Point2 stopped_at{0, 0}, obstacle_at{0, 0};
-  std::string what, reason;
-};
-
-ResultText parse_result_text(const std::string& text) {
-  ResultText r;
-  r.has_distance = std::sscanf(text.c_str(), "%*[a-z] after %lf m", &r.distance) == 1;
-  long long ns = 0;
-  unsigned long long steps = 0;
-  if (const auto at = text.find(" m in "); at != std::string::npos &&
-      std::sscanf(text.c_str() + at, " m in %llu steps at %lld ns", &steps, &ns) == 2) {
-    r.has_end = true;
-    r.steps = steps;
-    r.end_ns = ns;
-  }
-  double sx, sy, ox, oy;
-  const auto at = text.find("; stopped at ");
-  if (at != std::string::npos &&
-      std::sscanf(text.c_str() + at, "; stopped at %lf,%lf; obstacle at %lf,%lf", &sx, &sy, &ox, &oy) == 4) {
-    r.has_obstacle = true;
-    r.stopped_at = {sx, sy};
-    r.obstacle_at = {ox, oy};
-    const auto w = text.find("; what: "), why = text.find("; reason: ");
-    if (w != std::string::npos) r.what = text.substr(w + 8, why == std::string::npos ? std::string::npos : why - w - 8);
-    if (why != std::string::npos) r.reason = text.substr(why + 10);
-  }
-  return r;
-}
-
 }  // namespace
 
 struct RosRobot::Impl final : hw::Scanner, hw::Odometry, hw::OmniCamera {
@@ -162,7 +125,7 @@ struct RosRobot::Impl final : hw::Scanner, hw::Odometry, hw::OmniCamera {
       throw hw::DeviceError("scanner", hw::DeviceFault::not_ready, "no scan service " + cfg.scan_service);
     // The simulator says so with its clock's origin (it is up once its action server is).
     int origin = 0;
-    synchronous = nh->getParam("/vantage_sim/clock_origin", origin);
+    synchronous = nh->getParam(kClockOriginParam, origin);
     clock_origin = origin;
     if (synchronous) {
       ack_pub = nh->advertise<std_msgs::UInt64>(kStepAckTopic, 0);
@@ -197,16 +160,9 @@ struct RosRobot::Impl final : hw::Scanner, hw::Odometry, hw::OmniCamera {
     return best ? best : (q.empty() || synchronous ? nullptr : &q.front());
   }
 
-  /// Robot seconds of a stamp: nanoseconds after the clock's origin, so that the
-  /// simulator's time (kept on a nanosecond grid) comes back to the bit.
-  double seconds(const ::ros::Time& t) const {
-    const std::int64_t ns = (static_cast<std::int64_t>(t.sec) - clock_origin) * 1000000000 + t.nsec;
-    return static_cast<double>(ns) / 1e9;
-  }
-  ::ros::Time ros_time_of(std::int64_t ns) const {
-    ns += clock_origin * 1000000000;
-    return ::ros::Time(static_cast<std::uint32_t>(ns / 1000000000), static_cast<std::uint32_t>(ns % 1000000000));
-  }
+  /// Robot seconds of a stamp (sim_protocol.hpp: back to the bit from the simulator).
+  double seconds(const ::ros::Time& t) const { return seconds_of_ns(ns_of_stamp(t, clock_origin)); }
+  ::ros::Time ros_time_of(std::int64_t ns) const { return stamp_of_ns(ns, clock_origin); }
 
   void spin(double seconds) { queue.callAvailable(::ros::WallDuration(seconds)); }
 
@@ -307,7 +263,7 @@ struct RosRobot::Impl final : hw::Scanner, hw::Odometry, hw::OmniCamera {
         spin(0.005);
       }
       const actionlib::SimpleClientGoalState state = move_base->getState();
-      const ResultText text = parse_result_text(state.getText());
+      const GoalReport text = parse_goal_report(state.getText());
       if (synchronous && text.has_end) {
         // Every step's feedback, then the odometry of the end (another topic each).
         wait_until([&] { take_steps(); return steps >= text.steps; }, cfg.sensor_timeout_s, "drive",
@@ -398,8 +354,8 @@ struct RosRobot::Impl final : hw::Scanner, hw::Odometry, hw::OmniCamera {
     if (!srv.response.success) throw hw::DeviceError("scanner", hw::DeviceFault::hardware, srv.response.message);
     // The answer names its cloud's stamp ("cloud at SECONDS"); another driver's does not,
     // and then the first cloud after the call is the one.
-    long long want = -1, after = -1;  // nanoseconds of robot time
-    std::sscanf(srv.response.message.c_str(), "cloud at %lld ns; now %lld ns", &want, &after);
+    std::int64_t want = -1, after = -1;  // nanoseconds of robot time
+    parse_scan_answer(srv.response.message, want, after);
     const auto matches = [&] { return cloud && (want < 0 || cloud->header.stamp == ros_time_of(want)); };
     if (want < 0) cloud.reset();
     wait_until(matches, cfg.scan_timeout_s, "scanner", hw::DeviceFault::timeout, "no cloud on " + cfg.cloud_topic);

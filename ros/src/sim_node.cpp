@@ -40,7 +40,7 @@ class Node {
   Node(hw::Simulator& sim, const MapFrame& frame, const SimNodeOptions& o)
       : sim_(sim), o_(o), names_(o.names), projection_(o.names.geodetic_frame(frame)) {
     nh_.setCallbackQueue(&queue_);
-    nh_.setParam("/vantage_sim/clock_origin", static_cast<int>(origin_));
+    nh_.setParam(kClockOriginParam, static_cast<int>(origin_));
     // Every step's feedback reaches the reader (actionlib's default queue drops under load).
     nh_.setParam("/" + names_.move_base_action + "/actionlib_server_pub_queue_size", 0);
     // Deep queues: the node drives faster than a reader takes the steps, and a step lost is
@@ -91,11 +91,7 @@ class Node {
  private:
   /// Robot time as a ROS stamp: whole seconds of origin plus the simulator's nanoseconds
   /// (its clock runs on a nanosecond grid), so that a reader gets the time back to the bit.
-  ::ros::Time stamp_of(double t) const {
-    const std::int64_t ns = ns_of(t) + origin_ * 1000000000;
-    return ::ros::Time(static_cast<std::uint32_t>(ns / 1000000000), static_cast<std::uint32_t>(ns % 1000000000));
-  }
-  static std::int64_t ns_of(double t) { return std::llround(t * 1e9); }
+  ::ros::Time stamp_of(double t) const { return stamp_of_ns(ns_of_seconds(t), origin_); }
   ::ros::Time stamp() const { return stamp_of(sim_.time()); }
 
   /// Odometry, tf and the clock always; the absolute sensors once a second, or when `all`
@@ -190,11 +186,8 @@ class Node {
       h.frame_id = names_.scanner_frame;
       cloud_.publish(to_cloud2(r.cloud, h, &r.timestamp));
       publish(true);
-      char msg[96];
-      std::snprintf(msg, sizeof msg, "cloud at %lld ns; now %lld ns", static_cast<long long>(ns_of(r.start_time)),
-                    static_cast<long long>(ns_of(sim_.time())));
       res.success = true;
-      res.message = msg;
+      res.message = format_scan_answer(ns_of_seconds(r.start_time), ns_of_seconds(sim_.time()));
     } catch (const hw::DeviceError& e) {
       res.success = false;
       res.message = e.what();
@@ -249,29 +242,12 @@ class Node {
     };
     const hw::FollowResult r = sim_.follow(path, opts);
     publish(true);
-    char text[512];
-    move_base_msgs::MoveBaseResult result;
-    switch (r.status) {
-      case hw::FollowStatus::arrived:
-        std::snprintf(text, sizeof text, "arrived after %.9f m in %zu steps at %lld ns", r.distance, steps, now_ns());
-        server_->setSucceeded(result, text);
-        break;
-      case hw::FollowStatus::blocked:
-        std::snprintf(text, sizeof text,
-                      "blocked after %.9f m in %zu steps at %lld ns; stopped at %.9f,%.9f; obstacle at %.9f,%.9f; what: "
-                      "%s; reason: %s",
-                      r.distance, steps, now_ns(), r.stopped_at.x(), r.stopped_at.y(), r.obstacle_at.x(), r.obstacle_at.y(),
-                      r.obstacle.c_str(), r.reason.c_str());
-        server_->setAborted(result, text);
-        break;
-      case hw::FollowStatus::stopped:
-        std::snprintf(text, sizeof text, "stopped after %.9f m in %zu steps at %lld ns", r.distance, steps, now_ns());
-        server_->setPreempted(result, text);
-        break;
-    }
+    const std::string text = format_goal_report(r, steps, ns_of_seconds(sim_.time()));
+    const move_base_msgs::MoveBaseResult result;
+    if (r.status == hw::FollowStatus::arrived) server_->setSucceeded(result, text);
+    else if (r.status == hw::FollowStatus::blocked) server_->setAborted(result, text);
+    else server_->setPreempted(result, text);
   }
-
-  long long now_ns() const { return static_cast<long long>(ns_of(sim_.time())); }
 
   hw::Simulator& sim_;
   SimNodeOptions o_;
