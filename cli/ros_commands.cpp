@@ -83,11 +83,16 @@ int run_sim_ros(const SimRosArgs& a, CLI::App* cmd, const GlobalOptions& globals
   if (!a.config.empty()) o.names = ros::load_ros_config(a.config);
   o.speed = a.speed;
   o.real_time_factor = a.real_time;
-  o.scan.h_resolution = o.scan.v_resolution = a.scan_step * M_PI / 180;
+  // The scanner a mission drives (jobs/mission.hpp), so that a mission over ROS scans as one
+  // in process does; --scan-step as the mission's --scan-resolution.
+  o.scan = jobs::MissionRequest::mission_scan_settings();
+  if (cmd->count("--scan-step")) o.scan.h_resolution = o.scan.v_resolution = a.scan_step * M_PI / 180;
   o.scan.validate();
   const auto at = parse_numbers(a.at, "--at", 2, 3, "X,Y[,HEADING] (metres, metres, degrees)");
   JobRunner runner(globals, "sim ros");
-  const hw::SiteInput site = hw::load_site(a.site);
+  hw::SiteInput site = hw::load_site(a.site);
+  // The mission's one geometry (mission_setup.cpp): footprints dissolved as it does them.
+  dissolve_footprints(site.map, hw::SimConfig{}.width());
   // The robot a mission with this seed drives (jobs/mission.hpp): the scene is the site's
   // own (scene.json's seed), the seed is the sensor noise's, as in `vantage mission`.
   const hw::SimConfig cfg = jobs::mission_sim_config(cmd->count("--seed") ? a.seed : 1);
@@ -125,7 +130,8 @@ void register_ros_commands(CLI::App& app, const GlobalOptions& globals) {
                     "Robot seconds per wall second while driving (1: real time); 0: as fast as it computes; the "
                     "parameter /vantage_sim/real_time_factor overrides it at each goal")
         ->capture_default_str();
-    cmd->add_option("--scan-step", a->scan_step, "Scanner step in azimuth and elevation (degrees)")->capture_default_str();
+    cmd->add_option("--scan-step", a->scan_step,
+                    "Scanner step in azimuth and elevation (degrees; default: the mission's, as its --scan-resolution)");
     add_command(cmd, [a, cmd, &globals] { return run_sim_ros(*a, cmd, globals); });
   }
   CLI::App* store = app.get_subcommand("store");
