@@ -76,6 +76,10 @@ void choose_robot(MissionArgs& a) {
   if (a.robot == "sim") return;
   if (a.robot != "ros" && a.robot.rfind("ros:", 0) != 0)
     throw bad_input("--robot '" + a.robot + "': expected sim, ros or ros:CONFIG.json");
+  // The faults and the unmapped obstacles are the in-process simulator's; over ROS they
+  // would silently not happen.
+  if (!a.req.inject.empty())
+    throw bad_input("--inject works on the in-process simulator (--robot sim); a robot behind ROS has faults of its own");
 #ifdef VANTAGE_WITH_ROS
   const ros::RosConfig config = a.robot == "ros" ? ros::RosConfig{} : ros::load_ros_config(a.robot.substr(4));
   a.req.robot = [config](const SiteMap& map, const Point2& start) -> std::unique_ptr<hw::Robot> {

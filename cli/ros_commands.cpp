@@ -131,7 +131,8 @@ void register_ros_commands(CLI::App& app, const GlobalOptions& globals) {
                     "parameter /vantage_sim/real_time_factor overrides it at each goal")
         ->capture_default_str();
     cmd->add_option("--scan-step", a->scan_step,
-                    "Scanner step in azimuth and elevation (degrees; default: the mission's, as its --scan-resolution)");
+                    "Scanner step of the Trigger scan service, in azimuth and elevation (degrees; default: the "
+                    "mission's, as its --scan-resolution); a scan asked with settings (vantage_msgs/Scan) uses its own");
     add_command(cmd, [a, cmd, &globals] { return run_sim_ros(*a, cmd, globals); });
   }
   CLI::App* store = app.get_subcommand("store");

@@ -44,6 +44,9 @@ vantage_module_tests(cli vantage::storage nlohmann_json::nlohmann_json)
 if(VANTAGE_WITH_ROS)
   vantage_module_tests(ros vantage::ros vantage::jobs nlohmann_json::nlohmann_json)
   set_target_properties(ros_tests PROPERTIES CXX_STANDARD 17)  # ROS 1's headers (ros/CMakeLists.txt)
+  # The node-robot protocol (ros/src/sim_protocol.hpp) is the module's own; its test reads
+  # it, and the vantage_msgs headers gencpp made.
+  target_include_directories(ros_tests PRIVATE "${PROJECT_SOURCE_DIR}/ros/src" "${PROJECT_BINARY_DIR}/ros/msg_include")
 endif()
 
 # find_package(Vantage) from another project, against an install of this build.

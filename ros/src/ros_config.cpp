@@ -54,7 +54,8 @@ RosConfig load_ros_config(const std::string& path) {
       {"odom_topic", &c.odom_topic},       {"fix_topic", &c.fix_topic},     {"imu_topic", &c.imu_topic},
       {"image_topic", &c.image_topic},     {"wifi_topic", &c.wifi_topic},   {"cloud_topic", &c.cloud_topic},
       {"plan_topic", &c.plan_topic},       {"ground_truth_topic", &c.ground_truth_topic},
-      {"scan_service", &c.scan_service},   {"move_base_action", &c.move_base_action},
+      {"scan_service", &c.scan_service},   {"scan_settings_service", &c.scan_settings_service},
+      {"move_base_action", &c.move_base_action},
       {"map_frame", &c.map_frame},         {"odom_frame", &c.odom_frame},   {"base_frame", &c.base_frame},
       {"scanner_frame", &c.scanner_frame}};
   std::map<std::string, double*> numbers = {

@@ -58,6 +58,8 @@ struct RosRobot::Impl final : hw::Scanner, hw::Odometry, hw::OmniCamera {
   ::ros::Subscriber odom_sub, fix_sub, imu_sub, image_sub, wifi_sub, cloud_sub, truth_sub;
   ::ros::Publisher plan_pub, ack_pub;
   ::ros::ServiceClient scan_client;
+  /// The scan that takes settings, when the robot serves it (checked once at connect).
+  std::optional<::ros::ServiceClient> settings_client;
   std::unique_ptr<MoveBaseClient> move_base;
   std::unique_ptr<tf2_ros::Buffer> tf;
   std::unique_ptr<tf2_ros::TransformListener> tf_listener;
@@ -123,6 +125,9 @@ struct RosRobot::Impl final : hw::Scanner, hw::Odometry, hw::OmniCamera {
                "no move_base action server on '" + cfg.move_base_action + "'");
     if (!scan_client.waitForExistence(::ros::Duration(cfg.connect_timeout_s)))
       throw hw::DeviceError("scanner", hw::DeviceFault::not_ready, "no scan service " + cfg.scan_service);
+    // The simulator advertises the settings service before the Trigger one.
+    if (!cfg.scan_settings_service.empty() && ::ros::service::exists(cfg.scan_settings_service, false))
+      settings_client = nh->serviceClient<vantage_msgs::Scan>(cfg.scan_settings_service);
     // The simulator says so with its clock's origin (it is up once its action server is).
     int origin = 0;
     synchronous = nh->getParam(kClockOriginParam, origin);
@@ -347,15 +352,27 @@ struct RosRobot::Impl final : hw::Scanner, hw::Odometry, hw::OmniCamera {
 
   // ---- scanner ----------------------------------------------------------------------------
   hw::ScanResult scan(const hw::ScanSettings& settings) override {
-    settings.validate();  // the driver's own settings apply; these are only checked
-    std_srvs::Trigger srv;
-    if (!scan_client.call(srv))
-      throw hw::DeviceError("scanner", hw::DeviceFault::hardware, "the scan service " + cfg.scan_service + " did not answer");
-    if (!srv.response.success) throw hw::DeviceError("scanner", hw::DeviceFault::hardware, srv.response.message);
+    settings.validate();
+    bool success = false;
+    std::string message, service = cfg.scan_service;
+    if (settings_client) {
+      vantage_msgs::Scan srv;
+      srv.request = scan_request(settings);
+      service = cfg.scan_settings_service;
+      if (!settings_client->call(srv))
+        throw hw::DeviceError("scanner", hw::DeviceFault::hardware, "the scan service " + service + " did not answer");
+      success = srv.response.success, message = srv.response.message;
+    } else {
+      std_srvs::Trigger srv;
+      if (!scan_client.call(srv))
+        throw hw::DeviceError("scanner", hw::DeviceFault::hardware, "the scan service " + service + " did not answer");
+      success = srv.response.success, message = srv.response.message;
+    }
+    if (!success) throw hw::DeviceError("scanner", hw::DeviceFault::hardware, service + ": " + message);
     // The answer names its cloud's stamp ("cloud at SECONDS"); another driver's does not,
     // and then the first cloud after the call is the one.
     std::int64_t want = -1, after = -1;  // nanoseconds of robot time
-    parse_scan_answer(srv.response.message, want, after);
+    parse_scan_answer(message, want, after);
     const auto matches = [&] { return cloud && (want < 0 || cloud->header.stamp == ros_time_of(want)); };
     if (want < 0) cloud.reset();
     wait_until(matches, cfg.scan_timeout_s, "scanner", hw::DeviceFault::timeout, "no cloud on " + cfg.cloud_topic);
@@ -368,7 +385,8 @@ struct RosRobot::Impl final : hw::Scanner, hw::Odometry, hw::OmniCamera {
     r.cloud = std::move(pts.points);
     if (!mount) mount_height();
     sync_odometry(after >= 0 ? ros_time_of(after) : cloud->header.stamp);
-    return r;
+    // The driver scanned with its own settings: the window asked for is cut from it.
+    return settings_client ? r : hw::crop_to_window(std::move(r), settings);
   }
   double mount_height() const override {
     if (!mount) {

@@ -55,9 +55,16 @@ class Node {
     clock_ = nh_.advertise<rosgraph_msgs::Clock>("/clock", 10);
     plan_sub_ = nh_.subscribe<nav_msgs::Path>(names_.plan_topic, 4, [this](const nav_msgs::Path::ConstPtr& p) { plan_ = *p; });
     ack_sub_ = nh_.subscribe<std_msgs::UInt64>(kStepAckTopic, 0, [this](const std_msgs::UInt64::ConstPtr& m) { acked_ = m->data; });
+    // The settings service first: a reader that finds the Trigger one finds it too.
+    if (!names_.scan_settings_service.empty())
+      settings_srv_ = nh_.advertiseService<vantage_msgs::Scan::Request, vantage_msgs::Scan::Response>(
+          names_.scan_settings_service, [this](vantage_msgs::Scan::Request& req, vantage_msgs::Scan::Response& res) {
+            scan(scan_settings(req), res.success, res.message);
+            return true;
+          });
     scan_srv_ = nh_.advertiseService<std_srvs::Trigger::Request, std_srvs::Trigger::Response>(
         names_.scan_service, [this](std_srvs::Trigger::Request&, std_srvs::Trigger::Response& res) {
-          scan(res);
+          scan(o_.scan, res.success, res.message);
           return true;
         });
     server_ = std::make_unique<Server>(nh_, names_.move_base_action, false);
@@ -178,19 +185,20 @@ class Node {
     fix_.publish(f);
   }
 
-  void scan(std_srvs::Trigger::Response& res) {
+  /// One scan with `settings`, its cloud published before the answer is set.
+  void scan(const hw::ScanSettings& settings, std::uint8_t& success, std::string& message) {
     try {
-      const hw::ScanResult r = sim_.scanner().scan(o_.scan);
+      const hw::ScanResult r = sim_.scanner().scan(settings);
       std_msgs::Header h;
       h.stamp = stamp_of(r.start_time);
       h.frame_id = names_.scanner_frame;
       cloud_.publish(to_cloud2(r.cloud, h, &r.timestamp));
       publish(true);
-      res.success = true;
-      res.message = format_scan_answer(ns_of_seconds(r.start_time), ns_of_seconds(sim_.time()));
-    } catch (const hw::DeviceError& e) {
-      res.success = false;
-      res.message = e.what();
+      success = true;
+      message = format_scan_answer(ns_of_seconds(r.start_time), ns_of_seconds(sim_.time()));
+    } catch (const std::exception& e) {  // a DeviceError, or settings out of range (BadInput)
+      success = false;
+      message = e.what();
     }
   }
 
@@ -259,7 +267,7 @@ class Node {
   ::ros::Publisher odom_, truth_, fix_, imu_, image_, wifi_, cloud_, clock_;
   ::ros::Subscriber plan_sub_, ack_sub_;
   std::uint64_t acked_ = 0;  ///< steps of the current goal the reader has taken
-  ::ros::ServiceServer scan_srv_;
+  ::ros::ServiceServer scan_srv_, settings_srv_;
   std::unique_ptr<Server> server_;
   tf2_ros::TransformBroadcaster tf_;
   tf2_ros::StaticTransformBroadcaster static_tf_;

@@ -21,12 +21,14 @@ std::string format_goal_report(const hw::FollowResult& r, std::size_t steps, std
   const char* word = r.status == hw::FollowStatus::arrived   ? "arrived"
                      : r.status == hw::FollowStatus::blocked ? "blocked"
                                                              : "stopped";
-  char text[512];
-  int n = std::snprintf(text, sizeof text, "%s after %.9f m in %zu steps at %lld ns", word, r.distance, steps,
+  // %.17g: a double comes back to the bit (with %.9f, a distance or stop rounded to the
+  // nanometre set the two missions apart by centimetres some views later).
+  char text[640];
+  int n = std::snprintf(text, sizeof text, "%s after %.17g m in %zu steps at %lld ns", word, r.distance, steps,
                         static_cast<long long>(end_ns));
   if (r.status == hw::FollowStatus::blocked && n > 0 && static_cast<std::size_t>(n) < sizeof text)
     std::snprintf(text + n, sizeof text - static_cast<std::size_t>(n),
-                  "; stopped at %.9f,%.9f; obstacle at %.9f,%.9f; what: %s; reason: %s", r.stopped_at.x(),
+                  "; stopped at %.17g,%.17g; obstacle at %.17g,%.17g; what: %s; reason: %s", r.stopped_at.x(),
                   r.stopped_at.y(), r.obstacle_at.x(), r.obstacle_at.y(), r.obstacle.c_str(), r.reason.c_str());
   return text;
 }
@@ -68,6 +70,26 @@ void parse_scan_answer(const std::string& text, std::int64_t& cloud_ns, std::int
   std::sscanf(text.c_str(), "cloud at %lld ns; now %lld ns", &c, &n);
   cloud_ns = c;
   now_ns = n;
+}
+
+vantage_msgs::Scan::Request scan_request(const hw::ScanSettings& s) {
+  vantage_msgs::Scan::Request q;
+  q.h_fov = s.h_fov, q.v_min = s.v_min, q.v_max = s.v_max;
+  q.h_resolution = s.h_resolution, q.v_resolution = s.v_resolution;
+  q.min_range = s.min_range, q.max_range = s.max_range;
+  q.intensity = s.intensity, q.duration = s.duration;
+  q.range_noise = s.range_noise, q.max_grazing = s.max_grazing, q.ground_max_grazing = s.ground_max_grazing;
+  return q;
+}
+
+hw::ScanSettings scan_settings(const vantage_msgs::Scan::Request& q) {
+  hw::ScanSettings s;
+  s.h_fov = q.h_fov, s.v_min = q.v_min, s.v_max = q.v_max;
+  s.h_resolution = q.h_resolution, s.v_resolution = q.v_resolution;
+  s.min_range = q.min_range, s.max_range = q.max_range;
+  s.intensity = q.intensity, s.duration = q.duration;
+  s.range_noise = q.range_noise, s.max_grazing = q.max_grazing, s.ground_max_grazing = q.ground_max_grazing;
+  return s;
 }
 
 }  // namespace vantage::ros

@@ -7,6 +7,8 @@
 //  - the move_base result's text and the scan service's answer carry what the standard
 //    messages do not (the distance, the steps, the end time, where a block stopped it);
 //    another base's texts parse as "nothing said";
+//  - a scan with settings (vantage_msgs/Scan, ros/srv/Scan.srv) carries hw::ScanSettings
+//    field for field;
 //  - the reader acknowledges each control step (its feedback) on kStepAckTopic
 //    (std_msgs/UInt64, the steps of the current goal taken), and the node takes its next
 //    step only then. A reader that does not publish there (RViz) is not waited for.
@@ -14,8 +16,10 @@
 #include <string>
 
 #include <ros/time.h>
+#include <vantage_msgs/Scan.h>
 
 #include "vantage/hw/robot.hpp"
+#include "vantage/hw/sensors.hpp"
 
 namespace vantage::ros {
 
@@ -45,5 +49,9 @@ GoalReport parse_goal_report(const std::string& text);
 /// (nanoseconds; -1 when another driver's answer says nothing of them).
 std::string format_scan_answer(std::int64_t cloud_ns, std::int64_t now_ns);
 void parse_scan_answer(const std::string& text, std::int64_t& cloud_ns, std::int64_t& now_ns);
+
+/// A scan's settings as the settings service's request (ros/srv/Scan.srv), and back.
+vantage_msgs::Scan::Request scan_request(const hw::ScanSettings& s);
+hw::ScanSettings scan_settings(const vantage_msgs::Scan::Request& q);
 
 }  // namespace vantage::ros

@@ -171,6 +171,39 @@ TEST(Scanner, DeterministicForASeedAtAnyThreadCount) {
   EXPECT_NE(one.cloud.x, other.cloud.x);
 }
 
+// A scanner that cannot be given settings is scanned in full and cropped (RosRobot over a
+// Trigger service): the crop is the scan the window would have taken, point for point,
+// where the window's rays are rays of the full grid.
+TEST(Scanner, AFullScanCroppedToAWindowIsTheScanOfThatWindow) {
+  const auto scene = room();
+  ScanSettings full = coarse();
+  full.range_noise = 0;
+  const Pose T = at(2, -3, 1, 0.7);
+  ScanResult whole = simulate_scan(*scene, T, full, 5);
+  whole.cloud.time.assign(whole.cloud.size(), 0.25f);  // an optional field rides along
+  for (const double fov : {360.0, 90.0}) {
+    ScanSettings w = full;
+    w.h_fov = fov * kDeg;
+    w.v_min = -35 * kDeg;
+    w.v_max = 10 * kDeg;
+    w.max_range = 8;
+    w.intensity = false;
+    const ScanResult want = simulate_scan(*scene, T, w, 5);
+    const ScanResult got = crop_to_window(whole, w);
+    ASSERT_GT(want.cloud.size(), 100u);
+    ASSERT_EQ(got.cloud.size(), want.cloud.size()) << fov << " deg";
+    for (std::size_t i = 0; i < got.cloud.size(); ++i)
+      ASSERT_LT((got.cloud.point(i) - want.cloud.point(i)).norm(), 1e-4) << "point " << i << ", " << fov << " deg";
+    EXPECT_FALSE(got.cloud.has_intensity());
+    EXPECT_EQ(got.cloud.time, std::vector<float>(got.cloud.size(), 0.25f));
+    ASSERT_EQ(got.timestamp.size(), got.cloud.size());
+    EXPECT_EQ(got.rays - got.no_return, got.cloud.size());
+  }
+  ScanSettings bad = full;
+  bad.v_min = 2;  // out of range: named, as a scan's settings are
+  EXPECT_THROW(crop_to_window(whole, bad), Error);
+}
+
 TEST(Scanner, BadSettingsNameTheField) {
   const auto scene = room();
   ScanSettings s;

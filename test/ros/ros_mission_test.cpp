@@ -11,6 +11,7 @@
 
 #include <atomic>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 
 #include "child_process.hpp"
@@ -21,7 +22,9 @@ namespace vantage::ros {
 namespace {
 
 std::string site() { return std::string(VANTAGE_SOURCE_DIR) + "/test/data/mission_site"; }
-const std::string kCommon = " --voxel 1 --samples 300 --scan-resolution 0.6 --max-views 3 --seed 3 --threads 2";
+// Seed 5, 6 views: the van the map does not show blocks the way to one of them, so the
+// mission looks at body height (a short scan with settings of its own) and replans.
+const std::string kCommon = " --voxel 1 --samples 300 --scan-resolution 0.6 --max-views 6 --seed 5 --threads 2";
 
 nlohmann::json summary(const std::string& dir) {
   std::ifstream in(dir + "/summary.json");
@@ -42,7 +45,8 @@ TEST(RosMission, AMissionOverRosGivesTheViewsAndCoverageOfTheInProcessOne) {
   ASSERT_EQ(std::sscanf(err.c_str() + err.find("the mission starts from"), "the mission starts from %lf,%lf", &x, &y), 2);
   char at[64];
   std::snprintf(at, sizeof at, "%.17g,%.17g", x, y);
-  test::VantageProcess node(test::vantage_args("sim ros " + site() + " --at " + at + " --seed 3 --scan-step 0.6 --threads 2"));
+  // No --scan-step: every scan's settings come with its request (vantage_msgs/Scan).
+  test::VantageProcess node(test::vantage_args("sim ros " + site() + " --at " + at + " --seed 5 --threads 2"));
   ASSERT_EQ(mission.wait(), 0) << mission.err() << "\n--- the node:\n" << node.err();
   node.signal(SIGINT);
   EXPECT_EQ(node.wait(), 0) << node.err();
@@ -59,8 +63,33 @@ TEST(RosMission, AMissionOverRosGivesTheViewsAndCoverageOfTheInProcessOne) {
       EXPECT_NEAR(va["position_true"][k].get<double>(), vb["position_true"][k].get<double>(), 1e-6);
     }
   }
+  EXPECT_GE(a["faults"].value("paths_blocked", 0), 1) << "the test's site no longer blocks a path";
+  EXPECT_EQ(a["faults"], b["faults"]);
+  ASSERT_EQ(a["obstacles_added"].size(), b["obstacles_added"].size());
+  for (std::size_t i = 0; i < a["obstacles_added"].size(); ++i) {
+    EXPECT_EQ(a["obstacles_added"][i]["what"], b["obstacles_added"][i]["what"]);
+    for (int k = 0; k < 2; ++k)
+      EXPECT_NEAR(a["obstacles_added"][i]["at"][k].get<double>(), b["obstacles_added"][i]["at"][k].get<double>(), 1e-6);
+  }
+  ASSERT_EQ(a["paths"].size(), b["paths"].size());
+  for (std::size_t i = 0; i < a["paths"].size(); ++i) EXPECT_EQ(a["paths"][i]["status"], b["paths"][i]["status"]) << "path " << i;
   EXPECT_NEAR(a["coverage"]["surface"].get<double>(), b["coverage"]["surface"].get<double>(), 1e-9);
   EXPECT_EQ(a["stop_reason"], b["stop_reason"]);
+}
+
+// Faults and unmapped obstacles are made by the in-process simulator: asked of a robot
+// behind ROS they would silently not happen, so the mission refuses them before it starts.
+TEST(RosMission, InjectedFaultsAreRefusedForARobotBehindRos) {
+  const test::TempDir dir;
+  for (const std::string inject : {"block=1", "scanner-fail=0.2"}) {
+    const auto r = test::run_vantage("mission " + site() + " -o " + dir.file("out") + " --robot ros --inject " + inject);
+    EXPECT_EQ(r.exit_code, 2) << r.err;
+    EXPECT_NE(r.err.find("--inject"), std::string::npos) << r.err;
+    EXPECT_FALSE(std::filesystem::exists(dir.file("out"))) << "nothing is written";
+  }
+  const auto bad = test::run_vantage("mission " + site() + " -o " + dir.file("out") + " --robot rosx");
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.err.find("expected sim, ros or ros:CONFIG.json"), std::string::npos) << bad.err;
 }
 
 TEST(RosMission, PublishShowsTheTourScansVoxelsAndCandidatesOnRosTopics) {

@@ -131,6 +131,40 @@ TEST(RosRobot, DrivesScansAndReadsOverRosAsTheSimulatorInProcess) {
   }
 }
 
+// A driver that serves only the Trigger scan (the settings service switched off on the
+// node): a scan with a window of its own is the driver's full scan cut to that window,
+// the points the in-process simulator's full scan has there.
+TEST(RosRobot, ADriverWithoutTheSettingsServiceIsScannedInFullAndCropped) {
+  const test::TempDir dir;
+  RosCore core(dir);
+  if (!core.ok()) GTEST_SKIP() << "roscore did not start";
+  test::write_text(dir.file("trigger_only.json"), R"({"scan_settings_service": ""})");
+  std::vector<std::string> args = sim_node_args();
+  args.push_back("--config");
+  args.push_back(dir.file("trigger_only.json"));
+  test::VantageProcess node(args);
+  ASSERT_TRUE(node.wait_for_line("serving the simulated robot", 60)) << node.err();
+  Reference ref(3);
+  RosRobot robot(RosConfig{}, ref.site.map.frame);
+  hw::ScanSettings look = coarse();  // the mission's look at body height, at the node's step
+  look.v_min = -35 * M_PI / 180;
+  look.v_max = 10 * M_PI / 180;
+  look.max_range = 5;
+  look.intensity = false;
+  hw::ScanSettings full = jobs::MissionRequest::mission_scan_settings();  // what `sim ros` scans
+  full.h_resolution = full.v_resolution = kStep * M_PI / 180;
+  const hw::ScanResult a = robot.scanner().scan(look);
+  const hw::ScanResult b = hw::crop_to_window(ref.sim->scanner().scan(full), look);
+  ASSERT_GT(a.cloud.size(), 100u);
+  ASSERT_EQ(a.cloud.size(), b.cloud.size());
+  EXPECT_EQ(a.cloud.x, b.cloud.x);
+  EXPECT_EQ(a.cloud.z, b.cloud.z);
+  EXPECT_FALSE(a.cloud.has_intensity());
+  for (std::size_t i = 0; i < a.cloud.size(); ++i) ASSERT_LE(a.cloud.point(i).norm(), 5.0f + 1e-4f);
+  node.signal(SIGINT);
+  EXPECT_EQ(node.wait(), 0) << node.err();
+}
+
 TEST(RosRobot, NoMasterOrNoRobotIsADeviceErrorNamingIt) {
   const test::TempDir dir;
   RosCore core(dir);

@@ -79,6 +79,15 @@ struct ScanResult {
   std::uint64_t grazing_dropped = 0;  ///< hits beyond the maximum grazing angle
 };
 
+/// The part of a full scan that a scan with `window`'s settings would have measured: the
+/// points within its elevations, its azimuths (h_fov centred on the scanner's x axis) and
+/// its range limits, with their timestamps, and no intensity when the window asks for none.
+/// A robot whose scanner cannot be given settings is scanned once in full and cropped
+/// (RosRobot over a Trigger service); the full scan's angular step stays. `rays` becomes
+/// the returns within the window's angles (a ray that saw nothing has no angle to place),
+/// `no_return` those of them beyond its range limits.
+ScanResult crop_to_window(ScanResult full, const ScanSettings& window);
+
 class Scanner {
  public:
   virtual ~Scanner() = default;

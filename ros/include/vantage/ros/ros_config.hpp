@@ -21,6 +21,9 @@ struct RosConfig {
   std::string plan_topic = "/vantage/plan";       ///< nav_msgs/Path: the whole path before its goal
   std::string ground_truth_topic = "/vantage_sim/ground_truth";  ///< nav_msgs/Odometry (simulator only)
   std::string scan_service = "/vantage/scan";     ///< std_srvs/Trigger: one full scan, then its cloud
+  /// vantage_msgs/Scan (ros/srv/Scan.srv): one scan with given settings, used when the
+  /// robot serves it (the simulator does); else the Trigger scan, cropped. "": never.
+  std::string scan_settings_service = "/vantage/scan_settings";
   std::string move_base_action = "move_base";     ///< move_base_msgs/MoveBaseAction
   std::string map_frame = "map", odom_frame = "odom", base_frame = "base_link", scanner_frame = "scanner";
   /// Send the whole path on plan_topic before one goal at its end (a base that follows a

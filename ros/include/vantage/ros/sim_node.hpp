@@ -8,6 +8,8 @@
 //                     the text says where and by what) or PREEMPTED (cancelled);
 //   scan service      one scan with the node's ScanSettings; its cloud on cloud_topic (the
 //                     per-point "time" field) before the answer, which names its stamp;
+//   scan_settings_service  the same with the request's settings (vantage_msgs/Scan), as
+//                     the mission asks for its short looks and its own resolution;
 //   topics            odometry and tf (odom -> base_link, base_link -> scanner static) every
 //                     control step; GPS (NavSatFix, through the site's projection) and the
 //                     compass (Imu) once a second of robot time and after each goal and
