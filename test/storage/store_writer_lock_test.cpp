@@ -92,6 +92,9 @@ TEST(StoreWriterLock, GoesWithAWriterThatIsKilled) {
   // zstd at its slowest level keeps the import going for seconds.
   VantageProcess first(vantage_args("store import " + store + " " + big + " --chunk-size 65536 --compression 19"));
   ASSERT_TRUE(wait_for_holder(store, first.pid())) << first.err();
+  // Frozen while it holds the lock: on a loaded machine the import otherwise ended before
+  // the second writer had started (seen in a full ctest -j2 run).
+  first.signal(SIGSTOP);
   const auto second = test::run_vantage("store import " + store + " " + small);
   EXPECT_EQ(second.exit_code, 1) << second.err;
   EXPECT_NE(second.err.find("store in use by another writer (process " + std::to_string(first.pid()) + ")"),
