@@ -73,7 +73,7 @@ int run_export_bag(ExportBagArgs a) {
 }
 
 struct SimRosArgs {
-  std::string site, at, config;
+  std::string site, at, config, scanner_mount;
   std::uint64_t seed = 1;
   double speed = 1.0, scan_step = 0.2, real_time = 0;
 };
@@ -89,6 +89,14 @@ int run_sim_ros(const SimRosArgs& a, CLI::App* cmd, const GlobalOptions& globals
   if (cmd->count("--scan-step")) o.scan.h_resolution = o.scan.v_resolution = a.scan_step * M_PI / 180;
   o.scan.validate();
   const auto at = parse_numbers(a.at, "--at", 2, 3, "X,Y[,HEADING] (metres, metres, degrees)");
+  if (!a.scanner_mount.empty()) {
+    const auto m = parse_numbers(a.scanner_mount, "--scanner-mount", 5, 5, "X,Y,ROLL,PITCH,YAW (metres, degrees)");
+    o.scanner_mount.linear() = (Eigen::AngleAxisd(m[4] * M_PI / 180, Eigen::Vector3d::UnitZ()) *
+                                Eigen::AngleAxisd(m[3] * M_PI / 180, Eigen::Vector3d::UnitY()) *
+                                Eigen::AngleAxisd(m[2] * M_PI / 180, Eigen::Vector3d::UnitX()))
+                                   .toRotationMatrix();
+    o.scanner_mount.translation() = Eigen::Vector3d(m[0], m[1], 0);
+  }
   JobRunner runner(globals, "sim ros");
   hw::SiteInput site = hw::load_site(a.site);
   // The mission's one geometry (mission_setup.cpp): footprints dissolved as it does them.
@@ -130,6 +138,9 @@ void register_ros_commands(CLI::App& app, const GlobalOptions& globals) {
                     "Robot seconds per wall second while driving (1: real time); 0: as fast as it computes; the "
                     "parameter /vantage_sim/real_time_factor overrides it at each goal")
         ->capture_default_str();
+    cmd->add_option("--scanner-mount", a->scanner_mount,
+                    "The scanner's mount on base_link besides its height: X,Y,ROLL,PITCH,YAW (metres, degrees); its "
+                    "tf and its clouds say so, as a driver of a scanner mounted so would (default: on the axis)");
     cmd->add_option("--scan-step", a->scan_step,
                     "Scanner step of the Trigger scan service, in azimuth and elevation (degrees; default: the "
                     "mission's, as its --scan-resolution); a scan asked with settings (vantage_msgs/Scan) uses its own");

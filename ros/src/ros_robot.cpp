@@ -91,6 +91,12 @@ struct RosRobot::Impl final : hw::Scanner, hw::Odometry, hw::OmniCamera {
   double distance_at_reset = 0;
   std::optional<Eigen::Vector2d> last_xy;
   std::optional<double> mount;
+  /// The scanner's frame in base_link's, from tf. Vantage's scanner frame is base_link's
+  /// axes at the scanner's height: a cloud is turned by the mount's rotation and moved by
+  /// its horizontal offset into it (a tilted, yawed or upside-down scanner, or one ahead of
+  /// the axle, gives the world the right points; only the ray origin the voxel model carves
+  /// from stays above base_link).
+  Pose mount_pose = Pose::Identity();
 
   Impl(const RosConfig& c, const MapFrame& frame) : cfg(c), projection(c.geodetic_frame(frame)) {
     cfg.validate();
@@ -384,9 +390,24 @@ struct RosRobot::Impl final : hw::Scanner, hw::Odometry, hw::OmniCamera {
     r.timestamp = pts.time.empty() ? std::vector<double>(pts.points.size(), 0.0) : std::move(pts.time);
     r.cloud = std::move(pts.points);
     if (!mount) mount_height();
+    to_vantage_scanner_frame(r.cloud);
     sync_odometry(after >= 0 ? ros_time_of(after) : cloud->header.stamp);
     // The driver scanned with its own settings: the window asked for is cut from it.
     return settings_client ? r : hw::crop_to_window(std::move(r), settings);
+  }
+  void to_vantage_scanner_frame(PointCloud& c) const {
+    Pose m = mount_pose;
+    m.translation().z() = 0;
+    if (m.isApprox(Pose::Identity(), 1e-12)) return;  // the common mount: nothing to do (and bit-exact)
+    const Eigen::Matrix3d R = m.rotation();
+    for (std::size_t i = 0; i < c.size(); ++i) {
+      const Eigen::Vector3d p = m * c.point(i).cast<double>();
+      c.x[i] = static_cast<float>(p.x()), c.y[i] = static_cast<float>(p.y()), c.z[i] = static_cast<float>(p.z());
+      if (c.has_normals()) {
+        const Eigen::Vector3d n = R * c.normal(i).cast<double>();
+        c.nx[i] = static_cast<float>(n.x()), c.ny[i] = static_cast<float>(n.y()), c.nz[i] = static_cast<float>(n.z());
+      }
+    }
   }
   double mount_height() const override {
     if (!mount) {
@@ -394,7 +415,8 @@ struct RosRobot::Impl final : hw::Scanner, hw::Odometry, hw::OmniCamera {
       self->wait_until([&] { return self->tf->canTransform(cfg.base_frame, cfg.scanner_frame, ::ros::Time(0)); },
                        cfg.sensor_timeout_s, "scanner", hw::DeviceFault::not_ready,
                        "no tf from " + cfg.base_frame + " to " + cfg.scanner_frame);
-      self->mount = tf->lookupTransform(cfg.base_frame, cfg.scanner_frame, ::ros::Time(0)).transform.translation.z;
+      self->mount_pose = to_pose(tf->lookupTransform(cfg.base_frame, cfg.scanner_frame, ::ros::Time(0)).transform);
+      self->mount = self->mount_pose.translation().z();
     }
     return *mount;
   }

@@ -73,9 +73,7 @@ class Node {
     mount.header.stamp = stamp();
     mount.header.frame_id = names_.base_frame;
     mount.child_frame_id = names_.scanner_frame;
-    Pose m = Pose::Identity();
-    m.translation().z() = sim_.scanner().mount_height();
-    mount.transform = to_transform_msg(m);
+    mount.transform = to_transform_msg(mount_pose());
     static_tf_.sendTransform(mount);
     publish(true);
   }
@@ -185,6 +183,26 @@ class Node {
     fix_.publish(f);
   }
 
+  /// base_link -> scanner: the simulator's height, o_.scanner_mount's rotation and offset.
+  Pose mount_pose() const {
+    Pose m = o_.scanner_mount;
+    m.translation().z() = sim_.scanner().mount_height();
+    return m;
+  }
+  /// The simulator's points (base_link's axes at the scanner's height) in the mount's frame.
+  PointCloud in_mount_frame(const PointCloud& c) const {
+    Pose m = o_.scanner_mount;
+    m.translation().z() = 0;
+    if (m.isApprox(Pose::Identity(), 1e-12)) return c;
+    const Pose inv = m.inverse();
+    PointCloud out = c;
+    for (std::size_t i = 0; i < c.size(); ++i) {
+      const Eigen::Vector3d p = inv * c.point(i).cast<double>();
+      out.x[i] = static_cast<float>(p.x()), out.y[i] = static_cast<float>(p.y()), out.z[i] = static_cast<float>(p.z());
+    }
+    return out;
+  }
+
   /// One scan with `settings`, its cloud published before the answer is set.
   void scan(const hw::ScanSettings& settings, std::uint8_t& success, std::string& message) {
     try {
@@ -192,7 +210,7 @@ class Node {
       std_msgs::Header h;
       h.stamp = stamp_of(r.start_time);
       h.frame_id = names_.scanner_frame;
-      cloud_.publish(to_cloud2(r.cloud, h, &r.timestamp));
+      cloud_.publish(to_cloud2(in_mount_frame(r.cloud), h, &r.timestamp));
       publish(true);
       success = true;
       message = format_scan_answer(ns_of_seconds(r.start_time), ns_of_seconds(sim_.time()));

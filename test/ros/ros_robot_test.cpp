@@ -4,6 +4,9 @@
 // for the same seed, start and commands.
 #include <gtest/gtest.h>
 
+#include <ros/topic.h>
+#include <tf2_msgs/TFMessage.h>
+
 #include <cmath>
 
 #include "child_process.hpp"
@@ -161,6 +164,37 @@ TEST(RosRobot, ADriverWithoutTheSettingsServiceIsScannedInFullAndCropped) {
   EXPECT_EQ(a.cloud.z, b.cloud.z);
   EXPECT_FALSE(a.cloud.has_intensity());
   for (std::size_t i = 0; i < a.cloud.size(); ++i) ASSERT_LE(a.cloud.point(i).norm(), 5.0f + 1e-4f);
+  node.signal(SIGINT);
+  EXPECT_EQ(node.wait(), 0) << node.err();
+}
+
+// A scanner mounted upside down, turned and ahead of the axle (`sim ros --scanner-mount`:
+// its tf and clouds say so): the robot reads the mount from tf and gives the points the
+// simulator's scanner frame has, to float rounding.
+TEST(RosRobot, AScannerMountedTurnedAndOffTheAxleIsReadFromTf) {
+  const test::TempDir dir;
+  RosCore core(dir);
+  if (!core.ok()) GTEST_SKIP() << "roscore did not start";
+  std::vector<std::string> args = sim_node_args();
+  args.push_back("--scanner-mount");
+  args.push_back("0.3,-0.1,180,0,90");
+  test::VantageProcess node(args);
+  ASSERT_TRUE(node.wait_for_line("serving the simulated robot", 60)) << node.err();
+  Reference ref(3);
+  RosRobot robot(RosConfig{}, ref.site.map.frame);
+  const hw::ScanResult a = robot.scanner().scan(coarse()), b = ref.sim->scanner().scan(coarse());
+  ASSERT_EQ(a.cloud.size(), b.cloud.size());
+  double worst = 0;
+  for (std::size_t i = 0; i < a.cloud.size(); ++i) worst = std::max(worst, double((a.cloud.point(i) - b.cloud.point(i)).norm()));
+  EXPECT_LT(worst, 1e-4);
+  EXPECT_DOUBLE_EQ(robot.scanner().mount_height(), ref.sim->scanner().mount_height());
+  // The node did mount it so (else the points above would be equal trivially).
+  const auto tf = ::ros::topic::waitForMessage<tf2_msgs::TFMessage>("/tf_static", ::ros::Duration(5));
+  ASSERT_TRUE(tf && !tf->transforms.empty());
+  const auto& m = tf->transforms.front().transform;
+  EXPECT_NEAR(m.translation.x, 0.3, 1e-12);
+  EXPECT_NEAR(m.translation.y, -0.1, 1e-12);
+  EXPECT_NEAR(std::abs(m.rotation.x), std::sqrt(0.5), 1e-9);  // roll 180 then yaw 90
   node.signal(SIGINT);
   EXPECT_EQ(node.wait(), 0) << node.err();
 }

@@ -30,6 +30,10 @@ namespace vantage::ros {
 struct SimNodeOptions {
   RosConfig names;
   hw::ScanSettings scan{};
+  /// How the served scanner is mounted on base_link besides its height (which is the
+  /// simulator's): a rotation and a horizontal offset. The node publishes it on tf and its
+  /// clouds in that frame, as a driver of a scanner mounted so would; identity: on the axis.
+  Pose scanner_mount = Pose::Identity();
   double speed = 1.0;           ///< metres per second along a goal's path
   std::int64_t clock_origin = 1000000000;  ///< ROS seconds of the simulator's time 0 (stamps must not be 0)
   /// Robot seconds per wall second while driving (1: real time); 0: as fast as it computes.
