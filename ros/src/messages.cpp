@@ -316,4 +316,17 @@ double to_seconds(const ::ros::Time& t) { return t.toSec(); }
   return ::ros::Time(sec, ns);
 }
 
+void move_cloud(PointCloud& c, const Pose& T) {
+  if (T.isApprox(Pose::Identity(), 1e-12)) return;
+  const Eigen::Matrix3d R = T.rotation();
+  for (std::size_t i = 0; i < c.size(); ++i) {
+    const Eigen::Vector3d p = T * c.point(i).cast<double>();
+    c.x[i] = static_cast<float>(p.x()), c.y[i] = static_cast<float>(p.y()), c.z[i] = static_cast<float>(p.z());
+    if (c.has_normals()) {
+      const Eigen::Vector3d n = R * c.normal(i).cast<double>();
+      c.nx[i] = static_cast<float>(n.x()), c.ny[i] = static_cast<float>(n.y()), c.nz[i] = static_cast<float>(n.z());
+    }
+  }
+}
+
 }  // namespace vantage::ros

@@ -360,19 +360,20 @@ struct RosRobot::Impl final : hw::Scanner, hw::Odometry, hw::OmniCamera {
   hw::ScanResult scan(const hw::ScanSettings& settings) override {
     settings.validate();
     bool success = false;
-    std::string message, service = cfg.scan_service;
+    std::string message;
+    const std::string& service = settings_client ? cfg.scan_settings_service : cfg.scan_service;
+    const auto call = [&](::ros::ServiceClient& client, auto& srv) {
+      if (!client.call(srv))
+        throw hw::DeviceError("scanner", hw::DeviceFault::hardware, "the scan service " + service + " did not answer");
+      success = srv.response.success, message = srv.response.message;
+    };
     if (settings_client) {
       vantage_msgs::Scan srv;
       srv.request = scan_request(settings);
-      service = cfg.scan_settings_service;
-      if (!settings_client->call(srv))
-        throw hw::DeviceError("scanner", hw::DeviceFault::hardware, "the scan service " + service + " did not answer");
-      success = srv.response.success, message = srv.response.message;
+      call(*settings_client, srv);
     } else {
       std_srvs::Trigger srv;
-      if (!scan_client.call(srv))
-        throw hw::DeviceError("scanner", hw::DeviceFault::hardware, "the scan service " + service + " did not answer");
-      success = srv.response.success, message = srv.response.message;
+      call(scan_client, srv);
     }
     if (!success) throw hw::DeviceError("scanner", hw::DeviceFault::hardware, service + ": " + message);
     // The answer names its cloud's stamp ("cloud at SECONDS"); another driver's does not,
@@ -390,24 +391,12 @@ struct RosRobot::Impl final : hw::Scanner, hw::Odometry, hw::OmniCamera {
     r.timestamp = pts.time.empty() ? std::vector<double>(pts.points.size(), 0.0) : std::move(pts.time);
     r.cloud = std::move(pts.points);
     if (!mount) mount_height();
-    to_vantage_scanner_frame(r.cloud);
+    Pose horizontal = mount_pose;  // into base_link's axes at the scanner's height
+    horizontal.translation().z() = 0;
+    move_cloud(r.cloud, horizontal);
     sync_odometry(after >= 0 ? ros_time_of(after) : cloud->header.stamp);
     // The driver scanned with its own settings: the window asked for is cut from it.
     return settings_client ? r : hw::crop_to_window(std::move(r), settings);
-  }
-  void to_vantage_scanner_frame(PointCloud& c) const {
-    Pose m = mount_pose;
-    m.translation().z() = 0;
-    if (m.isApprox(Pose::Identity(), 1e-12)) return;  // the common mount: nothing to do (and bit-exact)
-    const Eigen::Matrix3d R = m.rotation();
-    for (std::size_t i = 0; i < c.size(); ++i) {
-      const Eigen::Vector3d p = m * c.point(i).cast<double>();
-      c.x[i] = static_cast<float>(p.x()), c.y[i] = static_cast<float>(p.y()), c.z[i] = static_cast<float>(p.z());
-      if (c.has_normals()) {
-        const Eigen::Vector3d n = R * c.normal(i).cast<double>();
-        c.nx[i] = static_cast<float>(n.x()), c.ny[i] = static_cast<float>(n.y()), c.nz[i] = static_cast<float>(n.z());
-      }
-    }
   }
   double mount_height() const override {
     if (!mount) {

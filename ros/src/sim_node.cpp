@@ -190,17 +190,11 @@ class Node {
     return m;
   }
   /// The simulator's points (base_link's axes at the scanner's height) in the mount's frame.
-  PointCloud in_mount_frame(const PointCloud& c) const {
+  PointCloud in_mount_frame(PointCloud c) const {
     Pose m = o_.scanner_mount;
     m.translation().z() = 0;
-    if (m.isApprox(Pose::Identity(), 1e-12)) return c;
-    const Pose inv = m.inverse();
-    PointCloud out = c;
-    for (std::size_t i = 0; i < c.size(); ++i) {
-      const Eigen::Vector3d p = inv * c.point(i).cast<double>();
-      out.x[i] = static_cast<float>(p.x()), out.y[i] = static_cast<float>(p.y()), out.z[i] = static_cast<float>(p.z());
-    }
-    return out;
+    move_cloud(c, m.inverse());
+    return c;
   }
 
   /// One scan with `settings`, its cloud published before the answer is set.

@@ -60,6 +60,10 @@ CloudPoints from_cloud2(const sensor_msgs::PointCloud2& msg, const std::string& 
 sensor_msgs::PointCloud2 to_cloud2(const PointCloud& points, const std_msgs::Header& header,
                                    const std::vector<double>* time = nullptr);
 
+/// Moves `cloud` by `T` in place (points, and normals turned), for a frame change tf names:
+/// the scanner's mount (ros_robot.cpp, sim_node.cpp). Identity leaves it untouched, bit for bit.
+void move_cloud(PointCloud& cloud, const Pose& T);
+
 // ---- odometry, GPS, compass, camera ---------------------------------------------------------
 
 /// x, y and heading of the pose (in the odometry's frame), its stamp as the time. The
