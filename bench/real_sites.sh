@@ -4,7 +4,8 @@
 # mission's defaults. Prints one row per run and the mean and worst per figure, and
 # writes them as JSON (OUT/real_sites.json) and Markdown (OUT/real_sites.md).
 #
-#   bench/real_sites.sh [OUT] [SEEDS]      default OUT=out/real-sites, SEEDS="1 2 3"
+#   bench/real_sites.sh [OUT] [SEEDS] [SITES]   default OUT=out/real-sites, SEEDS="1 2 3",
+#                                               SITES: all five, in this order (or e.g. "hamburg oulu")
 #
 # VANTAGE_MISSION_ARGS adds mission flags to every run (e.g. "--config my.json") to try a
 # setting against the defaults.
@@ -17,6 +18,7 @@ vantage="${VANTAGE:-$root/build/cli/vantage}"
 data="${VANTAGE_SHARED_DATA:-$root/../shared/data}/osm"
 out="${1:-$root/out/real-sites}"
 seeds="${2:-1 2 3}"
+only="${3:-}"
 read -r -a extra <<<"${VANTAGE_MISSION_ARGS:-}"
 [[ -x "$vantage" ]] || { echo "real_sites: build first (scripts/build.sh): no $vantage" >&2; exit 2; }
 [[ -d "$data" ]] || { echo "real_sites: no OSM extracts in $data" >&2; exit 2; }
@@ -30,6 +32,16 @@ sites=(
   "hamburg residential-allotments-hamburg.osm 9.9370,53.5951,9.9417,53.5979"
   "cuenca historic-centre-cuenca.osm -79.0055,-2.8983,-79.0036,-2.8964"
 )
+
+if [[ -n "$only" ]]; then  # the named sites, in the order named
+  picked=()
+  for want in $only; do
+    found=""
+    for s in "${sites[@]}"; do [[ "${s%% *}" == "$want" ]] && { picked+=("$s"); found=1; }; done
+    [[ -n "$found" ]] || { echo "real_sites: no site '$want' (porto oulu higashimurayama hamburg cuenca)" >&2; exit 2; }
+  done
+  sites=("${picked[@]}")
+fi
 
 for s in "${sites[@]}"; do
   read -r name file bbox <<<"$s"

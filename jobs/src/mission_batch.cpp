@@ -15,22 +15,21 @@
 
 namespace vantage::jobs::mission {
 
-namespace {
-
-void mission_batch_graph(registration::PoseGraphConfig& graph) {
+registration::BatchConfig mission_batch_config() {
+  registration::BatchConfig cfg;
+  // Stage-1 views are planned to overlap little; the gate on the priors keeps the wider
+  // search from adding wrong edges.
+  cfg.max_pair_distance = 60;
   // A street scan's ICP is good to millimetres in the directions its facades fix, but
   // pairs of the mission's scans are often a street canyon apart: an edge is taken as no
   // better than 3 cm and 3 mrad, about the robot's own fused estimate, so that the graph
   // spreads the error instead of trusting the edge (bench/README.md, "Real sites").
-  graph.edge_translation_floor = 0.03;
-  graph.edge_rotation_floor = 0.003;
+  cfg.graph.edge_translation_floor = 0.03;
+  cfg.graph.edge_rotation_floor = 0.003;
+  return cfg;
 }
 
-/// A scan whose pose was taken after a strong match of its own returns to the map's walls
-/// that the pose filter accepted (mission_steps.cpp, fix_on_map).
-bool registered_to_map(const ViewRecord& v) {
-  return v.map_match.is_object() && v.map_match.value("strong", false) && v.map_match.value("accepted", false);
-}
+namespace {
 
 nlohmann::json registration_json(const RegistrationQuality& q) {
   return {{"status", "registered"}, {"rmse", q.rmse}, {"inlier_fraction", q.inlier_fraction}, {"note", q.note}};
@@ -76,11 +75,7 @@ nlohmann::json register_all_scans(Context& ctx) {
   for (const ScanInfo& info : infos) scans.push_back(registration::scan_input(store, info));
   nlohmann::json out = {{"scans", scans.size()}};
   registration::BatchResult b;
-  registration::BatchConfig cfg;
-  // Stage-1 views are planned to overlap little; the gate on the priors keeps the wider
-  // search from adding wrong edges.
-  cfg.max_pair_distance = 60;
-  mission_batch_graph(cfg.graph);
+  const registration::BatchConfig cfg = mission_batch_config();
   if (scans.size() >= 2) ctx.engine.execute([&] { b = registration::register_batch(scans, cfg); });
   std::vector<std::int64_t> ids;
   std::vector<const PointCloud*> clouds;

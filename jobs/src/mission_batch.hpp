@@ -3,8 +3,13 @@
 #include <nlohmann/json.hpp>
 
 #include "mission_context.hpp"
+#include "vantage/registration/batch.hpp"
 
 namespace vantage::jobs::mission {
+
+/// The final pose graph's settings: pairs up to 60 m apart, edges no better than 3 cm
+/// and 3 mrad.
+registration::BatchConfig mission_batch_config();
 
 /// A batch pose graph over every scan of the mission (registration/batch.hpp): ICP
 /// edges between overlapping scans, the fused poses with their covariance as priors.

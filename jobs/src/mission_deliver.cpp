@@ -198,7 +198,7 @@ void write_summary_and_report(Context& ctx) {
 json summary_json(const Context& ctx) {
   const MissionState& s = ctx.state;
   json views = json::array(), paths = json::array(), obstacles = json::array();
-  int s1 = 0, s1_scanned = 0, s1_skipped = 0, s2 = 0;
+  int s1 = 0, s1_scanned = 0, s1_skipped = 0, s2 = 0, links = 0;
   double d1 = 0, d2 = 0;
   std::vector<hw::PoseError> errors;
   constexpr const char* kAxes[3] = {"dx_m", "dy_m", "dz_m"};
@@ -207,6 +207,7 @@ json summary_json(const Context& ctx) {
     views.push_back(view_json(v));
     if (v.index < 0) continue;
     (v.stage == 1 ? s1 : s2) += 1;
+    links += v.link.is_object();
     (v.stage == 1 ? d1 : d2) += v.distance_m;
     if (v.stage == 1) (v.status == "scanned" ? s1_scanned : s1_skipped) += 1;
     // null, or NaN (a pose that was not finite): no error to count
@@ -247,11 +248,12 @@ json summary_json(const Context& ctx) {
            {{"stage1", {{"views_planned", s.views_planned}, {"views_scanned", s1_scanned},
                         {"views_skipped", s1_skipped}, {"views", s1}, {"distance_m", d1},
                         {"time_s", s.times.value("stage1", 0.0)}}},
-            {"stage2", {{"views", s2}, {"distance_m", d2}, {"time_s", s.times.value("stage2", 0.0)}}}}},
+            {"stage2", {{"views", s2}, {"link_views", links}, {"distance_m", d2}, {"time_s", s.times.value("stage2", 0.0)}}}}},
           {"views", views},
           {"paths", paths},
           {"obstacles_added", obstacles},
           {"relocalizations", s.relocalizations},
+          {"lone_scans", s.lone_scans},
           {"coverage", coverage},
           {"model", model},
           {"pose_errors",

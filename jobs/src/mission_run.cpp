@@ -9,6 +9,7 @@
 
 #include "mission_context.hpp"
 #include "mission_deliver.hpp"
+#include "mission_link.hpp"
 #include "mission_localize.hpp"
 #include "mission_model.hpp"
 #include "vantage/engine/error.hpp"
@@ -141,7 +142,7 @@ std::string stage2_stalled(const Context& ctx) {
   std::size_t stage2_scans = 0;
   std::vector<std::int64_t> after;  // seen facade after each scan of both stages, in order
   for (const auto& v : s.views) {
-    if (v.index < 0) continue;
+    if (v.index < 0 || is_link_view(v)) continue;  // a link view is not for the facade
     if (v.stage == 2) unscanned = v.status == "scanned" ? 0 : unscanned + 1;
     if (v.status != "scanned" || v.surface_after < 0) continue;
     after.push_back(v.surface_after);
@@ -175,33 +176,39 @@ bool run_stage2(Context& ctx) {
       break;
     }
     step_graph(ctx, "", {});
-    if (const std::string stall = stage2_stalled(ctx); !stall.empty()) {
-      s.stop_reason = stall;
-      s.add_time("stage2", seconds_since(t0));
-      break;
-    }
     ViewRecord v;
     v.stage = 2;
     v.index = stage_views(s, 2);
-    const auto est = ctx.localizer->estimate();
-    NbvChoice choice;
-    {
-      JobGraph g;
-      g.add("next-best view " + std::to_string(v.index + 1), ResourceClass::cpu, {},
-            [&](JobContext&) { choice = ctx.model->next_best_view(Point2(est.x, est.y), v.index + 1); });
-      run_graph(ctx, g);
+    const MissionConfig::Stage2& c = ctx.request.config.stage2;
+    if (const auto link = c.link_views ? next_link_view(ctx) : std::nullopt) {
+      v.target = link->target;
+      v.link = link->json();
+    } else {
+      if (const std::string stall = stage2_stalled(ctx); !stall.empty()) {
+        s.stop_reason = stall;
+        s.add_time("stage2", seconds_since(t0));
+        break;
+      }
+      const auto est = ctx.localizer->estimate();
+      NbvChoice choice;
+      {
+        JobGraph g;
+        g.add("next-best view " + std::to_string(v.index + 1), ResourceClass::cpu, {},
+              [&](JobContext&) { choice = ctx.model->next_best_view(Point2(est.x, est.y), v.index + 1); });
+        run_graph(ctx, g);
+      }
+      const auto& nbv = choice.nbv;
+      if (!nbv.found || nbv.done) {
+        s.stop_reason = nbv.found ? "best gain " + std::to_string(nbv.gain) + " < min gain " +
+                                        std::to_string(ctx.model->min_gain())
+                                  : "no reachable candidate position left";
+        s.add_time("stage2", seconds_since(t0));
+        break;
+      }
+      v.target = nbv.best_position.head<2>();
+      v.nbv = {{"gain", nbv.gain}, {"score", nbv.score}, {"frontier", nbv.frontier},
+               {"candidates", nbv.candidates}, {"figure", choice.figure}, {"time_s", choice.time_s}};
     }
-    const auto& nbv = choice.nbv;
-    if (!nbv.found || nbv.done) {
-      s.stop_reason = nbv.found ? "best gain " + std::to_string(nbv.gain) + " < min gain " +
-                                      std::to_string(ctx.model->min_gain())
-                                : "no reachable candidate position left";
-      s.add_time("stage2", seconds_since(t0));
-      break;
-    }
-    v.target = nbv.best_position.head<2>();
-    v.nbv = {{"gain", nbv.gain}, {"score", nbv.score}, {"frontier", nbv.frontier},
-             {"candidates", nbv.candidates}, {"figure", choice.figure}, {"time_s", choice.time_s}};
     bool reached = false;
     std::string why;
     device_job(ctx, "drive to view " + std::to_string(v.index + 1),

@@ -68,6 +68,7 @@ json view_json(const ViewRecord& v) {
          {"nbv", v.nbv},
          {"map_match", v.map_match}};
   if (!v.skip_reason.empty()) j["skip_reason"] = v.skip_reason;
+  if (!v.link.is_null()) j["link"] = v.link;
   return j;
 }
 
@@ -87,6 +88,10 @@ double AddedObstacle::radius() const {
   double r = 0;
   for (const Point2& p : outline) r = std::max(r, (p - c).norm());
   return r;
+}
+
+bool registered_to_map(const ViewRecord& v) {
+  return v.map_match.is_object() && v.map_match.value("strong", false) && v.map_match.value("accepted", false);
 }
 
 ViewRecord* view_of_scan(MissionState& state, std::int64_t id) {
@@ -137,6 +142,7 @@ json to_json(const MissionState& s) {
           {"injected", s.injected},
           {"relocalizations", s.relocalizations},
           {"pending_registration", s.pending_registration},
+          {"lone_scans", s.lone_scans},
           {"distance_m", s.distance_m},
           {"stage1_coverage", s.stage1_coverage},
           {"stop_reason", s.stop_reason},

@@ -8,7 +8,7 @@
 // nlohmann's dump() does), and a null read where the format has a number reads back as
 // NaN; an infinity therefore comes back as NaN (no field gives the sign of an infinity
 // a meaning: the "not yet" sentinels are -1 or null). The JSON members whose layout the
-// mission writes (a view's region, registration, pose_error[_initial], nbv; injected;
+// mission writes (a view's region, registration, pose_error[_initial], nbv, link; injected;
 // times) read back with NaN in place of such nulls too, so a state read back equals the
 // one written, NaN for NaN (the filter's `extra` is the filter's own: Localizer::load
 // reads it by the same convention). Fields that may be absent or null:
@@ -58,6 +58,8 @@ struct ViewRecord {
   /// was taken: returns, inliers, rmse_m, correction [dx, dy, dheading], strong,
   /// accepted; null when nothing was matched.
   nlohmann::json map_match;
+  /// A stage-2 link view (mission_link.hpp): {"scan", "to", "apart_m"}; null otherwise.
+  nlohmann::json link;
 };
 
 struct PathRecord {
@@ -101,6 +103,10 @@ struct MissionState {
   /// the simulated scene, so a resume rebuilds the same scene.
   nlohmann::json injected = nlohmann::json::array();
   std::vector<std::int64_t> pending_registration;  ///< scans stored, not yet registered
+  /// Scans the robot's registration did not place, as stage 2 judged them
+  /// (mission_link.hpp): [{"scan", "pairs", "accepted", "note", "link": null or
+  /// {"scan", "to", "apart_m", "target"}}].
+  nlohmann::json lone_scans = nlohmann::json::array();
   double distance_m = 0;
   double stage1_coverage = -1;  ///< of the stage-1 scans (at their final poses once delivered); -1 before
   std::string stop_reason;
@@ -171,6 +177,9 @@ nlohmann::json point_json(const Point2& p);
 nlohmann::json obstacle_json(const AddedObstacle& o);
 /// A scan's pose as registered, else its initial (fused) estimate.
 Pose final_pose(const ScanInfo& s);
+/// A view whose scan's pose was taken after a strong match of its own returns to the
+/// map's walls that the pose filter accepted (mission_steps.cpp, fix_on_map).
+bool registered_to_map(const ViewRecord& v);
 /// The view that took scan `id`, or null.
 ViewRecord* view_of_scan(MissionState& state, std::int64_t id);
 double seconds_since(std::chrono::steady_clock::time_point t0);

@@ -164,9 +164,26 @@ ViewRecord view_from(const CV& j) {
   if (j.has("surface_after")) v.surface_after = j["surface_after"].integer(-1, std::numeric_limits<std::int64_t>::max());
   v.nbv = member(j, "nbv", {"gain", "score", "frontier", "candidates", "time_s"});
   v.map_match = member(j, "map_match", {"rmse_m", "inliers", "returns"});
+  v.link = member(j, "link", {"apart_m"});
+  if (v.link.is_object())  // read by json::value() in mission_link.cpp, which throws on a wrong type
+    for (const char* id : {"scan", "to"}) v.link[id] = j["link"][id].integer(0, std::numeric_limits<std::int64_t>::max());
   for (const char* flag : {"strong", "accepted"})  // read by json::value(), which throws on a wrong type
     if (v.map_match.is_object() && v.map_match.contains(flag)) v.map_match[flag] = j["map_match"][flag].boolean();
   return v;
+}
+
+/// A record of MissionState::lone_scans, each field its type checked (mission_link.cpp
+/// reads them with get<>).
+json lone_scan_from(const CV& j) {
+  constexpr auto kMax = std::numeric_limits<std::int64_t>::max();
+  json r = {{"scan", j["scan"].integer(1, kMax)}, {"pairs", j["pairs"].count()}, {"accepted", j["accepted"].count()},
+            {"note", j["note"].string()}, {"link", nullptr}};
+  if (j.has("link")) {
+    const CV l = j["link"];
+    r["link"] = {{"scan", l["scan"].integer(1, kMax)}, {"to", l["to"].integer(1, kMax)},
+                 {"apart_m", l["apart_m"].number()}, {"target", point_json(l["target"].point())}};
+  }
+  return r;
 }
 
 hw::SimState sim_from(const CV& j) {
@@ -253,6 +270,8 @@ MissionState state_from_json(const json& root) {
   if (j.has("relocalizations")) s.relocalizations = j["relocalizations"].json();  // diagnostics only
   for (const CV& id : j["pending_registration"].elements())
     s.pending_registration.push_back(id.integer(1, std::numeric_limits<std::int64_t>::max()));
+  if (j.has("lone_scans"))  // absent in a checkpoint older than link views
+    for (const CV& r : j["lone_scans"].elements()) s.lone_scans.push_back(lone_scan_from(r));
   s.distance_m = j["distance_m"].number();
   s.stage1_coverage = j["stage1_coverage"].number();
   s.stop_reason = j["stop_reason"].string();

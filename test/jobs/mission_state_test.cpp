@@ -81,6 +81,8 @@ struct Gen {
     if (chance(0.6))
       v.map_match = {{"returns", uniform(0, 4000)}, {"inliers", uniform(0, 4000)}, {"rmse_m", real()},
                      {"correction", {finite(), finite(), finite()}}, {"strong", chance(0.5)}, {"accepted", chance(0.5)}};
+    if (v.stage == 2 && v.nbv.is_null() && chance(0.5))  // a link view
+      v.link = {{"scan", uniform(1, 1 << 30)}, {"to", uniform(1, 1 << 30)}, {"apart_m", real()}};
     return v;
   }
   Pose pose() {
@@ -105,6 +107,13 @@ struct Gen {
     for (int i = uniform(0, 2); i > 0; --i) s.obstacles.push_back({points(5), text(), text()});
     for (int i = uniform(0, 2); i > 0; --i) s.injected.push_back({{"at", {real(), real()}}, {"heading", real()}});
     for (int i = uniform(0, 3); i > 0; --i) s.pending_registration.push_back(uniform(1, 1 << 30));
+    for (int i = uniform(0, 3); i > 0; --i) {
+      json link = nullptr;  // a scan some pair registers, or one with no roadmap way to a registered scan
+      if (chance(0.6))
+        link = {{"scan", uniform(1, 1 << 30)}, {"to", uniform(1, 1 << 30)}, {"apart_m", real()}, {"target", {real(), real()}}};
+      s.lone_scans.push_back({{"scan", uniform(1, 1 << 30)}, {"pairs", uniform(0, 6)}, {"accepted", uniform(0, 6)},
+                              {"note", text()}, {"link", link}});
+    }
     s.distance_m = real();
     s.stage1_coverage = chance(0.3) ? -1 : real();
     s.stop_reason = text();
@@ -213,6 +222,8 @@ void expect_same(const MissionState& w, const MissionState& r) {
     expect_same(a.coverage_after, b.coverage_after, at + ".coverage_after");
     expect_same(a.nbv, b.nbv, at + ".nbv");
     expect_same(a.map_match, b.map_match, at + ".map_match");
+    expect_same(a.link, b.link, at + ".link");
+    expect_number_member(b.link, "apart_m", at + ".link");
     for (const char* k : {"translation_m", "rotation_deg"}) {
       expect_number_member(b.pose_error, k, at + ".pose_error");
       expect_number_member(b.pose_error_initial, k, at + ".pose_error_initial");
@@ -239,6 +250,7 @@ void expect_same(const MissionState& w, const MissionState& r) {
   expect_same(w.injected, r.injected, "injected");
   for (const auto& b : r.injected) EXPECT_TRUE(b.at("heading").is_number()) << b.dump();
   EXPECT_EQ(w.pending_registration, r.pending_registration);
+  expect_same(w.lone_scans, r.lone_scans, "lone_scans");
   expect_same(w.distance_m, r.distance_m, "distance_m");
   expect_same(w.stage1_coverage, r.stage1_coverage, "stage1_coverage");
   EXPECT_EQ(w.stop_reason, r.stop_reason);
@@ -288,8 +300,8 @@ TEST(MissionState, RandomStatesWithOptionalFieldsReadBackFieldByField) {
     json j = to_json(written);
     // An older writer left the optional members out instead of writing null.
     for (auto& v : j.at("views"))
-      for (const char* k : {"region", "registration", "pose_error", "pose_error_initial", "nbv", "map_match", "scan_id"})
-        if (v.at(k).is_null() && gen.chance(0.5)) v.erase(k);
+      for (const char* k : {"region", "registration", "pose_error", "pose_error_initial", "nbv", "map_match", "scan_id", "link"})
+        if (v.contains(k) && v.at(k).is_null() && gen.chance(0.5)) v.erase(k);
     const MissionState read = through_text(j);
     expect_same(written, read);
     // Written again, it reads back the same: nothing is lost on a second resume.

@@ -96,6 +96,60 @@ TEST(RealSiteMission, EveryPlannedViewIsScannedAndTheMapNeverBecomesAnObstacle) 
   EXPECT_TRUE(std::filesystem::exists(dir.file("out/report.html")));
 }
 
+/// The registration of scan `id` in `summary`: its view's record.
+json registration_of(const json& summary, std::int64_t id) {
+  for (const auto& v : summary.at("views"))
+    if (v.at("scan_id").is_number() && v.at("scan_id").get<std::int64_t>() == id) return v.at("registration");
+  return nullptr;
+}
+
+// Stage-1 scan 46 of this crop, seed 3, coarse sweeps, stands 89 m by road from the scan
+// it is nearest to, and its one candidate pair has too little overlap: without a link view
+// the final pose graph leaves it unregistered (issue 14, item 7; Hamburg seed 3 of the
+// benchmark had two such scans). Stage 2 takes one link view for it first, and the graph
+// registers it by that pair.
+TEST(RealSiteMission, AScanNoPairRegistersGetsALinkViewAndTheFinalGraphRegistersIt) {
+  if (!std::filesystem::exists(test::shared_data("osm/residential-allotments-hamburg.osm")))
+    GTEST_SKIP() << "shared data missing: " << test::shared_data("osm");
+  TempDir dir;
+  Engine engine({.threads = 2});
+  MissionRequest r;
+  r.site = crop_hamburg(dir);
+  r.seed = 3;
+  r.samples = 300;
+  r.scan.h_resolution = r.scan.v_resolution = 0.6 * M_PI / 180;
+  r.max_views = 48;  // the 47 stage-1 views and one more
+  r.out_dir = dir.file("without");
+  r.config.stage2.link_views = false;
+  const json without = json::parse(run_mission(engine, r).summary_json);
+  r.out_dir = dir.file("with");
+  r.config.stage2.link_views = true;
+  const json with = json::parse(run_mission(engine, r).summary_json);
+  ASSERT_EQ(with.at("stages").at("stage1").at("views_scanned"), 47) << with.at("stages").dump();
+  EXPECT_EQ(registration_of(without, 46).at("status"), "failed") << registration_of(without, 46).dump();
+  // Judged: no pair of its was accepted, and a link view was planned for it.
+  json judged;
+  for (const auto& l : with.at("lone_scans"))
+    if (l.at("scan") == 46) judged = l;
+  ASSERT_TRUE(judged.is_object()) << with.at("lone_scans").dump();
+  EXPECT_EQ(judged.at("accepted"), 0) << judged.dump();
+  ASSERT_TRUE(judged.at("link").is_object()) << judged.dump();
+  EXPECT_LE(judged.at("link").at("apart_m").get<double>(), 200.0) << judged.dump();
+  // The first stage-2 view is that link, scanned, and the final graph registers both.
+  const json& link_view = with.at("views").at(47);
+  ASSERT_EQ(link_view.at("stage"), 2) << link_view.dump();
+  ASSERT_TRUE(link_view.contains("link")) << link_view.dump();
+  EXPECT_EQ(link_view.at("link").at("scan"), 46);
+  EXPECT_EQ(link_view.at("status"), "scanned") << link_view.dump();
+  EXPECT_EQ(with.at("stages").at("stage2").at("link_views"), 1);
+  const json reg = registration_of(with, 46);
+  EXPECT_EQ(reg.at("status"), "registered") << reg.dump();
+  EXPECT_EQ(reg.value("by", ""), "pose graph") << reg.dump();
+  EXPECT_LT(with.at("model").at("batch_registration").at("failed").get<int>(),
+            without.at("model").at("batch_registration").at("failed").get<int>());
+  EXPECT_EQ(registration_of(with, link_view.at("scan_id").get<std::int64_t>()).at("status"), "registered");
+}
+
 TEST(RealSiteMission, KilledAtRandomPointsResumesToTheSameViews) {
   if (!std::filesystem::exists(test::shared_data("osm/residential-allotments-hamburg.osm")))
     GTEST_SKIP() << "shared data missing: " << test::shared_data("osm");

@@ -59,6 +59,13 @@ struct MissionConfig {
     /// ground's layer) by less than `stall_gain` of it. 0 views: off.
     int stall_views = 5;
     double stall_gain = 0.0005;       ///< a fraction of the seen facade (0.0005 = 0.05 %)
+    /// Before its next-best views, stage 2 takes one link view for each scan the robot's
+    /// registration did not place: halfway along the roadmap to the nearest registered
+    /// scan, so that the final pose graph can join it by two shorter pairs (a surveyor's
+    /// linking set-up). Link views count as views; the stall rule leaves them out.
+    bool link_views = true;
+    double link_min_apart_m = 10;     ///< no link view for a scan nearer than this to a registered one
+    double link_reach_m = 15;         ///< a link view stands at most this far along the roadmap from its scan
   } stage2;
 
   /// Unmapped obstacles met on the way (issue 14, item 4).
