@@ -84,7 +84,11 @@ std::string registration_table(const std::vector<View>& views) {
     out += sev == 2 ? "<tr class=\"fail\">" : sev == 1 ? "<tr class=\"flag\">" : "<tr>";
     out += td(std::to_string(v.number), "num");
     out += td(fmt(number(v.json, "scan_id"), 0), "num");
-    out += td(std::to_string(v.stage), "num");
+    std::string stage = std::to_string(v.stage);
+    if (const Json* link = field(v.json, "link"); link && link->is_object())  // mission_link.hpp
+      stage += "<div class=\"note\">link for scan " + fmt(number(link, "scan"), 0) + ", " +
+               fmt(number(link, "apart_m"), 0, "m") + " by road from scan " + fmt(number(link, "to"), 0) + "</div>";
+    out += td(stage, "num");
     const std::string status = text(v.json, "status");
     std::string st = status.empty() ? std::string(kDash) : esc(status);
     if (const auto tries = number(v.json, "attempts"); tries && *tries != 1) st += " (" + fixed(*tries, 0) + ")";
@@ -127,7 +131,10 @@ std::string stage_table(const Json& summary) {
          td(fmt(number(s1, "views_scanned"), 0), "num") + td(fmt(number(s1, "views_skipped"), 0), "num") +
          td(fmt(number(s1, "distance_m"), 1, "m"), "num") +
          td(duration(number(s1, "time_s") ? number(s1, "time_s") : number(t, "stage1")), "num") + "</tr>\n";
-  out += "<tr><td>2 &#183; next-best views (voxel model)</td>" + td(kDash, "num") +
+  std::string s2_name = "2 &#183; next-best views (voxel model)";
+  if (const auto links = number(s2, "link_views"); links && *links > 0)
+    s2_name += ", " + fixed(*links, 0) + " of them link views";
+  out += "<tr><td>" + s2_name + "</td>" + td(kDash, "num") +
          td(fmt(number(s2, "views"), 0), "num") + td(fmt(number(s2, "views_skipped"), 0), "num") +
          td(fmt(number(s2, "distance_m"), 1, "m"), "num") +
          td(duration(number(s2, "time_s") ? number(s2, "time_s") : number(t, "stage2")), "num") + "</tr>\n";

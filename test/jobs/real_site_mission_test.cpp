@@ -148,6 +148,10 @@ TEST(RealSiteMission, AScanNoPairRegistersGetsALinkViewAndTheFinalGraphRegisters
   EXPECT_LT(with.at("model").at("batch_registration").at("failed").get<int>(),
             without.at("model").at("batch_registration").at("failed").get<int>());
   EXPECT_EQ(registration_of(with, link_view.at("scan_id").get<std::int64_t>()).at("status"), "registered");
+  std::ifstream report(dir.file("with/report.html"));
+  const std::string html((std::istreambuf_iterator<char>(report)), std::istreambuf_iterator<char>());
+  EXPECT_NE(html.find("link for scan 46"), std::string::npos);
+  EXPECT_NE(html.find("1 of them link views"), std::string::npos);
 }
 
 TEST(RealSiteMission, KilledAtRandomPointsResumesToTheSameViews) {
