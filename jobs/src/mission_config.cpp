@@ -50,7 +50,7 @@ std::vector<Field> fields(MissionConfig& c) {
       {"stage2", "max_unscanned_in_row", &s2.max_unscanned_in_row, 1, 1e6, "views", "stage 2 stops after this many views in a row not scanned"},
       {"stage2", "stall_views", &s2.stall_views, 0, 1e6, "views", "stage 2 stops when these last scans grew the seen facade by less than stall_gain (0: off)"},
       {"stage2", "stall_gain", &s2.stall_gain, 0, 1, "", "a fraction of the seen facade (occupied voxels within facade_margin_m of a mapped wall)"},
-      {"stage2", "link_views", &s2.link_views, 0, 0, "", "a scan that did not register gets one view halfway to the nearest registered scan"},
+      {"stage2", "link_views", &s2.link_views, 0, 0, "", "a scan the robot did not register and no pair of the final graph accepts gets one view towards the nearest registered scan (mission_link.hpp)"},
       {"stage2", "link_min_apart_m", &s2.link_min_apart_m, 0, 1000, "m", "no link view for a scan this near a registered one"},
       {"stage2", "link_reach_m", &s2.link_reach_m, 1, 1000, "m", "a link view stands at most this far along the roadmap from its scan"},
       {"obstacles", "max_replans", &o.max_replans, 0, 100, "", "replans per view before it is skipped"},
