@@ -113,13 +113,10 @@ TEST(RealSiteMission, AScanNoPairRegistersGetsALinkViewAndTheFinalGraphRegisters
     GTEST_SKIP() << "shared data missing: " << test::shared_data("osm");
   TempDir dir;
   Engine engine({.threads = 2});
-  MissionRequest r;
-  r.site = crop_hamburg(dir);
+  MissionRequest r = short_request(crop_hamburg(dir), dir.file("without"));
   r.seed = 3;
-  r.samples = 300;
-  r.scan.h_resolution = r.scan.v_resolution = 0.6 * M_PI / 180;
+  r.scan.max_range = MissionRequest::mission_scan_settings().max_range;  // the mission's own range
   r.max_views = 48;  // the 47 stage-1 views and one more
-  r.out_dir = dir.file("without");
   r.config.stage2.link_views = false;
   const json without = json::parse(run_mission(engine, r).summary_json);
   r.out_dir = dir.file("with");
