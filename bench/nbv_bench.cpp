@@ -4,10 +4,14 @@
 //     frontier (the brute force over all of it would take hours), tallies compared;
 //  2. one full decision (frontier, tally, score) on a procedural 1 km x 1 km campus
 //     (bench/campus_generator.hpp) at 1 m, 60 m high, after 64 simulated street scans.
+//  3. the same decision with the mission's scanner limits (grazing angle, vertical field
+//     of view) and its candidate step and range (2 m, 80 m).
 // Usage: nbv_bench [threads=2] [campus_candidate_step_m=4] [campus_max_range_m=60]
+//                  [mission_step_m=2] [mission_range_m=80]
 #include <tbb/task_arena.h>
 
 #include <chrono>
+#include <cmath>
 #include <ctime>
 #include <cstdio>
 #include <cstdlib>
@@ -98,7 +102,7 @@ PointCloud campus_scan(const HeightField& f, const Eigen::Vector3d& o, double ma
   return pc;
 }
 
-void campus_decision(int threads, double step, double range) {
+void campus_decision(int threads, double step, double range, bool mission) {
   const SiteMap map = fixtures::make_campus({.cols = 25, .rows = 25, .cell = 40.0});
   HeightField f;
   f.n = 1030;
@@ -129,6 +133,11 @@ void campus_decision(int threads, double step, double range) {
   planning::NbvConfig cfg;
   cfg.max_range = range;
   cfg.candidate_step = step;
+  if (mission) {  // the mission's scanner limits (hw::ScannerModel, MissionConfig::Stage2)
+    cfg.max_grazing = 70 * M_PI / 180;
+    cfg.min_elevation = -M_PI / 4;
+    cfg.max_elevation = M_PI / 3;
+  }
   std::vector<planning::Index3> cands;
   tbb::task_arena(threads).execute([&] { cands = planning::nbv_candidates(scene, vol, 1, cfg.candidate_cells(vol.voxel_size)); });
   const double t_prep = since(t0);
@@ -141,10 +150,10 @@ void campus_decision(int threads, double step, double range) {
   tbb::task_arena(threads).execute([&] { r = planning::next_best_view(vol, cands, cfg); });
   const double t_nbv = since(t0);
   const double cpu_nbv = static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
-  std::printf("campus 1 km x 1 km x 60 m at 1 m: 64 scans (%zu points, simulated + integrated in %.1f s), %llu seen voxels; "
+  std::printf("%s 1 km x 1 km x 60 m at 1 m: 64 scans (%zu points, simulated + integrated in %.1f s), %llu seen voxels; "
               "dense volume + %zu candidates (every %.2g m) in %.2f s; decision (frontier %zu, tally to %.0f m, score) "
               "%.2f s on %d threads (%.2f s of CPU) -> best (%.1f, %.1f) gain %lld\n",
-              points, t_scan, static_cast<unsigned long long>(grid.seen_count()), cands.size(), step, t_prep, r.frontier,
+              mission ? "campus with the mission's limits (grazing 70 deg, elevation -45 to +60 deg)," : "campus", points, t_scan, static_cast<unsigned long long>(grid.seen_count()), cands.size(), step, t_prep, r.frontier,
               range, t_nbv, threads, cpu_nbv, r.best_position.x(), r.best_position.y(), static_cast<long long>(r.gain));
 }
 
@@ -155,6 +164,7 @@ int main(int argc, char** argv) {
   const double step = argc > 2 ? std::atof(argv[2]) : 4.0;
   const double range = argc > 3 ? std::atof(argv[3]) : 60.0;
   tally_vs_brute(threads);
-  campus_decision(threads, step, range);
+  campus_decision(threads, step, range, false);
+  campus_decision(threads, argc > 4 ? std::atof(argv[4]) : 2.0, argc > 5 ? std::atof(argv[5]) : 80.0, true);
   return 0;
 }

@@ -73,15 +73,17 @@ bool segment_clear(const VoxelState* s, const std::ptrdiff_t stride[3], const In
   return clear;
 }
 
-/// segment_clear<true> with empty-space skipping, same answer. `room[o]` = D means
+/// segment_clear<true> with empty-space skipping, same answer, and which voxel blocked
+/// the walk (segment_clear_skip below says only whether it is clear). `room[o]` = D means
 /// every voxel within Chebyshev distance D - 1 of voxel o is seen-empty (0: o is not).
 /// While D >= 2 the walk jumps, in one go, over every face crossing before the first
 /// axis makes its D-th crossing from here: all voxels touched meanwhile (edge and corner
 /// ones included) lie in that cube, so they are seen-empty and need no look-up. Crossing
 /// k of axis i is at parameter (2k + 1) / (2 len_i); counts are found in integers, so
 /// the walk resumes in exactly the state the plain walk would reach.
-inline bool segment_clear_skip(const VoxelState* s, const std::uint8_t* room, const std::ptrdiff_t stride[3],
-                               const Index3& a, const Index3& b, std::ptrdiff_t oa, std::ptrdiff_t ob) {
+/// Returns -1 when clear, else the offset of the voxel that blocked the walk.
+inline std::ptrdiff_t segment_blocker_skip(const VoxelState* s, const std::uint8_t* room, const std::ptrdiff_t stride[3],
+                                           const Index3& a, const Index3& b, std::ptrdiff_t oa, std::ptrdiff_t ob) {
   std::int64_t len[3], num[3] = {1, 1, 1}, left[3];
   std::ptrdiff_t st[3];
   for (int i = 0; i < 3; ++i) {
@@ -117,7 +119,7 @@ inline bool segment_clear_skip(const VoxelState* s, const std::uint8_t* room, co
           n = num[i] + 2 * (D - 1);
           lj = len[i];
         }
-      if (!found) return true;  // the rest of the segment stays in the cube; b is excluded
+      if (!found) return -1;  // the rest of the segment stays in the cube; b is excluded
       for (int i = 0; i < 3; ++i) {
         if (left[i] == 0) continue;
         // Odd x >= num[i] with x / len[i] < n / lj: crossings strictly before.
@@ -140,7 +142,7 @@ inline bool segment_clear_skip(const VoxelState* s, const std::uint8_t* room, co
         std::ptrdiff_t o = cur;
         for (int i = 0; i < 3; ++i)
           if (sub & (1 << i)) o += st[i];
-        if (s[o] != VoxelState::empty) return false;
+        if (s[o] != VoxelState::empty) return o;
       }
     }
     for (int i = 0; i < 3; ++i)
@@ -150,7 +152,34 @@ inline bool segment_clear_skip(const VoxelState* s, const std::uint8_t* room, co
         num[i] += 2;
         T[i] = left[i] > 0 ? T[i] + 2 * w[i] : kNever;
       }
-    if (cur != ob && s[cur] != VoxelState::empty) return false;
+    if (cur != ob && s[cur] != VoxelState::empty) return cur;
+  }
+  return -1;
+}
+
+inline bool segment_clear_skip(const VoxelState* s, const std::uint8_t* room, const std::ptrdiff_t stride[3],
+                               const Index3& a, const Index3& b, std::ptrdiff_t oa, std::ptrdiff_t ob) {
+  return segment_blocker_skip(s, room, stride, a, b, oa, ob) < 0;
+}
+
+/// True when the segment between the centres of voxels a and b touches voxel x (meets
+/// its closed cube): exactly when x is among the voxels segment_clear tests, for x other
+/// than a and b. In integers: on each axis the segment is inside x's slab for the
+/// parameters [(2e - 1) / 2d, (2e + 1) / 2d] (e = x - a, d = b - a, signs made d > 0),
+/// and it touches x when those intervals and [0, 1] share a point.
+inline bool segment_touches(const Index3& a, const Index3& b, const Index3& x) {
+  std::int64_t lo_n = 0, lo_d = 1, hi_n = 1, hi_d = 1;
+  for (int i = 0; i < 3; ++i) {
+    std::int64_t d = b[i] - a[i], e = x[i] - a[i];
+    if (d == 0) {
+      if (e != 0) return false;
+      continue;
+    }
+    if (d < 0) d = -d, e = -e;
+    const std::int64_t n0 = 2 * e - 1, n1 = 2 * e + 1, den = 2 * d;
+    if (n0 * lo_d > lo_n * den) lo_n = n0, lo_d = den;
+    if (n1 * hi_d < hi_n * den) hi_n = n1, hi_d = den;
+    if (lo_n * hi_d > hi_n * lo_d) return false;
   }
   return true;
 }

@@ -44,7 +44,9 @@ struct PairRule {
   /// from the candidate.
   bool in_fov(const Index3& d) const {
     if (!fov) return true;
-    const double h = std::hypot(static_cast<double>(d.x()), static_cast<double>(d.y()));
+    // sqrt of the exact integer sum: std::hypot is several times slower here.
+    const double h = std::sqrt(static_cast<double>(static_cast<std::int64_t>(d.x()) * d.x() +
+                                                   static_cast<std::int64_t>(d.y()) * d.y()));
     const double up = -static_cast<double>(d.z());
     return up >= tan_min * h && up <= tan_max * h;
   }
@@ -55,6 +57,8 @@ struct PairRule {
     return weight ? std::llround(std::max(c, 0.0) * 1e6) : 1000000;
   }
 };
+
+const Index3 kFaceOffsets[6] = {{-1, 0, 0}, {1, 0, 0}, {0, -1, 0}, {0, 1, 0}, {0, 0, -1}, {0, 0, 1}};  // face_offset
 
 // Bits (dx+1) + 3(dy+1) + 9(dz+1) of the 26-neighbours that are not seen-empty.
 std::uint32_t blocked_neighbours(const DenseVolume& v, const Index3& c) {
@@ -113,6 +117,34 @@ inline int dominant_code(const Index3& d, int& m) {
   auto sgn = [m](int v, int a) { return a == m ? (v > 0) - (v < 0) : 0; };
   return 13 + sgn(d.x(), ax) + 3 * sgn(d.y(), ay) + 9 * sgn(d.z(), az);
 }
+
+// The voxels that last blocked a target's rays. Rays from one target to neighbouring
+// candidates run close together near the target, where most of them are blocked (on a
+// campus, 71 % of the blocked rays in the first quarter of their length), so a voxel
+// that blocked one often blocks the next. A ray that touches one of them is blocked
+// exactly (segment_touches: the voxel is not seen-empty and lies on the ray's walk);
+// the others are walked. Most recent first.
+class OccluderCache {
+ public:
+  bool blocks(const Index3& a, const Index3& b) {
+    for (int k = 0; k < size_; ++k)
+      if (voxels_[k] != b && detail::segment_touches(a, b, voxels_[k])) {
+        std::rotate(voxels_, voxels_ + k, voxels_ + k + 1);
+        return true;
+      }
+    return false;
+  }
+  void add(const Index3& x) {
+    std::copy_backward(voxels_, voxels_ + std::min(size_, kSize - 1), voxels_ + std::min(size_ + 1, kSize));
+    voxels_[0] = x;
+    size_ = std::min(size_ + 1, kSize);
+  }
+
+ private:
+  static constexpr int kSize = 4;
+  Index3 voxels_[kSize];
+  int size_ = 0;
+};
 
 void check_inputs(const DenseVolume& v, const std::vector<Index3>& targets, const std::vector<Index3>& cands,
                   const TargetWeights& weights) {
@@ -264,6 +296,10 @@ Tally tally_fast(const DenseVolume& v, const std::vector<Index3>& targets, const
   const double r2 = config.max_range * config.max_range / rule.vs2;
   const int reach = static_cast<int>(std::floor(std::sqrt(r2))) + 1;
   const std::vector<std::uint8_t> room = detail::empty_room(v, layer);
+  auto index_of = [&](std::ptrdiff_t o) {
+    const std::ptrdiff_t nx = v.dims.x(), nxy = nx * v.dims.y();
+    return Index3(v.origin + Index3(static_cast<int>(o % nx), static_cast<int>(o % nxy / nx), static_cast<int>(o / nxy)));
+  };
   struct Local {
     std::vector<std::int64_t> count, weighted;
   };
@@ -290,21 +326,36 @@ Tally tally_fast(const DenseVolume& v, const std::vector<Index3>& targets, const
         if (faces >> k & 1u) fblocked[k] = DirBlocked(blocked_neighbours(v, t + face_offset(k)));
       const Eigen::Vector3d n = rule.grazing ? target_normal(v, t) : Eigen::Vector3d::Zero();
       const Index3 lt = t - v.origin;
+      OccluderCache occluders;
+      const bool minus_x = faces & 1u, plus_x = faces & 2u;
       for (int dy = std::max(-reach, -lt.y()); dy <= std::min(reach, ny - 1 - lt.y()); ++dy) {
         const double rem = r2 - static_cast<double>(dz) * dz - static_cast<double>(dy) * dy;
         if (rem < 0) continue;
+        // open_face_towards in integers, by row: the y and z faces' best (first of the
+        // largest positive components) is the same for the whole row; an x face wins
+        // where its component is positive and at least as large (it comes first).
+        int yz_face = -1, yz_out = 0;
+        for (int k = 2; k < 6; ++k) {
+          const int c = (k % 2 ? 1 : -1) * (k < 4 ? dy : dz);
+          if ((faces >> k & 1u) && c > yz_out) yz_face = k, yz_out = c;
+        }
+        if (yz_face < 0 && !minus_x && !plus_x) continue;  // no face opens towards this row
         const int xr = static_cast<int>(std::floor(std::sqrt(rem))) + 1;
+        // Without a y or z face, only the open x side of the row can see the target.
+        const int x_lo = lt.x() - (yz_face < 0 && !minus_x ? -1 : xr);
+        const int x_hi = lt.x() + (yz_face < 0 && !plus_x ? -1 : xr);
         const auto row_end = row_cands.begin() + row_start[static_cast<std::size_t>(lt.y() + dy) + 1];
         auto it = std::lower_bound(row_cands.begin() + row_start[static_cast<std::size_t>(lt.y() + dy)], row_end,
-                                   std::pair<int, std::int32_t>{lt.x() - xr, -1});
-        for (; it != row_end && it->first <= lt.x() + xr; ++it) {
+                                   std::pair<int, std::int32_t>{x_lo, -1});
+        for (; it != row_end && it->first <= x_hi; ++it) {
           const std::int32_t c = it->second;
           const Index3 d(it->first - lt.x(), dy, dz);
           const std::int64_t q = d.cast<std::int64_t>().squaredNorm();
           if (!rule.in_range(q) || !rule.in_fov(d)) continue;
-          const int face = open_face_towards(faces, d.cast<double>());
+          const int x_out = d.x() > 0 ? (plus_x ? d.x() : 0) : (minus_x ? -d.x() : 0);
+          const int face = x_out > 0 && x_out >= yz_out ? (d.x() > 0 ? 1 : 0) : yz_face;
           if (face < 0) continue;
-          const Index3 fo = face_offset(face);
+          const Index3& fo = kFaceOffsets[face];
           int m = 0;
           const int f = dominant_code(d - fo, m);
           if (fblocked[face].blocked(f, m) || cblocked[static_cast<std::size_t>(c)].blocked(26 - f, m)) continue;
@@ -312,10 +363,14 @@ Tally tally_fast(const DenseVolume& v, const std::vector<Index3>& targets, const
           if (w < 0) continue;
           const Index3& b = cands[static_cast<std::size_t>(c)];
           const Index3 a = t + fo;
-          if (!detail::segment_clear_skip(v.states.data(), room.data(), st.s, a, b,
-                                          static_cast<std::ptrdiff_t>(v.offset(a)),
-                                          static_cast<std::ptrdiff_t>(v.offset(b))))
+          if (occluders.blocks(a, b)) continue;
+          const std::ptrdiff_t blocker = detail::segment_blocker_skip(v.states.data(), room.data(), st.s, a, b,
+                                                                      static_cast<std::ptrdiff_t>(v.offset(a)),
+                                                                      static_cast<std::ptrdiff_t>(v.offset(b)));
+          if (blocker >= 0) {
+            occluders.add(index_of(blocker));
             continue;
+          }
           ++l.count[static_cast<std::size_t>(c)];
           l.weighted[static_cast<std::size_t>(c)] += w * tw / 1000;
         }

@@ -62,6 +62,51 @@ TEST(NbvTally, FastEqualsBruteForceOnRandomScenes) {
   }
 }
 
+// Walls: unseen boxes (half of them with seen walls on two sides) in seen-empty space, so that most targets have
+// one open face (the tally's rows then skip the side behind it), candidates every second
+// or third cell, and long rays that neighbouring candidates share (the occluder cache).
+TEST(NbvTally, FastEqualsBruteForceAmongBoxesWithSparseCandidates) {
+  std::mt19937_64 rng(29);
+  std::uniform_int_distribution<int> pos(0, 40), size(2, 9), height(2, 10);
+  for (int trial = 0; trial < 4; ++trial) {
+    DenseVolume v = filled({48, 44, 12}, VoxelState::empty);
+    v.origin = Index3(5, -7, 0);
+    for (int x = 0; x < 48; ++x)
+      for (int y = 0; y < 44; ++y) v.set(v.origin + Index3(x, y, 0), VoxelState::occupied);  // the ground
+    for (int k = 0; k < 14; ++k) {
+      const Index3 lo(pos(rng), pos(rng), 0), hi = lo + Index3(size(rng), size(rng), height(rng));
+      for (int z = 0; z <= std::min(hi.z(), 11); ++z)
+        for (int y = lo.y(); y <= std::min(hi.y(), 43); ++y)
+          for (int x = lo.x(); x <= std::min(hi.x(), 47); ++x) {
+            const bool skin = x == lo.x() || x == hi.x();  // seen walls on two sides: frontier on the others
+            v.set(v.origin + Index3(x, y, z), skin && trial % 2 ? VoxelState::occupied : VoxelState::unseen);
+          }
+    }
+    const auto targets = mapping::frontier(v);
+    const int step = 2 + trial % 2;
+    std::vector<Index3> cands;
+    for (const Index3& c : layer_cells(v, 1))
+      if (c.x() % step == 0 && c.y() % step == 0) cands.push_back(c);
+    NbvConfig cfg;
+    cfg.max_range = 20.0 + 8 * trial;
+    if (trial >= 2) {
+      cfg.max_grazing = 1.2;
+      cfg.min_elevation = -0.8;
+      cfg.max_elevation = 1.0;
+    }
+    const Tally brute = tally_brute_force(v, targets, cands, cfg);
+    std::int64_t total = 0;
+    for (auto c : brute.count) total += c;
+    EXPECT_GT(total, 1000) << trial;
+    for (int threads : {1, 2}) {
+      Tally fast;
+      tbb::task_arena(threads).execute([&] { fast = tally_fast(v, targets, cands, cfg); });
+      EXPECT_EQ(fast.count, brute.count) << "trial " << trial << ", " << threads << " threads";
+      EXPECT_EQ(fast.weighted, brute.weighted) << "trial " << trial << ", " << threads << " threads";
+    }
+  }
+}
+
 TEST(NbvTally, OcclusionByOccupiedAndByUnseen) {
   DenseVolume v = filled({10, 3, 3}, VoxelState::empty);
   const Index3 t(0, 1, 1), c(9, 1, 1);
