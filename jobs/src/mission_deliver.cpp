@@ -38,6 +38,9 @@ json mesh_and_cloud(Context& ctx) {
     const Pose T = final_pose(s);
     ctx.store->for_each_chunk(s.id, [&](std::uint32_t, const PointCloud& chunk) {
       PointCloud world;
+      world.x.reserve(chunk.size());
+      world.y.reserve(chunk.size());
+      world.z.reserve(chunk.size());
       for (std::size_t i = 0; i < chunk.size(); ++i) {
         const Eigen::Vector3d p = T * Eigen::Vector3d(chunk.x[i], chunk.y[i], chunk.z[i]);
         world.x.push_back(static_cast<float>(p.x()));

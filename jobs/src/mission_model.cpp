@@ -5,6 +5,10 @@
 // thinned to one point per 8 cm cell (first come, first kept: deterministic for the
 // order of scans). A new scan is registered (ICP, point-to-plane, registration/icp.hpp)
 // against the part of the model within the scanner's range of its initial position.
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -19,6 +23,7 @@
 #include "vantage/engine/error.hpp"
 #include "vantage/mapping/integrate.hpp"
 #include "vantage/mapping/png_image.hpp"
+#include "vantage/planning/map_prior.hpp"
 #include "vantage/registration/icp.hpp"
 #include "vantage/storage/polygon2.hpp"
 
@@ -108,9 +113,20 @@ struct ModelBuilder::Impl {
   /// they are taken as resolved (seen-empty) by later decisions.
   mapping::VoxelGrid given_up;
   std::optional<double> coverage_at_truth;  ///< set by rebuild()
+  /// The site map's prior with its footprints rasterized once (decision_volumes).
+  mutable planning::MapPrior map_prior;
+  /// The volumes of the next decision, built by give_up_unresolved right after a
+  /// stage-2 scan (it needs the same volume, given-up voxels then added); any change to
+  /// the model (integrate, rebuild) drops them.
+  struct Decision {
+    int layer = 0;
+    mapping::DenseVolume volume, seen;
+  };
+  std::optional<Decision> next_decision;
 
   explicit Impl(Context& c)
-      : ctx(c), voxels(c.request.voxel_size), coverage(*c.scene), given_up(c.request.voxel_size) {}
+      : ctx(c), voxels(c.request.voxel_size), coverage(*c.scene), given_up(c.request.voxel_size),
+        map_prior(c.site.map) {}
 
   void add_to_model(const PointCloud& world) {
     for (std::size_t i = 0; i < world.size(); ++i) {
@@ -169,33 +185,37 @@ struct ModelBuilder::Impl {
     const double margin = c.facade_margin_m + 0.5 * vs;  // from the voxel's centre
     out.weights.assign(out.targets.size(), far);
     const auto& scene = *ctx.planning_scene;
-    std::vector<std::uint32_t> near;
-    for (std::size_t i = 0; i < out.targets.size(); ++i) {
-      const Point2 p = ((out.targets[i].head<2>().cast<double>().array() + 0.5) * vs).matrix();
-      scene.segments_near(p, margin, near);
-      const double z = (out.targets[i].z() + 0.5) * vs;
-      for (std::uint32_t k : near) {
-        const planning::BlockingSegment& s = scene.segments()[k];
-        const std::int32_t f = scene.edges()[s.edge].feature;
-        if (f >= 0 && static_cast<std::size_t>(f) < ctx.map.features.size()) {
-          const MapFeature& feature = ctx.map.features[static_cast<std::size_t>(f)];
-          if (feature.id.rfind("found", 0) == 0) continue;  // put down on the way: not facade
-          const std::optional<double> h = planning::mapped_height_at(feature, p);
-          if (h && z > *h + vs) continue;
-        }
-        const Point2 ab = s.b - s.a;
-        const double t = std::clamp((p - s.a).dot(ab) / std::max(ab.squaredNorm(), 1e-12), 0.0, 1.0);
-        if ((p - (s.a + t * ab)).norm() <= margin) {
-          out.weights[i] = 1000;
-          break;
+    // Parallel over targets, each writing its own weight.
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, out.targets.size(), 256), [&](const auto& range) {
+      std::vector<std::uint32_t> near;
+      for (std::size_t i = range.begin(); i != range.end(); ++i) {
+        const Point2 p = ((out.targets[i].head<2>().cast<double>().array() + 0.5) * vs).matrix();
+        scene.segments_near(p, margin, near);
+        const double z = (out.targets[i].z() + 0.5) * vs;
+        for (std::uint32_t k : near) {
+          const planning::BlockingSegment& s = scene.segments()[k];
+          const std::int32_t f = scene.edges()[s.edge].feature;
+          if (f >= 0 && static_cast<std::size_t>(f) < ctx.map.features.size()) {
+            const MapFeature& feature = ctx.map.features[static_cast<std::size_t>(f)];
+            if (feature.id.rfind("found", 0) == 0) continue;  // put down on the way: not facade
+            const std::optional<double> h = planning::mapped_height_at(feature, p);
+            if (h && z > *h + vs) continue;
+          }
+          const Point2 ab = s.b - s.a;
+          const double t = std::clamp((p - s.a).dot(ab) / std::max(ab.squaredNorm(), 1e-12), 0.0, 1.0);
+          if ((p - (s.a + t * ab)).norm() <= margin) {
+            out.weights[i] = 1000;
+            break;
+          }
         }
       }
-    }
+    });
     return out;
   }
 
-  /// The dense box the decision works on: the site's footprint, from the ground to the
-  /// top of what has been seen. Voxels given up become occupied there: no longer
+  /// The dense box the decision works on (`volume`; `seen`: the same box as observed,
+  /// for the figure): the site's footprint, from the ground to the top of what has been
+  /// seen. Voxels given up become occupied there: no longer
   /// targets, no new frontier next to them, and rays through them blocked as through
   /// the unseen voxels they were (the tallies of other targets do not change).
   /// The open-air prior reads the site's map as given, not the robot's: an obstacle the
@@ -203,10 +223,11 @@ struct ModelBuilder::Impl {
   /// to the volume's top, frontier no scan resolves; and a resumed mission replays its
   /// scans with every obstacle found on the robot's map, so what was given up would
   /// depend on when the mission was stopped.
-  mapping::DenseVolume decision_volume(int& layer, bool with_given_up = true) const {
+  Decision decision_volumes() const {
     const auto& scene = *ctx.planning_scene;
     const double vs = voxels.voxel_size();
-    layer = static_cast<int>(std::floor(ctx.robot_cfg.scanner_height / vs));
+    Decision d;
+    const int layer = d.layer = static_cast<int>(std::floor(ctx.robot_cfg.scanner_height / vs));
     mapping::Index3 lo(static_cast<int>(std::floor(scene.site_min().x() / vs)),
                        static_cast<int>(std::floor(scene.site_min().y() / vs)), 0);
     mapping::Index3 hi(static_cast<int>(std::floor(scene.site_max().x() / vs)),
@@ -219,25 +240,24 @@ struct ModelBuilder::Impl {
     if (ctx.request.config.stage2.map_prior)  // up to the tallest mapped building's top
       for (const MapFeature& f : ctx.map.features)
         if (f.height) hi.z() = std::max(hi.z(), static_cast<int>(std::ceil(*f.height / vs)) + 2);
-    mapping::DenseVolume volume = voxels.to_dense(lo, hi);
-    if (with_given_up && ctx.request.config.stage2.map_prior) {
+    d.seen = voxels.to_dense(lo, hi);
+    d.volume = d.seen;
+    if (ctx.request.config.stage2.map_prior) {
       const double v_max = ctx.request.config.stage2.field_of_view ? ctx.request.scan.v_max : M_PI / 2;
-      planning::assume_open_air(volume, planning::with_seen_heights(ctx.site.map, volume, positions, v_max,
-                                                                     ctx.request.scan.max_range));
+      map_prior.apply(d.volume, positions, v_max, ctx.request.scan.max_range);
     }
-    if (with_given_up)
-      given_up.for_each([&](const mapping::Index3& ijk, mapping::VoxelState) {
-        if (volume.contains(ijk) && volume.at(ijk) == mapping::VoxelState::unseen)
-          volume.set(ijk, mapping::VoxelState::occupied);
-      });
-    return volume;
+    given_up.for_each([&](const mapping::Index3& ijk, mapping::VoxelState) {
+      if (d.volume.contains(ijk) && d.volume.at(ijk) == mapping::VoxelState::unseen)
+        d.volume.set(ijk, mapping::VoxelState::occupied);
+    });
+    return d;
   }
 
   /// After a stage-2 scan from `scanner`: the frontier voxels it had in clear sight
   /// within range and left unresolved are given up (see `given_up`).
   void give_up_unresolved(const Eigen::Vector3d& scanner) {
-    int layer = 0;
-    const mapping::DenseVolume volume = decision_volume(layer);
+    next_decision = decision_volumes();
+    mapping::DenseVolume& volume = next_decision->volume;
     const planning::NbvConfig cfg = nbv_config(scanner.head<2>(), 0);
     const double cos_grazing = std::cos(cfg.max_grazing);
     for (const mapping::Index3& t : mapping::frontier(volume)) {
@@ -255,6 +275,11 @@ struct ModelBuilder::Impl {
       if (face < 0) continue;
       if (clear_line(volume, t + planning::face_offset(face), scanner)) given_up.set(t, mapping::VoxelState::occupied);
     }
+    // As decision_volumes() would now build it; set after the loop, which reads the
+    // volume as it was.
+    given_up.for_each([&](const mapping::Index3& ijk, mapping::VoxelState) {
+      if (volume.contains(ijk) && volume.at(ijk) == mapping::VoxelState::unseen) volume.set(ijk, mapping::VoxelState::occupied);
+    });
   }
 
   /// The (x, y) voxel columns within facade_margin_m of a wall of a building or obstacle
@@ -300,6 +325,7 @@ struct ModelBuilder::Impl {
 
   /// Integrates scan points (scanner frame) at `pose` into every model.
   double integrate(const PointCloud& cloud, const Pose& pose, bool into_registration_model) {
+    next_decision.reset();
     const PointCloud world = transformed(cloud, pose);
     mapping::integrate_scan(voxels, world, pose.translation(), {.max_range = ctx.request.scan.max_range});
     coverage.add(world);
@@ -346,6 +372,7 @@ std::vector<double> ModelBuilder::rebuild(const std::vector<std::int64_t>& ids,
     if (const auto t = truth(ids[i])) at_truth.add(*clouds[i], *t);
   m.coverage_at_truth = at_truth.covered_fraction();
   m.voxels = mapping::VoxelGrid(m.voxels.voxel_size());
+  m.next_decision.reset();
   m.coverage.reset();
   m.model = PointCloud{};
   m.cells.clear();
@@ -413,27 +440,33 @@ NbvChoice ModelBuilder::next_best_view(const Point2& from, int step) {
   Impl& m = *impl_;
   const auto t0 = std::chrono::steady_clock::now();
   const planning::NbvConfig cfg = m.nbv_config(from, min_gain());
-  int layer = 0;
-  const mapping::DenseVolume volume = m.decision_volume(layer);
+  Impl::Decision decision = m.next_decision ? std::move(*m.next_decision) : m.decision_volumes();
+  m.next_decision.reset();
+  const int layer = decision.layer;
+  const mapping::DenseVolume& volume = decision.volume;
   const double vs = volume.voxel_size;
   std::vector<mapping::Index3> candidates =
       planning::nbv_candidates(*m.ctx.planning_scene, volume, layer, cfg.candidate_cells(vs));
   // Views already given up in either stage (unreachable, blocked, scanner failures) are
   // not proposed again: a skipped stage-1 view is re-planned once, from the voxel model.
-  std::erase_if(candidates, [&](const mapping::Index3& c) {
-    const Point2 p = ((c.head<2>().cast<double>().array() + 0.5) * vs).matrix();
-    for (const auto& v : m.ctx.state.views)
-      if (v.status == "skipped" && (v.target - p).norm() < 1.5) return true;
-    return false;
-  });
+  std::vector<Point2> skipped;
+  for (const auto& v : m.ctx.state.views)
+    if (v.status == "skipped") skipped.push_back(v.target);
+  if (!skipped.empty())
+    std::erase_if(candidates, [&](const mapping::Index3& c) {
+      const Point2 p = ((c.head<2>().cast<double>().array() + 0.5) * vs).matrix();
+      return std::any_of(skipped.begin(), skipped.end(), [&](const Point2& q) { return (q - p).norm() < 1.5; });
+    });
   NbvChoice out;
-  out.nbv = planning::next_best_view(volume, m.targets(volume), candidates, cfg, {}, false,
-                                     [&] { return m.ctx.cancelled(); });
+  const planning::NbvTargets goal = m.targets(volume);
+  const auto t_tally = std::chrono::steady_clock::now();
+  out.nbv = planning::next_best_view(volume, goal, candidates, cfg, {}, false, [&] { return m.ctx.cancelled(); });
+  out.tally_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_tally).count();
   char name[32];
   std::snprintf(name, sizeof name, "nbv/step-%02d.png", step);
   std::optional<Eigen::Vector3d> chosen;
   if (out.nbv.found && !out.nbv.done) chosen = out.nbv.best_position;
-  const mapping::DenseVolume seen = m.decision_volume(layer, false);  // the figure: as observed
+  const mapping::DenseVolume& seen = decision.seen;  // the figure: as observed
   mapping::write_png((std::filesystem::path(m.ctx.paths.out) / name).string(),
                      planning::nbv_figure(seen, layer, &m.ctx.map, m.positions, chosen));
   out.figure = name;

@@ -29,6 +29,7 @@ struct NbvChoice {
   planning::NbvResult nbv;
   std::string figure;  ///< relative to the output folder, when written
   double time_s = 0;
+  double tally_s = 0;  ///< of time_s: the tally and the scores (the rest: volume, targets, candidates, figure)
 };
 
 class ModelBuilder {

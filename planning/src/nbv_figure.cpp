@@ -9,11 +9,30 @@ namespace vantage::planning {
 
 namespace {
 
-bool in_footprint(const SiteMap& map, const Point2& p) {
-  for (const MapFeature& f : map.features)
-    if (f.kind == FeatureKind::building && in_polygon(f.polygon, p)) return true;
-  return false;
-}
+/// The map's buildings with their bounding boxes: a box test first, so that a cell
+/// runs the polygon test only for the few buildings around it.
+struct Footprints {
+  struct Box {
+    const MapFeature* f;
+    Point2 lo, hi;
+  };
+  std::vector<Box> boxes;
+  explicit Footprints(const SiteMap* map) {
+    if (!map) return;
+    for (const MapFeature& f : map->features) {
+      if (f.kind != FeatureKind::building || f.polygon.outer.empty()) continue;
+      Box b{&f, f.polygon.outer.front(), f.polygon.outer.front()};
+      for (const Point2& q : f.polygon.outer) b.lo = b.lo.cwiseMin(q), b.hi = b.hi.cwiseMax(q);
+      boxes.push_back(b);
+    }
+  }
+  bool contain(const Point2& p) const {
+    for (const Box& b : boxes)
+      if ((p.array() >= b.lo.array()).all() && (p.array() <= b.hi.array()).all() && in_polygon(b.f->polygon, p))
+        return true;
+    return false;
+  }
+};
 
 }  // namespace
 
@@ -24,6 +43,7 @@ mapping::RgbImage nbv_figure(const DenseVolume& v, int layer, const SiteMap* map
   if (scale <= 0) scale = std::max(1, 600 / std::max(nx, ny));
   mapping::RgbImage img(nx * scale, ny * scale);
   std::vector<std::uint32_t> cell(static_cast<std::size_t>(nx) * ny);
+  const Footprints footprints(map);
   for (int y = 0; y < ny; ++y)
     for (int x = 0; x < nx; ++x) {
       const Index3 i(v.origin.x() + x, v.origin.y() + y, layer);
@@ -32,7 +52,7 @@ mapping::RgbImage nbv_figure(const DenseVolume& v, int layer, const SiteMap* map
         case mapping::VoxelState::occupied: c = 0x000000; break;
         case mapping::VoxelState::empty: c = 0xFFFFFF; break;
         case mapping::VoxelState::unseen:
-          if (map && in_footprint(*map, {(i.x() + 0.5) * v.voxel_size, (i.y() + 0.5) * v.voxel_size})) c = 0x00A000;
+          if (footprints.contain({(i.x() + 0.5) * v.voxel_size, (i.y() + 0.5) * v.voxel_size})) c = 0x00A000;
           break;
       }
       cell[static_cast<std::size_t>(y) * nx + x] = c;
