@@ -208,7 +208,7 @@ bool run_stage2(Context& ctx) {
       v.target = nbv.best_position.head<2>();
       v.nbv = {{"gain", nbv.gain}, {"score", nbv.score}, {"frontier", nbv.frontier},
                {"candidates", nbv.candidates}, {"figure", choice.figure}, {"time_s", choice.time_s},
-               {"tally_s", choice.tally_s}};
+               {"tally_time_s", choice.tally_s}};
     }
     bool reached = false;
     std::string why;
