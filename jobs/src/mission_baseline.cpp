@@ -8,6 +8,8 @@
 #include "mission_curve.hpp"
 #include "mission_model.hpp"
 #include "vantage/hw/facade_coverage.hpp"
+#include "vantage/planning/planning_scene.hpp"
+#include "vantage/planning/roadmap.hpp"
 #include "vantage/planning/tour.hpp"
 
 namespace vantage::jobs::mission {
@@ -35,15 +37,10 @@ nlohmann::json stage1_only(Context& ctx) {
 
 nlohmann::json seed_method(Context& ctx) {
   const auto t0 = std::chrono::steady_clock::now();
-  planning::InitialViewConfig cfg = stage1_view_config(ctx.request);
-  seed_method_views(cfg, ctx.request);
-  const planning::InitialViewResult plan = planning::plan_initial_views(ctx.site.map, cfg);
-  std::vector<Point2> views;
-  for (const auto& v : plan.views) views.push_back(v.position);
+  const SeedPlan plan = plan_seed_method(ctx.site.map, stage1_view_config(ctx.request), ctx.request);
+  const std::vector<Point2>& views = plan.views;
+  const planning::TourResult& tour = plan.tour;
   if (views.empty()) return {{"views", 0}, {"coverage", 0.0}, {"distance_m", 0.0}, {"time_s", seconds_since(t0)}};
-  const planning::Roadmap roadmap =
-      planning::Roadmap::build(ctx.site.map, {.robot_radius = ctx.robot_cfg.drive_clearance()});
-  const planning::TourResult tour = planning::plan_tour(roadmap, views.front(), views, {});
   hw::FacadeCoverage coverage(*ctx.scene);
   hw::SimConfig sim_cfg = ctx.robot_cfg;
   sim_cfg.faults = {};
@@ -65,7 +62,9 @@ nlohmann::json seed_method(Context& ctx) {
           {"coverage", coverage.covered_fraction()},
           {"distance_m", driven},  // along the tour's legs, as the curve
           {"nearest_neighbour_distance_m", tour.nearest_neighbour_length_m},
-          {"samples", cfg.samples},
+          {"samples", plan.samples},
+          {"views_planned", views.size()},
+          {"views_unreachable", tour.skipped.size()},
           {"coverage_true_poses", coverage.covered_fraction()},
           {"poses", "true (planned positions)"},
           {"curve", curve_of(after, distance, 0)},  // of_ceiling filled in by the summary
@@ -73,6 +72,20 @@ nlohmann::json seed_method(Context& ctx) {
 }
 
 }  // namespace
+
+SeedPlan plan_seed_method(const SiteMap& map, planning::InitialViewConfig cfg, const MissionRequest& request) {
+  seed_method_views(cfg, request);
+  SeedPlan out;
+  out.samples = cfg.samples;
+  const double clearance = cfg.robot_radius;
+  const planning::Roadmap roadmap = planning::Roadmap::build(map, {.robot_radius = clearance});
+  const std::uint32_t component = roadmap.main_component();
+  const planning::PlanningScene scene(map, clearance, request.scan.max_range,
+                                      [&](const Point2& p) { return roadmap.reaches(p, component); });
+  for (const auto& v : planning::plan_initial_views(scene, cfg).views) out.views.push_back(v.position);
+  if (!out.views.empty()) out.tour = planning::plan_tour(roadmap, out.views.front(), out.views, {});
+  return out;
+}
 
 nlohmann::json compare_baseline(Context& ctx) {
   nlohmann::json out;
