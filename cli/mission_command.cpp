@@ -118,6 +118,13 @@ class RosObserver final : public jobs::MissionObserver {
 int run_mission_command(MissionArgs& a, const GlobalOptions& globals) {
   a.apply_settings();
   choose_robot(a);
+  // The observer goes when the command ends: its ROS publishers unadvertise through
+  // roscpp, and kept in `a` until the exit they outlived roscpp's own statics (a use
+  // after free that ASan found in RosMission.PublishShows...).
+  struct ReleaseObserver {
+    jobs::MissionRequest& req;
+    ~ReleaseObserver() { req.observer.reset(); }
+  } release_observer{a.req};
   if (a.publish) {
 #ifdef VANTAGE_WITH_ROS
     a.req.observer = std::make_shared<RosObserver>();
