@@ -246,11 +246,15 @@ struct ModelBuilder::Impl {
       const double v_max = ctx.request.config.stage2.field_of_view ? ctx.request.scan.v_max : M_PI / 2;
       map_prior.apply(d.volume, positions, v_max, ctx.request.scan.max_range);
     }
-    given_up.for_each([&](const mapping::Index3& ijk, mapping::VoxelState) {
-      if (d.volume.contains(ijk) && d.volume.at(ijk) == mapping::VoxelState::unseen)
-        d.volume.set(ijk, mapping::VoxelState::occupied);
-    });
+    mark_given_up(d.volume);
     return d;
+  }
+
+  /// The given-up voxels, still unseen in `volume`, become occupied there.
+  void mark_given_up(mapping::DenseVolume& volume) const {
+    given_up.for_each([&](const mapping::Index3& ijk, mapping::VoxelState) {
+      if (volume.contains(ijk) && volume.at(ijk) == mapping::VoxelState::unseen) volume.set(ijk, mapping::VoxelState::occupied);
+    });
   }
 
   /// After a stage-2 scan from `scanner`: the frontier voxels it had in clear sight
@@ -277,9 +281,7 @@ struct ModelBuilder::Impl {
     }
     // As decision_volumes() would now build it; set after the loop, which reads the
     // volume as it was.
-    given_up.for_each([&](const mapping::Index3& ijk, mapping::VoxelState) {
-      if (volume.contains(ijk) && volume.at(ijk) == mapping::VoxelState::unseen) volume.set(ijk, mapping::VoxelState::occupied);
-    });
+    mark_given_up(volume);
   }
 
   /// The (x, y) voxel columns within facade_margin_m of a wall of a building or obstacle

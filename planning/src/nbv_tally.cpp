@@ -146,6 +146,20 @@ class OccluderCache {
   int size_ = 0;
 };
 
+// open_face_towards in integers, for a row of candidates (dy, dz fixed): the y and z
+// faces' best (the first of the largest positive components; -1: none) is the same for
+// the whole row, and `out` its component. An x face wins where its component is
+// positive and at least as large (it comes first in open_face_towards' order).
+int row_face(std::uint8_t faces, int dy, int dz, int& out) {
+  int face = -1;
+  out = 0;
+  for (int k = 2; k < 6; ++k) {
+    const int c = (k % 2 ? 1 : -1) * (k < 4 ? dy : dz);
+    if ((faces >> k & 1u) && c > out) face = k, out = c;
+  }
+  return face;
+}
+
 void check_inputs(const DenseVolume& v, const std::vector<Index3>& targets, const std::vector<Index3>& cands,
                   const TargetWeights& weights) {
   if (!weights.empty() && weights.size() != targets.size())
@@ -331,14 +345,8 @@ Tally tally_fast(const DenseVolume& v, const std::vector<Index3>& targets, const
       for (int dy = std::max(-reach, -lt.y()); dy <= std::min(reach, ny - 1 - lt.y()); ++dy) {
         const double rem = r2 - static_cast<double>(dz) * dz - static_cast<double>(dy) * dy;
         if (rem < 0) continue;
-        // open_face_towards in integers, by row: the y and z faces' best (first of the
-        // largest positive components) is the same for the whole row; an x face wins
-        // where its component is positive and at least as large (it comes first).
-        int yz_face = -1, yz_out = 0;
-        for (int k = 2; k < 6; ++k) {
-          const int c = (k % 2 ? 1 : -1) * (k < 4 ? dy : dz);
-          if ((faces >> k & 1u) && c > yz_out) yz_face = k, yz_out = c;
-        }
+        int yz_out = 0;
+        const int yz_face = row_face(faces, dy, dz, yz_out);
         if (yz_face < 0 && !minus_x && !plus_x) continue;  // no face opens towards this row
         const int xr = static_cast<int>(std::floor(std::sqrt(rem))) + 1;
         // Without a y or z face, only the open x side of the row can see the target.
